@@ -1,0 +1,35 @@
+# pushplan: the two commands of the quick start are `make demo` and `make test`.
+PY ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: demo test lint typecheck clean
+
+$(STAMP): pyproject.toml
+	$(PY) -m venv $(VENV)
+	$(BIN)/pip install -q --upgrade pip
+	$(BIN)/pip install -q -e ".[all,dev]"
+	touch $(STAMP)
+
+demo: $(STAMP)
+	mkdir -p out
+	$(BIN)/pushplan reproduce table1 | tee out/table1.txt
+	$(BIN)/pushplan reproduce table1 --json --force -o out/table1.json
+	$(BIN)/pushplan analyze --alpha-deg 90 --com 39.6,30.2 --finger-n=-28.5,-2.5 --finger-m=29.4,-2.5 \
+		--gamma-deg 14.8 --plot out/fig8.png --force
+	$(BIN)/pushplan analyze --alpha-deg 90 --com 39.6,30.2 --finger-n=-28.5,-2.5 --finger-m=29.4,-2.5 \
+		--gamma-deg 14.8 --json > out/analyze.json
+	@echo "demo outputs written under out/"
+
+lint: $(STAMP)
+	$(BIN)/ruff check src tests benchmarks examples docs
+
+typecheck: $(STAMP)
+	$(BIN)/mypy
+
+test: $(STAMP) lint typecheck
+	$(BIN)/python -m pytest -n 2 -q
+
+clean:
+	rm -rf $(VENV) out .pytest_cache .mypy_cache .ruff_cache

@@ -1,0 +1,134 @@
+"""Planar geometry helpers: angles, rotations, frames and poses.
+
+Arrays in, arrays out: points have shape ``(..., 2)`` and angles shape ``(...)``; every
+function broadcasts like a numpy ufunc. Angles are radians, counter-clockwise positive.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .errors import InputError
+
+__all__ = [
+    "unit",
+    "rotate",
+    "cross2",
+    "wrap_angle",
+    "check_finite",
+    "check_point",
+    "Pose",
+]
+
+FloatArray = NDArray[np.float64]
+
+
+def unit(angle: ArrayLike) -> FloatArray:
+    """The unit vector ``(cos a, sin a)`` (the paper's angle vector, after eq. 5).
+
+    Parameters
+    ----------
+    angle : array_like, shape (...)
+
+    Returns
+    -------
+    ndarray, shape (..., 2)
+
+    Examples
+    --------
+    >>> unit(0.0)
+    array([1., 0.])
+    """
+    a = np.asarray(angle, dtype=float)
+    return np.stack([np.cos(a), np.sin(a)], axis=-1)
+
+
+def rotate(points: ArrayLike, angle: ArrayLike) -> FloatArray:
+    """Rotate points about the origin by ``angle`` (counter-clockwise positive).
+
+    Parameters
+    ----------
+    points : array_like, shape (..., 2)
+    angle : array_like, shape (...)
+
+    Returns
+    -------
+    ndarray, shape (..., 2)
+
+    Examples
+    --------
+    >>> rotate([1.0, 0.0], np.pi / 2).round(12)
+    array([0., 1.])
+    """
+    p = np.asarray(points, dtype=float)
+    a = np.asarray(angle, dtype=float)
+    c, s = np.cos(a), np.sin(a)
+    x, y = p[..., 0], p[..., 1]
+    return np.stack([c * x - s * y, s * x + c * y], axis=-1)
+
+
+def cross2(a: ArrayLike, b: ArrayLike) -> FloatArray:
+    """The z component of the cross product of planar vectors, shape (...)."""
+    u = np.asarray(a, dtype=float)
+    v = np.asarray(b, dtype=float)
+    return np.asarray(u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0])
+
+
+def wrap_angle(angle: ArrayLike) -> FloatArray:
+    """Wrap angles to ``[-pi, pi)``."""
+    a = np.asarray(angle, dtype=float)
+    return np.asarray((a + np.pi) % (2.0 * np.pi) - np.pi)
+
+
+def check_finite(name: str, value: Any) -> float:
+    """Return ``value`` as a finite float or raise :class:`InputError` naming ``name``."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise InputError(name, value, "a number") from None
+    if not np.isfinite(x):
+        raise InputError(name, value, "a finite number")
+    return x
+
+
+def check_point(name: str, value: Any) -> tuple[float, float]:
+    """Return ``value`` as a pair of finite floats or raise :class:`InputError`."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(name, value, "two numbers x,y") from None
+    if arr.shape != (2,):
+        raise InputError(name, value, "two numbers x,y")
+    if not np.all(np.isfinite(arr)):
+        raise InputError(name, value, "two finite numbers x,y")
+    return (float(arr[0]), float(arr[1]))
+
+
+@dataclass(frozen=True)
+class Pose:
+    """A planar pose: position ``(x, y)`` and orientation ``theta`` (radians).
+
+    A pose maps local coordinates ``p`` to ``R(theta) p + (x, y)``.
+    """
+
+    x: float
+    y: float
+    theta: float
+
+    def apply(self, points: ArrayLike) -> FloatArray:
+        """Map local points, shape (..., 2), to the outer frame."""
+        return np.asarray(rotate(points, self.theta) + np.array([self.x, self.y]))
+
+    def inverse_apply(self, points: ArrayLike) -> FloatArray:
+        """Map outer-frame points, shape (..., 2), to local coordinates."""
+        p = np.asarray(points, dtype=float) - np.array([self.x, self.y])
+        return rotate(p, -self.theta)
+
+    def compose(self, other: Pose) -> Pose:
+        """The pose ``self * other`` (apply ``other`` first, then ``self``)."""
+        p = self.apply([other.x, other.y])
+        return Pose(float(p[0]), float(p[1]), self.theta + other.theta)

@@ -1,0 +1,183 @@
+"""The symmetry measure d and the best tool rotation γ (Balorda & Bajd 1994, §II-B, eq. 16).
+
+d = |ᴳT_y(ϑ_h) − ᴳT_y(ϑ_l)| measures how unequally the part resists a perturbation towards
+either end of the stage-3 domain (Fig. 9). Turning the tool by γ about the origin of G keeps
+the finger distance and trades the tool's width M_x − N_x for its height M_y − N_y (Fig. 10);
+the best γ makes d = 0 (eq. 16).
+
+Rotations whose domain has collapsed give d → 0 trivially (both ends of a vanishing domain
+have the same height) and are not answers: the search keeps only rotations whose domain is
+at least ``min_domain`` wide.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._serialize import SCHEMA_VERSION, from_dict, to_dict
+from ..corner import Corner
+from ..geometry import FloatArray, rotate
+from ..tool import Tool
+from .stage3 import Stage3Result, Stage3Status, analyze_stage3, com_height, orientation_domain
+
+__all__ = [
+    "RotationStatus",
+    "ToolRotationResult",
+    "signed_symmetry",
+    "best_tool_rotation",
+]
+
+#: Default smallest domain width (radians) a candidate rotation must keep.
+MIN_DOMAIN = math.radians(5.0)
+
+
+class RotationStatus(enum.Enum):
+    """How the γ search ended."""
+
+    #: A rotation with d = 0 and a stable interior minimum was found.
+    BALANCED = "balanced"
+    #: No rotation gives d = 0 with a stable minimum; the γ with the smallest d is given.
+    UNBALANCED = "unbalanced"
+    #: No rotation keeps a domain of the required width.
+    NONE = "none"
+
+
+def signed_symmetry(gamma: ArrayLike, alpha: float, com: ArrayLike, finger_n: ArrayLike,
+                    finger_m: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """ᴳT_y(ϑ_h) − ᴳT_y(ϑ_l) (eq. 16 before the absolute value) and the domain width.
+
+    Parameters
+    ----------
+    gamma : array_like, shape (k,)
+        Tool rotations (radians), applied to both fingers about the origin of G.
+    alpha, com : the corner.
+    finger_n, finger_m : array_like, shape (2,)
+        The fingers at γ = 0.
+
+    Returns
+    -------
+    signed_d, width : ndarray, shape (k,)
+    """
+    g = np.asarray(gamma, dtype=float)
+    n = rotate(np.broadcast_to(np.asarray(finger_n, dtype=float), g.shape + (2,)), g)
+    m = rotate(np.broadcast_to(np.asarray(finger_m, dtype=float), g.shape + (2,)), g)
+    lo, hi = orientation_domain(alpha, n, m)
+    t = np.asarray(com, dtype=float)
+    f_hi = com_height(hi, alpha, t, n, m)
+    f_lo = com_height(lo, alpha, t, n, m)
+    return np.asarray(f_hi - f_lo), np.asarray(hi - lo)
+
+
+@dataclass(frozen=True)
+class ToolRotationResult:
+    """The best tool rotation γ for a fixed finger distance (eq. 16).
+
+    Attributes
+    ----------
+    status : RotationStatus
+    gamma : float
+        The chosen γ (radians, counter-clockwise positive).
+    symmetry : float
+        d at that γ.
+    theta_f : float
+        ϑ_f at that γ (NaN if there is no stable minimum).
+    stage3 : Stage3Result
+        The full stage-3 result at that γ.
+    candidates : tuple of float
+        Every γ in the search range with d = 0 and a domain at least ``min_domain`` wide.
+    min_domain : float
+        The smallest accepted domain width (radians).
+    """
+
+    status: RotationStatus
+    gamma: float
+    symmetry: float
+    theta_f: float
+    stage3: Stage3Result
+    candidates: tuple[float, ...]
+    min_domain: float
+    schema_version: int = SCHEMA_VERSION
+
+    def to_dict(self) -> dict[str, Any]:
+        return to_dict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> ToolRotationResult:
+        return from_dict(cls, data)
+
+
+def best_tool_rotation(corner: Corner, tool: Tool, *, min_domain: float = MIN_DOMAIN,
+                       gamma_range: tuple[float, float] = (-math.pi / 2, math.pi / 2),
+                       samples: int = 1801) -> ToolRotationResult:
+    """The tool rotation γ that minimises d (eq. 16) at the tool's finger distance.
+
+    The signed d(γ) is sampled on ``samples`` rotations in ``gamma_range``; every sign
+    change inside a run of rotations with a domain at least ``min_domain`` wide is refined by
+    Brent's root finder. Among the roots with a stable ϑ_f, the one with the deepest
+    minimum (the largest stability margin) wins; if there is none, the sampled rotation with
+    the smallest d and a stable ϑ_f is returned with the status UNBALANCED.
+
+    Parameters
+    ----------
+    corner : Corner
+    tool : Tool
+        Its fingers at γ = 0 (``tool.rotation`` is ignored and replaced).
+
+    Returns
+    -------
+    ToolRotationResult
+
+    Examples
+    --------
+    >>> r = best_tool_rotation(Corner(math.radians(90), (39.6, 30.2)),
+    ...                        Tool((-28.5, -2.5), (29.4, -2.5)))
+    >>> r.status.value, round(math.degrees(r.gamma), 1)  # Table I, row 5: 14.8
+    ('balanced', 15.3)
+    """
+    from scipy.optimize import brentq
+
+    base = tool.rotated(0.0)
+    n0, m0 = base.n, base.m
+    g = np.linspace(gamma_range[0], gamma_range[1], samples)
+    sd, width = signed_symmetry(g, corner.alpha, corner.com, n0, m0)
+    valid = np.isfinite(sd) & (width >= min_domain)
+
+    def f(x: float) -> float:
+        return float(signed_symmetry(np.array([x]), corner.alpha, corner.com, n0, m0)[0][0])
+
+    roots: list[float] = []
+    for i in range(samples - 1):
+        if valid[i] and valid[i + 1] and sd[i] * sd[i + 1] <= 0:
+            if sd[i] == 0:
+                roots.append(float(g[i]))
+            elif sd[i + 1] != 0:
+                roots.append(float(brentq(f, g[i], g[i + 1], xtol=1e-13)))
+    results = [(r, analyze_stage3(corner, base.rotated(r))) for r in roots]
+    stable = [(r, s) for r, s in results if s.status is Stage3Status.STABLE]
+    if stable:
+        gamma, res = max(stable, key=lambda rs: rs[1].depth)
+        status = RotationStatus.BALANCED
+    else:
+        order = np.argsort(np.where(valid, np.abs(sd), np.inf))
+        found: tuple[float, Stage3Result] | None = None
+        for i in order[: min(samples, 200)]:
+            if not valid[i]:
+                break
+            s = analyze_stage3(corner, base.rotated(float(g[i])))
+            if s.status is Stage3Status.STABLE:
+                found = (float(g[i]), s)
+                break
+        if found is None:
+            zero = analyze_stage3(corner, base)
+            return ToolRotationResult(RotationStatus.NONE, math.nan, math.nan, math.nan, zero,
+                                      tuple(roots), min_domain)
+        gamma, res = found
+        status = RotationStatus.UNBALANCED
+    return ToolRotationResult(status, gamma, res.symmetry, res.theta_f, res, tuple(roots),
+                              min_domain)

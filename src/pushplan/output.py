@@ -1,0 +1,63 @@
+"""Writing output files safely: never over a user's file unless asked, never half-written.
+
+Every file pushplan writes goes through :func:`write_atomic`: the content goes to a temporary
+file in the same folder, which is then renamed into place, so an interrupted run leaves
+either the old file or the new one, never a torn one.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+from .errors import InputError, OutputExistsError
+
+__all__ = ["check_output_path", "write_atomic", "write_with"]
+
+
+def check_output_path(path: str | os.PathLike[str], *, force: bool = False,
+                      field: str = "output") -> Path:
+    """Check that ``path`` may be written: its folder exists, and it is new or ``force``."""
+    p = Path(path)
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.is_dir():
+        raise InputError(field, str(p), f"a path in an existing folder ({str(parent)!r} "
+                         "does not exist)")
+    if p.is_dir():
+        raise InputError(field, str(p), "a file path, not a folder")
+    if p.exists() and not force:
+        raise OutputExistsError(str(p))
+    return p
+
+
+def write_with(path: str | os.PathLike[str], writer: Callable[[Path], None], *,
+               force: bool = False, field: str = "output") -> Path:
+    """Call ``writer(tmp_path)`` and rename the temporary file to ``path`` atomically."""
+    p = check_output_path(path, force=force, field=field)
+    parent = p.parent if str(p.parent) else Path(".")
+    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=p.suffix or ".tmp", dir=parent)
+    os.close(fd)
+    tmp_path = Path(tmp)
+    try:
+        writer(tmp_path)
+        os.replace(tmp_path, p)
+    except BaseException:
+        tmp_path.unlink(missing_ok=True)
+        raise
+    return p
+
+
+def write_atomic(path: str | os.PathLike[str], data: str | bytes, *, force: bool = False,
+                 field: str = "output") -> Path:
+    """Write ``data`` to ``path`` atomically (refusing to overwrite unless ``force``)."""
+    payload = data.encode("utf-8") if isinstance(data, str) else data
+
+    def _write(tmp: Path) -> None:
+        with open(tmp, "wb") as fh:
+            fh.write(payload)
+            fh.flush()
+            os.fsync(fh.fileno())
+
+    return write_with(path, _write, force=force, field=field)

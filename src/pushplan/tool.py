@@ -1,0 +1,129 @@
+"""The two-finger tool G (Balorda & Bajd 1994, §II, Figs. 2 and 10).
+
+Tool frame G: y_G is the pushing direction, x_G points to the right. N is the left finger,
+M the right finger. The tool may be turned by the angle γ (counter-clockwise positive, seen
+from above) about the origin of G before the push; the pushing direction stays y_G, so only
+the finger offset M − N changes shape (the paper's tool width M_x − N_x and height
+M_y − N_y).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from .errors import InputError
+from .geometry import FloatArray, check_finite, check_point, rotate
+
+__all__ = ["Tool", "check_tool"]
+
+
+@dataclass(frozen=True)
+class Tool:
+    """Two finger points in the tool frame G.
+
+    Parameters
+    ----------
+    finger_n, finger_m : tuple of float
+        Left finger N and right finger M in G at γ = 0.
+    rotation : float, optional
+        Tool rotation γ in radians about the origin of G (counter-clockwise positive).
+    finger_radius : float, optional
+        Radius of the round fingers (0: the paper's point fingers).
+
+    Examples
+    --------
+    >>> t = Tool((-28.5, -2.5), (29.4, -2.5))  # Table I's tool
+    >>> t.width, t.height
+    (57.9, 0.0)
+    """
+
+    finger_n: tuple[float, float]
+    finger_m: tuple[float, float]
+    rotation: float = 0.0
+    finger_radius: float = 0.0
+
+    def __post_init__(self) -> None:
+        n, m, g, r = check_tool(self.finger_n, self.finger_m, self.rotation, self.finger_radius)
+        object.__setattr__(self, "finger_n", n)
+        object.__setattr__(self, "finger_m", m)
+        object.__setattr__(self, "rotation", g)
+        object.__setattr__(self, "finger_radius", r)
+
+    @classmethod
+    def from_spread(cls, spread: float, *, rotation: float = 0.0, finger_radius: float = 0.0,
+                    y: float = 0.0) -> Tool:
+        """A tool with the fingers ``spread`` apart, symmetric about the origin of G."""
+        s = check_finite("spread", spread)
+        if s <= 0:
+            raise InputError("spread", spread, "a finger distance > 0")
+        return cls((-s / 2, y), (s / 2, y), rotation, finger_radius)
+
+    @property
+    def n(self) -> FloatArray:
+        """Left finger N in G after the rotation γ, shape (2,)."""
+        return rotate(self.finger_n, self.rotation)
+
+    @property
+    def m(self) -> FloatArray:
+        """Right finger M in G after the rotation γ, shape (2,)."""
+        return rotate(self.finger_m, self.rotation)
+
+    @property
+    def offset(self) -> FloatArray:
+        """M − N after the rotation γ, shape (2,)."""
+        return self.m - self.n
+
+    @property
+    def spread(self) -> float:
+        """The distance |M − N| between the fingers."""
+        return float(np.hypot(*self.offset))
+
+    @property
+    def width(self) -> float:
+        """Width M_x − N_x across the pushing direction (after γ)."""
+        return round(float(self.offset[0]), 12)
+
+    @property
+    def height(self) -> float:
+        """Height M_y − N_y along the pushing direction (after γ)."""
+        return round(float(self.offset[1]), 12)
+
+    def rotated(self, gamma: float) -> Tool:
+        """The same tool turned to the rotation ``gamma`` (radians, absolute)."""
+        return replace(self, rotation=gamma)
+
+    def translated(self, shift: Any) -> Tool:
+        """The same tool with both fingers moved by ``shift`` (in G at γ = 0)."""
+        s = np.asarray(shift, dtype=float)
+        n = np.asarray(self.finger_n) + s
+        m = np.asarray(self.finger_m) + s
+        return replace(self, finger_n=(float(n[0]), float(n[1])),
+                       finger_m=(float(m[0]), float(m[1])))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "finger_n": list(self.finger_n),
+            "finger_m": list(self.finger_m),
+            "gamma_deg": math.degrees(self.rotation),
+            "finger_radius": self.finger_radius,
+        }
+
+
+def check_tool(finger_n: Any, finger_m: Any, rotation: Any = 0.0, finger_radius: Any = 0.0,
+               ) -> tuple[tuple[float, float], tuple[float, float], float, float]:
+    """Validate tool parameters or raise :class:`InputError` naming the field.
+
+    Coincident fingers (M = N) are allowed here: stage 3 reports them with the status
+    ``degenerate-tool`` (Balorda & Bajd 1994, §II-B: the single-point push).
+    """
+    n = check_point("finger_n", finger_n)
+    m = check_point("finger_m", finger_m)
+    g = check_finite("gamma", rotation)
+    r = check_finite("finger_radius", finger_radius)
+    if r < 0:
+        raise InputError("finger_radius", finger_radius, "a radius >= 0")
+    return n, m, g, r
