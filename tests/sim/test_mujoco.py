@@ -24,7 +24,7 @@ from pushplan.mechanics.stage3 import vertex_position
 from pushplan.progress import progress
 from pushplan.reference import TABLE_I, TABLE_I_FINGER_M, TABLE_I_FINGER_N, TableIRow
 from pushplan.sim._polygon import area_centroid, contains, convex_pieces
-from pushplan.sim.corner_scene import corner_scene
+from pushplan.sim.corner_scene import corner_scene, round_finger_corner
 from pushplan.sim.scene import PushScene, SupportPressure, Wiggle
 
 #: Round fingers of radius 0.5 mm (the paper's prismatic bars are not points).
@@ -42,8 +42,7 @@ def _table_setup(row: TableIRow) -> tuple[Corner, Tool, float, tuple[float, floa
     corner = Corner(a, (row.eta_mm, row.xi_mm))
     tool0 = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M, finger_radius=RADIUS)
     tool = tool0.rotated(best_tool_rotation(corner, tool0).gamma)
-    shifted = np.asarray(corner.com) + RADIUS / math.sin(a / 2) * unit(a / 2)
-    res = analyze_stage3(Corner(a, (float(shifted[0]), float(shifted[1]))), tool)
+    res = analyze_stage3(round_finger_corner(corner, RADIUS), tool)
     assert res.stable
     return corner, tool, res.theta_f, res.domain
 
@@ -120,6 +119,21 @@ def test_convex_pieces_tile_a_non_convex_outline() -> None:
         inside = contains(outline, pts)
         in_piece = np.any([contains(pc, pts) for pc in pieces], axis=0)
         assert np.array_equal(inside, in_piece)
+
+
+def test_round_finger_corner_moves_the_facets_out_by_the_radius() -> None:
+    # Derivation check: the shifted CoM is r farther from each facet than the CoM was.
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        a = rng.uniform(0.3, 2.8)
+        polar = rng.uniform(0.05, 0.95) * a
+        t = rng.uniform(5, 80) * unit(polar)
+        r = rng.uniform(0.1, 3.0)
+        c = Corner(a, (float(t[0]), float(t[1])))
+        s = np.asarray(round_finger_corner(c, r).com)
+        n_in = unit(a - math.pi / 2)  # inward normal of the N facet
+        assert s[1] == pytest.approx(t[1] + r)
+        assert float(s @ n_in) == pytest.approx(float(t @ n_in) + r)
 
 
 def test_progress_bar_only_when_asked() -> None:
@@ -255,7 +269,7 @@ def test_finger_friction_spread_and_wiggling_removes_it() -> None:
     assert all(o.success for o in outs)
     # The interval of possible rest orientations, eq. (17), for the round fingers.
     a = corner.alpha
-    com = np.asarray(corner.com) + RADIUS / math.sin(a / 2) * unit(a / 2)
+    com = np.asarray(round_finger_corner(corner, RADIUS).com)
     grid = np.linspace(lo, hi, 721)[1:-1]
     ok = np.array([_rest_possible(a, com, tool.n, tool.m, th, 0.3) for th in grid])
     lo_f, hi_f = math.degrees(grid[ok].min()), math.degrees(grid[ok].max())
@@ -311,3 +325,31 @@ def test_render_push_writes_frames(tmp_path: object) -> None:
         assert im.n_frames == 2
     with pytest.raises(OutputExistsError):
         render_push(scene, gif, fps=2, duration=1.0, width=80, height=60)
+
+
+@pytest.mark.mujoco
+def test_render_after_mujoco_was_imported_elsewhere(tmp_path: object) -> None:
+    """A program that imported MuJoCo before pushplan (so MuJoCo chose its OpenGL platform
+    without a headless one) still gets its frames, rendered in a fresh process."""
+    from pathlib import Path
+
+    folder = Path(str(tmp_path)) / "frames"
+    code = f"""
+import os
+os.environ.pop("MUJOCO_GL", None)
+os.environ["DISPLAY"] = ""
+import mujoco  # first, with the default platform
+import math
+from pushplan import Corner, Tool
+from pushplan.sim.corner_scene import corner_scene, round_finger_corner
+from pushplan.sim.mujoco import render_push
+corner = Corner(math.radians(90), (39.6, 30.2))
+tool = Tool((-28.5, -2.5), (29.4, -2.5), finger_radius=0.5)
+scene = corner_scene(corner, tool, math.radians(40), push_distance=20.0, speed=40.0)
+files = render_push(scene, {str(folder)!r}, fps=2, duration=1.0, width=64, height=48)
+print(len(files))
+"""
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       check=True)
+    assert r.stdout.strip().splitlines()[-1] == "2"
+    assert sorted(p.name for p in folder.iterdir()) == ["frame_0000.png", "frame_0001.png"]

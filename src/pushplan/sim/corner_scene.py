@@ -22,7 +22,25 @@ from ..mechanics.stage3 import vertex_position
 from ..tool import Tool
 from .scene import PushScene, SupportPressure, Wiggle
 
-__all__ = ["corner_outline", "capture_interval", "strike_valid", "corner_scene"]
+__all__ = ["round_finger_corner", "corner_outline", "capture_interval", "strike_valid",
+           "corner_scene"]
+
+
+def round_finger_corner(corner: Corner, radius: float) -> Corner:
+    """The corner that point fingers see where round fingers of ``radius`` push ``corner``.
+
+    A round finger touches a straight facet where a point finger would touch the facet moved
+    out by the radius. Moving both facets out by r moves the vertex out along the bisector by
+    r / sin(α/2), so in the (parallel) part frame the CoM becomes
+    ``T + (r / sin(α/2)) u(α/2)``: its distance from each moved facet is the old one plus r.
+    The analytic ϑ_f for round fingers is that of this corner (docs/mujoco.md).
+    """
+    r = check_finite("radius", radius)
+    if r < 0:
+        raise InputError("radius", radius, "a radius >= 0")
+    a = corner.alpha
+    t = np.asarray(corner.com) + r / math.sin(a / 2) * unit(a / 2)
+    return Corner(a, (float(t[0]), float(t[1])))
 
 
 def corner_outline(corner: Corner, facet_length: float) -> tuple[tuple[float, float], ...]:

@@ -110,6 +110,9 @@ class MujocoSettings:
         ``solimp`` of every contact.
     impratio : float
         Ratio of frictional to normal constraint impedance (harder friction).
+    cone : {"elliptic", "pyramidal"}
+        MuJoCo's friction cone; elliptic is the true Coulomb cone (the vertical and the
+        horizontal friction at a finger share one bound, which wiggling relies on).
     noslip_iterations : int
         Iterations of MuJoCo's no-slip post-solver, which removes the creep that soft
         friction constraints allow where static friction must hold.
@@ -132,6 +135,7 @@ class MujocoSettings:
     contact_dampratio: float = 1.0
     solimp: tuple[float, float, float] = (0.95, 0.99, 0.001)
     impratio: float = 10.0
+    cone: str = "elliptic"
     noslip_iterations: int = 10
     friction_smoothing: float = 1e-3
     support_points: int = 60
@@ -141,6 +145,8 @@ class MujocoSettings:
     def __post_init__(self) -> None:
         if self.support not in ("planar", "free"):
             raise InputError("support", self.support, "'planar' or 'free'")
+        if self.cone not in ("elliptic", "pyramidal"):
+            raise InputError("cone", self.cone, "'elliptic' or 'pyramidal'")
         for name in ("size", "contact_timeconst", "contact_dampratio", "impratio",
                      "friction_smoothing", "settle_tolerance"):
             if not check_finite(name, getattr(self, name)) > 0:
@@ -392,7 +398,7 @@ def build_push(scene: PushScene, settings: MujocoSettings | None = None) -> Mujo
     xml = f"""
 <mujoco model="pushplan">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="{dt:.8g}" gravity="0 0 {-GRAVITY}" cone="elliptic" integrator="implicitfast"
+  <option timestep="{dt:.8g}" gravity="0 0 {-GRAVITY}" cone="{st.cone}" integrator="implicitfast"
           impratio="{st.impratio:.6g}" noslip_iterations="{int(st.noslip_iterations)}"
           iterations="100" tolerance="1e-10">
     <flag multiccd="enable"/>
@@ -767,7 +773,8 @@ def default_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def run_pushes(scenes: Sequence[PushScene], settings: MujocoSettings | None = None, *,
+def run_pushes(scenes: Sequence[PushScene],
+               settings: MujocoSettings | Sequence[MujocoSettings] | None = None, *,
                workers: int | None = None, progress: bool | None = None,
                desc: str = "mujoco") -> list[PushOutcome]:
     """Simulate many pushes in MuJoCo, in parallel over the cores.
@@ -775,8 +782,8 @@ def run_pushes(scenes: Sequence[PushScene], settings: MujocoSettings | None = No
     Parameters
     ----------
     scenes : sequence of PushScene
-    settings : MujocoSettings, optional
-        The same settings for every push.
+    settings : MujocoSettings or sequence of MujocoSettings, optional
+        The same settings for every push, or one per scene.
     workers : int, optional
         Worker processes; None uses every core this process may run on, 1 runs in this
         process.
@@ -791,7 +798,14 @@ def run_pushes(scenes: Sequence[PushScene], settings: MujocoSettings | None = No
     from ..progress import progress as bar
 
     _mujoco()
-    items = [(sc, settings) for sc in scenes]
+    if settings is None or isinstance(settings, MujocoSettings):
+        per: list[MujocoSettings | None] = [settings] * len(scenes)
+    else:
+        per = list(settings)
+        if len(per) != len(scenes):
+            raise InputError("settings", f"{len(per)} settings",
+                             f"one MujocoSettings or one per scene ({len(scenes)})")
+    items = list(zip(scenes, per, strict=True))
     n = default_workers() if workers is None else int(workers)
     if n < 1:
         raise InputError("workers", workers, "an integer >= 1")
@@ -806,6 +820,47 @@ def run_pushes(scenes: Sequence[PushScene], settings: MujocoSettings | None = No
 
 
 # --------------------------------------------------------------------------- rendering
+
+
+def _render_child(args: tuple[Any, ...]) -> list[Path]:
+    scene, out, settings, rate, w, h, duration, force = args
+    return render_push(scene, out, settings=settings, fps=rate, width=w, height=h,
+                       duration=duration, force=force)
+
+
+def _render_elsewhere(first: Exception, scene: PushScene, out: Path,
+                      settings: MujocoSettings | None, rate: float, w: int, h: int,
+                      duration: float | None, force: bool) -> list[Path]:
+    """Render in a fresh process with each headless OpenGL platform in turn."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    errors = [f"in this process (MUJOCO_GL={os.environ.get('MUJOCO_GL', '')!r}): {first}"]
+    saved = {k: os.environ.get(k) for k in ("MUJOCO_GL", "PYOPENGL_PLATFORM",
+                                            "_PUSHPLAN_RENDER_CHILD")}
+    for backend in ("egl", "osmesa"):
+        os.environ["MUJOCO_GL"] = backend
+        os.environ["PYOPENGL_PLATFORM"] = backend
+        os.environ["_PUSHPLAN_RENDER_CHILD"] = "1"
+        try:
+            ctx = multiprocessing.get_context("spawn")
+            with ProcessPoolExecutor(1, mp_context=ctx) as pool:
+                return pool.submit(_render_child, (scene, out, settings, rate, w, h,
+                                                   duration, force)).result()
+        except PushplanError:
+            raise
+        except Exception as exc:
+            errors.append(f"MUJOCO_GL={backend}: {exc}")
+        finally:
+            for k, v in saved.items():
+                if v is None:
+                    os.environ.pop(k, None)
+                else:
+                    os.environ[k] = v
+    raise RenderUnavailableError(
+        "offscreen rendering needs an OpenGL context and none could be made ("
+        + "; ".join(errors) + "). Install libEGL (Debian: libegl1 libgl1-mesa-dri) for "
+        "MUJOCO_GL=egl, or libOSMesa (libosmesa6) for MUJOCO_GL=osmesa")
 
 
 def _camera(push: MujocoPush, mj: Any) -> Any:
@@ -889,11 +944,11 @@ def render_push(scene: PushScene, path: str | os.PathLike[str], *,
     try:
         renderer = mj.Renderer(push.model, height=h, width=w)
     except Exception as exc:  # mujoco raises FatalError or RuntimeError subclasses
-        raise RenderUnavailableError(
-            "offscreen rendering needs an OpenGL context and none could be made "
-            f"(MUJOCO_GL={os.environ.get('MUJOCO_GL', '')!r}): {exc}. Install libEGL "
-            "(Debian: libegl1 libgl1-mesa-dri) and set MUJOCO_GL=egl, or libOSMesa "
-            "(libosmesa6) and MUJOCO_GL=osmesa, before MuJoCo is imported") from exc
+        # MuJoCo chose its OpenGL platform when it was first imported; a process that
+        # imported it before pushplan could set a headless one renders in a fresh process.
+        if os.environ.get("_PUSHPLAN_RENDER_CHILD"):
+            raise
+        return _render_elsewhere(exc, scene, out, settings, rate, w, h, duration, force)
     show = duration if duration is not None else min(push.duration, 10.0)
     nframes = max(2, int(round(show * rate)))
     dt = float(push.model.opt.timestep)
