@@ -353,3 +353,43 @@ print(len(files))
                        check=True)
     assert r.stdout.strip().splitlines()[-1] == "2"
     assert sorted(p.name for p in folder.iterdir()) == ["frame_0000.png", "frame_0001.png"]
+
+
+@pytest.mark.mujoco
+def test_scene_mujoco_cannot_push_is_refused() -> None:
+    from dataclasses import replace
+
+    from pushplan.sim.mujoco import build_push
+
+    corner, tool, theta_f, _ = _table_setup(TABLE_I[4])
+    scene = _start(corner, tool, theta_f, push_distance=50.0)
+    for field, value in (("push_distance", 0.0), ("speed", -1.0), ("mass", 0.0),
+                         ("mu_support", -0.1)):
+        with pytest.raises(InputError, match=field):
+            build_push(replace(scene, **{field: value}))
+    with pytest.raises(InputError, match="outline"):
+        build_push(replace(scene, outline=((0, 0), (1, 1), (2, 2))))
+
+
+@pytest.mark.mujoco
+def test_non_convex_part_comes_to_the_analytic_rest() -> None:
+    """An L-bracket (cut into convex pieces) pushed at its outer 90° corner, uniform density:
+    the CoM is the area centroid, and MuJoCo's rest orientation is the analytic ϑ_f."""
+    from dataclasses import replace
+
+    from pushplan.sim.mujoco import MujocoSettings, build_push, run_push
+
+    outline = ((0, 0), (120, 0), (120, 30), (30, 30), (30, 100), (0, 100))
+    _, centroid = area_centroid(outline)
+    corner = Corner(math.pi / 2, (float(centroid[0]), float(centroid[1])))
+    tool0 = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M, finger_radius=RADIUS)
+    tool = tool0.rotated(best_tool_rotation(corner, tool0).gamma)
+    res = analyze_stage3(round_finger_corner(corner, RADIUS), tool)
+    assert res.stable
+    scene = replace(_start(corner, tool, res.theta_f + math.radians(15), push_distance=300.0),
+                    outline=outline)
+    st = MujocoSettings(speed=100.0)
+    assert len(build_push(scene, st).part_geoms) == 2
+    out = run_push(scene, st)
+    assert out.success
+    assert math.degrees(out.final_pose.theta - res.theta_f) == pytest.approx(0.0, abs=0.2)

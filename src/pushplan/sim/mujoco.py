@@ -102,8 +102,8 @@ class MujocoSettings:
         Push speed in the part's length unit per second; None takes the scene's. A wiggle's
         frequency is scaled by the same factor, so the finger path stays the same.
     timestep : float or None
-        MuJoCo time step (s); None chooses it from the friction smoothing and the contact
-        time constant.
+        MuJoCo time step (s); None takes the contact time constant / 2.5 (``planar``) or / 4
+        (``free``), and at most 1/100 of a wiggle period.
     contact_timeconst, contact_dampratio : float
         ``solref`` of every contact (s, —): stiff, critically damped.
     solimp : tuple of float
@@ -235,7 +235,14 @@ def support_pressure(scene: PushScene, *, points: int = 60) -> SupportPressure:
 
 @dataclass
 class MujocoPush:
-    """A compiled MuJoCo model of one push and what is needed to drive it."""
+    """A compiled MuJoCo model of one push and what is needed to drive it.
+
+    ``model`` and ``data`` are MuJoCo's ``MjModel`` and ``MjData``; lengths here are metres
+    (``scale`` metres per part unit), times seconds. ``pressure`` is the support pressure in
+    use (:func:`support_pressure`), ``support_xy`` its points in the body frame (m) and
+    ``support_w`` their weights; the ``*_qpos``/``*_dof`` fields index the part's and the
+    tool's joints in ``data.qpos``/``data.qvel``.
+    """
 
     scene: PushScene
     settings: MujocoSettings
@@ -305,9 +312,30 @@ def _insert(outline: FloatArray, com: FloatArray) -> tuple[float, FloatArray]:
     return 0.99, (com - 0.01 * centroid) / 0.99
 
 
+def _check_scene(scene: PushScene) -> None:
+    for name in ("push_distance", "speed", "mass"):
+        v = check_finite(name, getattr(scene, name))
+        if v <= 0:
+            raise InputError(name, getattr(scene, name), "a number > 0")
+    for name in ("mu_support", "mu_contact", "finger_radius"):
+        v = check_finite(name, getattr(scene, name))
+        if v < 0:
+            raise InputError(name, getattr(scene, name), "a number >= 0")
+
+
 def build_push(scene: PushScene, settings: MujocoSettings | None = None) -> MujocoPush:
-    """Compile the MuJoCo model of ``scene``; the part and the tool at their start poses."""
+    """Compile the MuJoCo model of ``scene``, with the part and the tool at their start.
+
+    Raises
+    ------
+    InputError
+        For a scene MuJoCo cannot push (a distance, speed or mass that is not positive, a
+        negative friction or radius, an outline that is not a simple polygon).
+    ComMismatchError
+        If MuJoCo's centre of mass of the body is not the scene's (:func:`check_com`).
+    """
     mj = _mujoco()
+    _check_scene(scene)
     st = settings or MujocoSettings()
     outline = counter_clockwise(scene.outline)
     com = np.asarray(scene.com, dtype=float)
