@@ -28,7 +28,7 @@ from dataclasses import replace
 from pushplan import Corner, Tool, analyze_stage3, best_tool_rotation
 from pushplan.errors import InputError
 from pushplan.reference import TABLE_I, TABLE_I_FINGER_M, TABLE_I_FINGER_N, TableIRow
-from pushplan.sim.corner_scene import corner_scene, round_finger_corner
+from pushplan.sim.corner_push import corner_push, round_finger_corner
 from pushplan.sim.mujoco import MujocoSettings, build_push, run_push, run_pushes
 from pushplan.sim.scene import PushScene, Wiggle
 
@@ -49,9 +49,9 @@ def setup(row: TableIRow) -> tuple[Corner, Tool, float, tuple[float, float]]:
 
 def start(corner: Corner, tool: Tool, theta0: float, **kw: object) -> PushScene:
     try:
-        return corner_scene(corner, tool, theta0, **kw)  # type: ignore[arg-type]
+        return corner_push(corner, tool, theta0, **kw)  # type: ignore[arg-type]
     except InputError:  # empty frictionless capture region (rows 1, 3): start in stage 3
-        return corner_scene(corner, tool, theta0, start="stage3", **kw)  # type: ignore[arg-type]
+        return corner_push(corner, tool, theta0, start="stage3", **kw)  # type: ignore[arg-type]
 
 
 def either_side(theta_f: float, domain: tuple[float, float]) -> list[float]:

@@ -10,7 +10,7 @@ import sys
 
 from pushplan import Corner, Tool, best_tool_rotation
 from pushplan.reference import TABLE_I, TABLE_I_FINGER_M, TABLE_I_FINGER_N
-from pushplan.sim.corner_scene import corner_scene
+from pushplan.sim.corner_push import corner_push
 from pushplan.sim.mujoco import render_push, run_push
 
 
@@ -20,7 +20,7 @@ def main() -> None:
     corner = Corner(math.radians(row.alpha_deg), (row.eta_mm, row.xi_mm))
     tool0 = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M, finger_radius=0.5)
     tool = tool0.rotated(best_tool_rotation(corner, tool0).gamma)
-    scene = corner_scene(corner, tool, math.radians(23.0), push_distance=200.0,
+    scene = corner_push(corner, tool, math.radians(23.0), push_distance=200.0,
                          mu_contact=0.3, speed=50.0)
     outcome = run_push(scene)
     print(f"final orientation {math.degrees(outcome.final_pose.theta):.2f} deg, "

@@ -23,8 +23,8 @@ from pushplan.geometry import Pose, rotate, unit
 from pushplan.mechanics.stage3 import vertex_position
 from pushplan.progress import progress
 from pushplan.reference import TABLE_I, TABLE_I_FINGER_M, TABLE_I_FINGER_N, TableIRow
-from pushplan.sim._polygon import area_centroid, contains, convex_pieces
-from pushplan.sim.corner_scene import corner_scene, round_finger_corner
+from pushplan.sim._convex import area_centroid, contains, convex_pieces
+from pushplan.sim.corner_push import corner_push, round_finger_corner
 from pushplan.sim.scene import PushScene, SupportPressure, Wiggle
 
 #: Round fingers of radius 0.5 mm (the paper's prismatic bars are not points).
@@ -51,9 +51,9 @@ def _start(corner: Corner, tool: Tool, theta0: float, **kw: object) -> PushScene
     """Start in the capture region; where it is empty for frictionless fingers (Table I rows
     1 and 3), start with both fingers just short of the facets (stage 3)."""
     try:
-        return corner_scene(corner, tool, theta0, **kw)  # type: ignore[arg-type]
+        return corner_push(corner, tool, theta0, **kw)  # type: ignore[arg-type]
     except InputError:
-        return corner_scene(corner, tool, theta0, start="stage3", **kw)  # type: ignore[arg-type]
+        return corner_push(corner, tool, theta0, start="stage3", **kw)  # type: ignore[arg-type]
 
 
 def _rest_possible(alpha: float, com: np.ndarray, n: np.ndarray, m: np.ndarray, theta: float,
@@ -84,7 +84,7 @@ def _rest_possible(alpha: float, com: np.ndarray, n: np.ndarray, m: np.ndarray, 
 
 
 def test_import_pushplan_does_not_import_mujoco() -> None:
-    code = ("import sys, pushplan, pushplan.sim, pushplan.sim.corner_scene; "
+    code = ("import sys, pushplan, pushplan.sim, pushplan.sim.corner_push; "
             "assert 'mujoco' not in sys.modules, 'mujoco imported'")
     subprocess.run([sys.executable, "-c", code], check=True)
 
@@ -341,11 +341,11 @@ os.environ["DISPLAY"] = ""
 import mujoco  # first, with the default platform
 import math
 from pushplan import Corner, Tool
-from pushplan.sim.corner_scene import corner_scene, round_finger_corner
+from pushplan.sim.corner_push import corner_push, round_finger_corner
 from pushplan.sim.mujoco import render_push
 corner = Corner(math.radians(90), (39.6, 30.2))
 tool = Tool((-28.5, -2.5), (29.4, -2.5), finger_radius=0.5)
-scene = corner_scene(corner, tool, math.radians(40), push_distance=20.0, speed=40.0)
+scene = corner_push(corner, tool, math.radians(40), push_distance=20.0, speed=40.0)
 files = render_push(scene, {str(folder)!r}, fps=2, duration=1.0, width=64, height=48)
 print(len(files))
 """
@@ -393,3 +393,25 @@ def test_non_convex_part_comes_to_the_analytic_rest() -> None:
     out = run_push(scene, st)
     assert out.success
     assert math.degrees(out.final_pose.theta - res.theta_f) == pytest.approx(0.0, abs=0.2)
+
+
+@pytest.mark.mujoco
+def test_success_is_for_the_named_corner() -> None:
+    """Where a scene names its pushed corner (a ``corner_index``), only that corner between
+    the fingers counts; the corner pushed here is vertex 0 of the outline (C)."""
+    from dataclasses import dataclass, replace
+
+    from pushplan.sim.mujoco import MujocoSettings, run_pushes
+
+    @dataclass(frozen=True)
+    class NamedScene(PushScene):
+        corner_index: int | None = None
+
+    corner, tool, theta_f, _ = _table_setup(TABLE_I[8])
+    base = _start(corner, tool, theta_f + math.radians(5), push_distance=80.0)
+    fields = {f: getattr(base, f) for f in base.__dataclass_fields__}
+    named = NamedScene(**fields)
+    scenes = [replace(named, corner_index=0), replace(named, corner_index=2),
+              replace(named, outline=tuple(reversed(base.outline)), corner_index=3)]  # C last
+    outs = run_pushes(scenes, MujocoSettings(speed=100.0), workers=1, progress=False)
+    assert [o.success for o in outs] == [True, False, True]

@@ -8,7 +8,7 @@ The model (``docs/mujoco.md`` gives the derivations and the measurements behind 
 choice):
 
 * The part is a thin prism over its outline, cut into convex pieces for a non-convex outline
-  (:func:`pushplan.sim._polygon.convex_pieces`). Its mass is a light uniform body plus a heavy
+  (:func:`pushplan.sim._convex.convex_pieces`). Its mass is a light uniform body plus a heavy
   insert (like the paper's 50 g weight, §III) placed so that the body's centre of mass is
   the scene's; :func:`check_com` compares MuJoCo's own CoM with the scene's.
 * The support, two models (``MujocoSettings.support``):
@@ -44,7 +44,14 @@ import numpy as np
 
 from ..errors import InputError, MissingExtraError, PushplanError
 from ..geometry import FloatArray, Pose, check_finite, wrap_angle
-from ._polygon import area_centroid, contains, convex_pieces, counter_clockwise, edge_distances
+from ._convex import (
+    area_centroid,
+    contains,
+    convex_pieces,
+    counter_clockwise,
+    edge_distances,
+    signed_area,
+)
 from .scene import PushOutcome, PushScene, SupportPressure
 
 __all__ = [
@@ -730,9 +737,12 @@ def _success(push: MujocoPush, final: Pose, travel: float) -> bool:
 
     A finger touches the facet nearest to its centre when that distance is at most its
     radius plus 1 % of the part's size (the contacts' small penetration and separation).
+    Where the scene names its pushed corner (a ``corner_index`` into its outline), only that
+    corner counts.
     """
     sc = push.scene
     outline = counter_clockwise(sc.outline)
+    flipped = signed_area(sc.outline) < 0
     size = push.settings.size / push.scale
     radius = push.finger_radius / push.scale
     tol = radius + 0.01 * size
@@ -745,8 +755,15 @@ def _success(push: MujocoPush, final: Pose, travel: float) -> bool:
             return False
         edges.append(j)
     en, em = edges
+    n = len(outline)
     # Edge k runs from vertex k to k+1; at vertex k, M's facet is edge k and N's edge k-1.
-    return (en + 1) % len(outline) == em
+    if (en + 1) % n != em:
+        return False
+    named = getattr(sc, "corner_index", None)
+    if named is None:
+        return True
+    k = n - 1 - int(named) if flipped else int(named)
+    return em == k
 
 
 def _settle_distance(push: MujocoPush, theta: FloatArray, dt: float) -> float:

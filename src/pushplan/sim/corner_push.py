@@ -2,7 +2,7 @@
 
 The paper describes a part only by its pushed corner — the vertex angle α and the centre of
 mass (η_T, ξ_T) — "there are many different objects … whose shape would fit the above
-description". :func:`corner_scene` builds one such object, a parallelogram with the corner's
+description". :func:`corner_push` builds one such object, a parallelogram with the corner's
 two facets, long enough for the fingers, and starts the tool so that the corner lies inside
 the frictionless stage-2 capture region (eqs. 2–7), where the rotation sense of stage 2 is
 right whichever finger strikes first. The engines then push it; the tests compare their
@@ -23,7 +23,7 @@ from ..tool import Tool
 from .scene import PushScene, SupportPressure, Wiggle
 
 __all__ = ["round_finger_corner", "corner_outline", "capture_interval", "strike_valid",
-           "corner_scene"]
+           "corner_push"]
 
 
 def round_finger_corner(corner: Corner, radius: float) -> Corner:
@@ -116,7 +116,7 @@ def strike_valid(corner: Corner, tool: Tool, theta: float, vertex: np.ndarray,
     return bool(vertex[0] > left and theta > math.pi / 2 - corner.alpha)
 
 
-def corner_scene(corner: Corner, tool: Tool, theta0: float, *, push_distance: float,
+def corner_push(corner: Corner, tool: Tool, theta0: float, *, push_distance: float,
                  position: float = 0.5, facet_length: float | None = None,
                  gap: float = 2.0, mu_support: float = 0.3, mu_contact: float = 0.0,
                  wiggle: Wiggle | None = None, pressure: SupportPressure | None = None,
