@@ -568,6 +568,9 @@ class _SupportFriction:
     ``D = a l₁l₁ᵀ + a l₂l₂ᵀ + d₃ l₃l₃ᵀ``, ``l₁ = (1, 0, b/a)``, ``l₂ = (0, 1, c/a)``,
     ``l₃ = (0, 0, 1)``, with ``a = Σc_i``, ``b = −Σc_i ρ_iy``, ``c = Σc_i ρ_ix``,
     ``d₃ = Σc_i|ρ_i|² − (b² + c²)/a`` (ρ_i = R r_i, the point relative to the hinge).
+    In the body frame, with u = Rᵀv, ``|v_i|² = |u|² + 2ω(u_y r_ix − u_x r_iy) + ω²|r_i|²``
+    and all the sums are products with the fixed rows (1, r_ix, r_iy, |r_i|²), so a step
+    costs a handful of vector operations however many points there are.
 
     Vertical finger forces F_z (wiggling, §II-C) change the loads: as for a rigid plate on a
     compliant floor, the change is linear over the points, ΔN_i = w_i (a + b·(r_i − T)),
@@ -604,16 +607,17 @@ class _SupportFriction:
         c, s = math.cos(th), math.sin(th)
         u0 = c * vx + s * vy
         u1 = -s * vx + c * vy
-        pvx = u0 - w * self.ry
-        pvy = u1 + w * self.rx
-        coef = mu_load / np.sqrt(pvx * pvx + pvy * pvy + self.eps2)
-        g0, g1, g2, g3 = self.sums @ coef
+        # |v_i|² = |u|² + 2ω(u1 r_ix − u0 r_iy) + ω²|r_i|²: one product with the sums' rows.
+        quad = np.array([u0 * u0 + u1 * u1 + self.eps2, 2 * w * u1, -2 * w * u0, w * w])
+        # (≥ ε² up to rounding, which ε² = 10⁻⁶ of the push speed squared dwarfs)
+        coef = mu_load / np.sqrt(quad @ self.sums)
+        g0, g1, g2, g3 = (self.sums @ coef).tolist()
         if g0 <= 0:
             return 0.0, 0.0, 0.0, 0.0
         sx = c * g1 - s * g2  # Σ c_i ρ_ix
         sy = s * g1 + c * g2  # Σ c_i ρ_iy
-        d3 = max(float(g3 - (sx * sx + sy * sy) / g0), 0.0)
-        return float(g0), float(-sy / g0), float(sx / g0), d3
+        d3 = max(g3 - (sx * sx + sy * sy) / g0, 0.0)
+        return g0, -sy / g0, sx / g0, d3
 
     def apply(self, model: Any, th: float, vx: float, vy: float, w: float,
               mu_load: FloatArray) -> None:
