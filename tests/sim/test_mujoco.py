@@ -8,6 +8,7 @@ of mass computed by hand.
 
 from __future__ import annotations
 
+import importlib
 import io
 import math
 import subprocess
@@ -165,9 +166,10 @@ def test_settings_reject_bad_values() -> None:
 def test_body_com_is_the_scenes(support: str) -> None:
     """A non-convex L-bracket with a CoM off its area centroid: MuJoCo's own CoM of the
     body (prism pieces plus the insert) is the scene's, and its mass is the scene's."""
-    import mujoco
-
     from pushplan.sim.mujoco import ComMismatchError, MujocoSettings, build_push, check_com
+
+    # Imported after pushplan's adapter, which picks the headless OpenGL platform first.
+    mujoco = importlib.import_module("mujoco")
 
     outline = ((0, 0), (60, 0), (60, 15), (15, 15), (15, 50), (0, 50))
     _, centroid = area_centroid(outline)

@@ -990,12 +990,19 @@ def render_push(scene: PushScene, path: str | os.PathLike[str], *,
     else:
         from PIL import Image  # noqa: F811 - Pillow also writes the PNG frames
     push = build_push(scene, settings)
+    child = bool(os.environ.get("_PUSHPLAN_RENDER_CHILD"))
+    if not child and sys.platform.startswith("linux") and not os.environ.get("MUJOCO_GL") \
+            and not os.environ.get("DISPLAY"):
+        # MuJoCo chose its OpenGL platform when it was first imported, before pushplan could
+        # pick a headless one, and there is no screen: GLFW cannot work here (and may abort
+        # the process off the main thread), so render in a fresh process.
+        return _render_elsewhere(RuntimeError("MuJoCo was imported without MUJOCO_GL and "
+                                              "there is no screen"), scene, out, settings,
+                                 rate, w, h, duration, force)
     try:
         renderer = mj.Renderer(push.model, height=h, width=w)
     except Exception as exc:  # mujoco raises FatalError or RuntimeError subclasses
-        # MuJoCo chose its OpenGL platform when it was first imported; a process that
-        # imported it before pushplan could set a headless one renders in a fresh process.
-        if os.environ.get("_PUSHPLAN_RENDER_CHILD"):
+        if child:
             raise
         return _render_elsewhere(exc, scene, out, settings, rate, w, h, duration, force)
     show = duration if duration is not None else min(push.duration, 10.0)
