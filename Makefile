@@ -23,7 +23,7 @@ demo: $(STAMP)
 	@echo "demo outputs written under out/"
 
 lint: $(STAMP)
-	$(BIN)/ruff check src tests benchmarks examples docs
+	$(BIN)/ruff check .
 
 typecheck: $(STAMP)
 	$(BIN)/mypy

@@ -47,6 +47,12 @@ def _axes(ax: Any) -> Any:
     return ax
 
 
+def _xy(p: Any) -> tuple[float, float]:
+    """A point as a pair of floats (for matplotlib's typed text/annotate)."""
+    a = np.asarray(p, dtype=float)
+    return float(a[0]), float(a[1])
+
+
 def _theta_grid(r: Stage3Result, num: int = 400) -> np.ndarray:
     lo, hi = r.domain
     return np.linspace(lo, hi, num)
@@ -166,3 +172,70 @@ def save_stage3_figure(r: Stage3Result, path: str | os.PathLike[str], *,
         if res.stage3.stable:
             better = res.stage3
     save_figure(plot_stage3(r, better), path, force=force)
+
+
+def plot_conventions(ax: Axes | None = None, *, alpha: float = math.radians(100),
+                     com: tuple[float, float] = (39.6, 30.2), theta: float = math.radians(35),
+                     gamma: float = math.radians(15)) -> Axes:
+    """The conventions figure: frames G and P, fingers N and M, ϑ, (η_T, ξ_T) and γ.
+
+    Drawn with the stage-3 kinematics (eqs. 10–12), so the picture is a real configuration:
+    the part touches both fingers at the orientation ``theta``.
+    """
+    from matplotlib.patches import Arc, FancyArrowPatch, Polygon
+
+    from .geometry import rotate, unit
+
+    ax = _axes(ax)
+    n0, m0 = np.array([-28.5, -2.5]), np.array([29.4, -2.5])
+    n, m = rotate(n0, gamma), rotate(m0, gamma)
+    c = vertex_position(theta, alpha, n, m)
+    um, un = unit(theta), unit(theta + alpha)
+    far = 110.0
+    part = Polygon([c, c + far * um, c + far * um + far * un, c + far * un], closed=True,
+                   fc="0.92", ec="0.3", lw=1.2)
+    ax.add_patch(part)
+    t = c + rotate(com, theta)
+    # Frame G.
+    kw: dict[str, Any] = dict(arrowstyle="-|>", mutation_scale=12, lw=1.5)
+    ax.add_patch(FancyArrowPatch((0, 0), (30, 0), color="k", **kw))
+    ax.add_patch(FancyArrowPatch((0, 0), (0, 30), color="k", **kw))
+    ax.text(24, 3, "x_G", fontsize=9)
+    ax.text(-9, 31, "y_G (push)", fontsize=9)
+    # Fingers at γ = 0 (faint) and after γ.
+    ax.plot(*np.array([n0, m0]).T, "o", mfc="none", mec="0.6", ms=8)
+    ax.plot(*np.array([n, m]).T, "o", color="C0", ms=8)
+    ax.annotate("N (left)", (float(n[0]), float(n[1])), xytext=(-44, -14),
+                textcoords="offset points", fontsize=9)
+    ax.annotate("M (right)", (float(m[0]), float(m[1])), xytext=(6, -14),
+                textcoords="offset points", fontsize=9)
+    ax.add_patch(Arc((0, 0), 2 * float(np.hypot(*m0)), 2 * float(np.hypot(*m0)), theta1=-5,
+                     theta2=math.degrees(gamma) - 5, color="C0", lw=1))
+    ax.text(float(m[0]) + 3, float(m[1]) - 12, "γ > 0: counter-clockwise", color="C0",
+            fontsize=8)
+    # Frame P at C.
+    ax.add_patch(FancyArrowPatch(tuple(c), tuple(c + 30 * um), color="C3", **kw))
+    ax.add_patch(FancyArrowPatch(tuple(c), tuple(c + 30 * unit(theta + math.pi / 2)),
+                                 color="C3", **kw))
+    ax.text(*_xy(c + 33 * um), "x_P", color="C3", fontsize=9)
+    ax.text(*_xy(c + 33 * unit(theta + math.pi / 2)), "y_P", color="C3", fontsize=9)
+    ax.plot([c[0], c[0] + 35], [c[1], c[1]], ":", color="C3", lw=1)
+    ax.add_patch(Arc(tuple(c), 40, 40, theta1=0, theta2=math.degrees(theta), color="C3"))
+    ax.text(c[0] + 22, c[1] + 2, "ϑ", color="C3", fontsize=11)
+    ax.add_patch(Arc(tuple(c), 24, 24, theta1=math.degrees(theta),
+                     theta2=math.degrees(theta + alpha), color="0.3"))
+    ax.text(*_xy(c + 15 * unit(theta + alpha / 2)), "α", fontsize=11)
+    foot = c + com[0] * um
+    ax.plot([c[0], foot[0], t[0]], [c[1], foot[1], t[1]], "--", color="C2", lw=1)
+    ax.text(*_xy(c + 0.6 * com[0] * um + 7 * unit(theta - math.pi / 2)), "η_T", color="C2")
+    ax.text(*_xy(0.5 * (foot + t) + 3 * um), "ξ_T", color="C2")
+    ax.plot(*t, "*", color="C2", ms=12)
+    ax.text(t[0] + 3, t[1] + 3, "T (CoM)", color="C2", fontsize=9)
+    ax.plot(*c, "ks", ms=5)
+    ax.text(c[0] + 3, c[1] - 8, "C (pushed vertex)", fontsize=9)
+    ax.set_xlim(-70, 90)
+    ax.set_ylim(-45, 95)
+    ax.set_aspect("equal")
+    ax.set_title("pushplan conventions: tool frame G, part frame P")
+    ax.set_xlabel("mm")
+    return ax

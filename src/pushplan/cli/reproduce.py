@@ -30,6 +30,7 @@ def table1_rows() -> list[dict[str, Any]]:
     for row in TABLE_I:
         corner = Corner(math.radians(row.alpha_deg), (row.eta_mm, row.xi_mm))
         r = best_tool_rotation(corner, tool)
+        mm = best_tool_rotation(corner, tool, criterion="margin")
         gamma = math.degrees(r.gamma)
         rows.append({
             "row": row.row,
@@ -41,6 +42,10 @@ def table1_rows() -> list[dict[str, Any]]:
             "theta_f_deg": math.degrees(r.theta_f),
             "d": r.symmetry,
             "status": r.status.value,
+            "stability_margin_mm": r.stage3.depth,
+            "gamma_max_margin_deg": math.degrees(mm.gamma),
+            "theta_f_max_margin_deg": math.degrees(mm.theta_f),
+            "stability_margin_max_mm": mm.stage3.depth,
             "omega_paper_deg": row.omega_deg,
             "delta_omega_paper_deg": row.delta_omega_deg,
         })
@@ -50,14 +55,16 @@ def table1_rows() -> list[dict[str, Any]]:
 def run(args: argparse.Namespace) -> int:
     rows = table1_rows()
     head = (f"{'row':>3} {'alpha':>6} {'eta':>6} {'xi':>6} {'γ paper':>8} {'γ':>8} "
-            f"{'error':>7} {'ϑ_f':>7}  status\n")
+            f"{'error':>7} {'ϑ_f':>7} {'γ margin':>9}  status\n")
     lines = [head]
     for r in rows:
         lines.append(
             f"{r['row']:>3} {r['alpha_deg']:>6.0f} {r['com_mm'][0]:>6.1f} {r['com_mm'][1]:>6.1f} "
             f"{r['gamma_paper_deg']:>8.2f} {fmt(r['gamma_deg'], 2):>8} "
-            f"{fmt(r['gamma_error_deg'], 2):>7} {fmt(r['theta_f_deg'], 2):>7}  {r['status']}\n")
-    lines.append("angles in degrees, lengths in mm; γ: best tool rotation by eq. (16), "
-                 "ϑ_f: final orientation at that γ\n")
+            f"{fmt(r['gamma_error_deg'], 2):>7} {fmt(r['theta_f_deg'], 2):>7} "
+            f"{fmt(r['gamma_max_margin_deg'], 2):>9}  {r['status']}\n")
+    lines.append("angles in degrees, lengths in mm; γ: best tool rotation by eq. (16) (d = 0), "
+                 "ϑ_f: final orientation at that γ;\nγ margin: the rotation with the largest "
+                 "stability margin (docs/table1.md explains the α = 120° rows)\n")
     emit(args, {"rows": rows, "schema_version": 1}, "".join(lines))
     return 0

@@ -18,18 +18,26 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from .._serialize import SCHEMA_VERSION, from_dict, to_dict
 from ..corner import Corner
 from ..geometry import FloatArray, rotate
 from ..tool import Tool
-from .stage3 import Stage3Result, Stage3Status, analyze_stage3, com_height, orientation_domain
+from .stage3 import (
+    Stage3Result,
+    Stage3Status,
+    _final_orientation_details,
+    analyze_stage3,
+    com_height,
+    orientation_domain,
+)
 
 __all__ = [
     "RotationStatus",
     "ToolRotationResult",
     "signed_symmetry",
+    "stability_margin",
     "best_tool_rotation",
 ]
 
@@ -44,6 +52,8 @@ class RotationStatus(enum.Enum):
     BALANCED = "balanced"
     #: No rotation gives d = 0 with a stable minimum; the γ with the smallest d is given.
     UNBALANCED = "unbalanced"
+    #: The rotation with the largest stability margin (``criterion="margin"``).
+    MAX_MARGIN = "max-margin"
     #: No rotation keeps a domain of the required width.
     NONE = "none"
 
@@ -74,6 +84,21 @@ def signed_symmetry(gamma: ArrayLike, alpha: float, com: ArrayLike, finger_n: Ar
     return np.asarray(f_hi - f_lo), np.asarray(hi - lo)
 
 
+def stability_margin(gamma: ArrayLike, alpha: float, com: ArrayLike, finger_n: ArrayLike,
+                     finger_m: ArrayLike) -> FloatArray:
+    """The stability margin min(ᴳT_y(ϑ_l), ᴳT_y(ϑ_h)) − ᴳT_y(ϑ_f) for each rotation γ.
+
+    The height of the lower of the two barriers the part must climb to leave its rest
+    orientation (§II-B: "the largest resistance to perturbations"); NaN where there is no
+    stable interior minimum. Arguments as in :func:`signed_symmetry`; shape (k,).
+    """
+    g = np.asarray(gamma, dtype=float)
+    n = rotate(np.broadcast_to(np.asarray(finger_n, dtype=float), g.shape + (2,)), g)
+    m = rotate(np.broadcast_to(np.asarray(finger_m, dtype=float), g.shape + (2,)), g)
+    det = _final_orientation_details(alpha, np.asarray(com, dtype=float), n, m)
+    return np.asarray(np.minimum(det["f_lo"], det["f_hi"]) - det["f_min"])
+
+
 @dataclass(frozen=True)
 class ToolRotationResult:
     """The best tool rotation γ for a fixed finger distance (eq. 16).
@@ -93,6 +118,8 @@ class ToolRotationResult:
         Every γ in the search range with d = 0 and a domain at least ``min_domain`` wide.
     min_domain : float
         The smallest accepted domain width (radians).
+    criterion : str
+        ``"symmetry"`` (eq. 16, d = 0) or ``"margin"`` (the largest stability margin).
     """
 
     status: RotationStatus
@@ -102,6 +129,7 @@ class ToolRotationResult:
     stage3: Stage3Result
     candidates: tuple[float, ...]
     min_domain: float
+    criterion: str = "symmetry"
     schema_version: int = SCHEMA_VERSION
 
     def to_dict(self) -> dict[str, Any]:
@@ -114,8 +142,13 @@ class ToolRotationResult:
 
 def best_tool_rotation(corner: Corner, tool: Tool, *, min_domain: float = MIN_DOMAIN,
                        gamma_range: tuple[float, float] = (-math.pi / 2, math.pi / 2),
-                       samples: int = 1801) -> ToolRotationResult:
+                       samples: int = 1801, criterion: str = "symmetry") -> ToolRotationResult:
     """The tool rotation γ that minimises d (eq. 16) at the tool's finger distance.
+
+    With ``criterion="margin"`` it instead maximises the stability margin (the lower of the
+    two barriers, :func:`stability_margin`), the quantity eq. (16) stands for in §II-B; the
+    two coincide where both barriers vary smoothly with γ (Table I, α = 60° and 90°) and
+    differ where a domain end switches rows of eqs. (14)–(15) (see ``docs/table1.md``).
 
     The signed d(γ) is sampled on ``samples`` rotations in ``gamma_range``; every sign
     change inside a run of rotations with a domain at least ``min_domain`` wide is refined by
@@ -142,11 +175,15 @@ def best_tool_rotation(corner: Corner, tool: Tool, *, min_domain: float = MIN_DO
     """
     from scipy.optimize import brentq
 
+    if criterion not in ("symmetry", "margin"):
+        raise ValueError(f"criterion: expected 'symmetry' or 'margin', got {criterion!r}")
     base = tool.rotated(0.0)
     n0, m0 = base.n, base.m
     g = np.linspace(gamma_range[0], gamma_range[1], samples)
     sd, width = signed_symmetry(g, corner.alpha, corner.com, n0, m0)
     valid = np.isfinite(sd) & (width >= min_domain)
+    if criterion == "margin":
+        return _max_margin(corner, base, g, valid, min_domain)
 
     def f(x: float) -> float:
         return float(signed_symmetry(np.array([x]), corner.alpha, corner.com, n0, m0)[0][0])
@@ -181,3 +218,33 @@ def best_tool_rotation(corner: Corner, tool: Tool, *, min_domain: float = MIN_DO
         status = RotationStatus.UNBALANCED
     return ToolRotationResult(status, gamma, res.symmetry, res.theta_f, res, tuple(roots),
                               min_domain)
+
+
+def _max_margin(corner: Corner, base: Tool, g: FloatArray, valid: NDArray[np.bool_],
+                min_domain: float) -> ToolRotationResult:
+    """The γ with the largest stability margin: grid argmax, then a bounded Brent polish."""
+    from scipy.optimize import minimize_scalar
+
+    n0, m0 = base.n, base.m
+    margin = stability_margin(g, corner.alpha, corner.com, n0, m0)
+    ok = valid & np.isfinite(margin)
+    if not np.any(ok):
+        zero = analyze_stage3(corner, base)
+        return ToolRotationResult(RotationStatus.NONE, math.nan, math.nan, math.nan, zero, (),
+                                  min_domain, "margin")
+    i = int(np.argmax(np.where(ok, margin, -np.inf)))
+    lo, hi = g[max(i - 1, 0)], g[min(i + 1, g.size - 1)]
+
+    def neg(x: float) -> float:
+        v = float(stability_margin(np.array([x]), corner.alpha, corner.com, n0, m0)[0])
+        return -v if math.isfinite(v) else math.inf
+
+    gamma = float(g[i])
+    if hi > lo:
+        res = minimize_scalar(neg, bounds=(lo, hi), method="bounded",
+                              options={"xatol": 1e-10})
+        if -float(res.fun) >= float(margin[i]):
+            gamma = float(res.x)
+    s = analyze_stage3(corner, base.rotated(gamma))
+    return ToolRotationResult(RotationStatus.MAX_MARGIN, gamma, s.symmetry, s.theta_f, s, (),
+                              min_domain, "margin")
