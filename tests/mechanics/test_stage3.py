@@ -212,3 +212,42 @@ def test_result_json_round_trip(rng):
         assert back.status is r.status
         for a, b in zip(back.to_dict().values(), r.to_dict().values(), strict=True):
             assert a == b
+
+
+def test_ferrari_roots_equal_companion_eigenvalues(rng):
+    # Two closed forms of the stationary points: Ferrari (real quartic in tan half-angle)
+    # and the eigenvalues of the complex companion matrix (docs/theory.md).
+    cases = [random_case(rng) for _ in range(3000)]
+    # Degenerate ones: a CoM on the bisector with level fingers (stationary at π/4 exactly).
+    cases += [(math.pi / 2, np.array([30.0, 30.0]), np.array([-30.0, 0.0]),
+               np.array([30.0, 0.0]))]
+    cases += [(math.radians(60), np.array([40.0, 40 * math.tan(math.radians(30))]),
+               np.array([-20.0, 5.0]), np.array([20.0, 5.0]))]
+    k = np.array([trig_coefficients(*c) for c in cases])
+    a = np.sort(np.nan_to_num(stationary_orientations(k), nan=9.0), axis=-1)
+    b = np.sort(np.nan_to_num(stationary_orientations(k, method="eig"), nan=9.0), axis=-1)
+    np.testing.assert_allclose(a, b, atol=1e-9)
+
+
+def test_batch_across_blocks_matches_brute_force(rng):
+    from pushplan.mechanics import stage3
+
+    count = 2 * stage3._BLOCK + 123
+    cases = [random_case(rng) for _ in range(count)]
+    alpha = np.array([c[0] for c in cases])
+    com = np.array([c[1] for c in cases])
+    n = np.array([c[2] for c in cases])
+    m = np.array([c[3] for c in cases])
+    theta = final_orientation(alpha, com, n, m).reshape(count)
+    for i in rng.choice(count, size=150, replace=False):
+        lo, hi = (float(v) for v in stage3.orientation_domain(alpha[i], n[i], m[i]))
+        if not hi > lo:
+            assert math.isnan(theta[i])
+            continue
+        x, fx = brute_force_minimum(alpha[i], com[i], n[i], m[i], lo, hi, iterations=80)
+        ends = [float(independent_com_height(np.array(t), alpha[i], com[i], n[i], m[i]))
+                for t in (lo, hi)]
+        if x - lo > 1e-5 and hi - x > 1e-5 and fx < min(ends) - 1e-9:
+            assert theta[i] == pytest.approx(x, abs=1e-6)
+        elif x - lo < 1e-7 or hi - x < 1e-7:
+            assert math.isnan(theta[i])
