@@ -1,0 +1,486 @@
+"""A real part: a simple polygon outline, its centre of mass and its convex corners.
+
+Frames: the body frame B is the frame the outline is given in (a part file's own
+coordinates). Each convex vertex of the outline is a candidate pushed corner with its own part
+frame P (Balorda & Bajd 1994, §II, Fig. 2): origin at the vertex C, x_P along the facet that
+the right finger M touches, y_P into the part, and the facet that the left finger N touches
+leaving C at the angle α from x_P. With the outline counter-clockwise, the M facet runs from
+vertex i to vertex i+1 and the N facet from vertex i to vertex i−1.
+
+Round fingers (derivation in ``docs/planning.md``): a finger of radius r that touches a
+straight facet has its centre on the facet moved outwards by r. The two offset facets meet at
+the effective vertex C' = C + r (−cot(α/2), −1) (in P), so the corner a point finger at the
+finger's centre sees has the same α and the centre of mass
+
+    (η', ξ') = (η_T + r cot(α/2), ξ_T + r)
+
+in the effective frame P' (origin C', axes of P). r = 0 gives the paper's point fingers.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .corner import Corner
+from .errors import InputError
+from .geometry import FloatArray, Pose, check_finite, check_point, cross2
+
+__all__ = ["Part", "PartCorner", "MassElement", "polygon_area", "polygon_centroid",
+           "point_in_polygon", "effective_offset"]
+
+#: Relative tolerance (to the outline's size) for collinear vertices and boundary tests.
+_REL_TOL = 1e-9
+
+
+def polygon_area(points: ArrayLike) -> float:
+    """Signed area of a closed polygon, shape (n, 2) (positive counter-clockwise)."""
+    p = np.asarray(points, dtype=float)
+    q = np.roll(p, -1, axis=0)
+    return float(0.5 * np.sum(p[:, 0] * q[:, 1] - q[:, 0] * p[:, 1]))
+
+
+def polygon_centroid(points: ArrayLike) -> FloatArray:
+    """The area centroid of a simple polygon, shape (2,)."""
+    p = np.asarray(points, dtype=float)
+    q = np.roll(p, -1, axis=0)
+    c = p[:, 0] * q[:, 1] - q[:, 0] * p[:, 1]
+    a = 0.5 * np.sum(c)
+    out = np.array([np.sum((p[:, 0] + q[:, 0]) * c), np.sum((p[:, 1] + q[:, 1]) * c)])
+    return np.asarray(out / (6.0 * a), dtype=float)
+
+
+def point_in_polygon(points: ArrayLike, polygon: ArrayLike) -> np.ndarray:
+    """Even-odd test of points, shape (..., 2), against a polygon (n, 2); boolean (...)."""
+    pts = np.asarray(points, dtype=float)
+    poly = np.asarray(polygon, dtype=float)
+    x, y = pts[..., 0, None], pts[..., 1, None]
+    x1, y1 = poly[:, 0], poly[:, 1]
+    x2, y2 = np.roll(x1, -1), np.roll(y1, -1)
+    crosses = (y1 > y) != (y2 > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xi = x1 + (y - y1) * (x2 - x1) / (y2 - y1)
+    return np.asarray(np.sum(crosses & (x < xi), axis=-1) % 2 == 1)
+
+
+def _segment_distance(point: FloatArray, polygon: FloatArray) -> float:
+    """The smallest distance from ``point`` to the polygon's edges."""
+    a = polygon
+    b = np.roll(polygon, -1, axis=0)
+    ab = b - a
+    t = np.clip(np.sum((point - a) * ab, axis=1) / np.sum(ab * ab, axis=1), 0.0, 1.0)
+    d = a + t[:, None] * ab - point
+    return float(np.min(np.hypot(d[:, 0], d[:, 1])))
+
+
+def _self_intersection(p: FloatArray) -> tuple[int, int] | None:
+    """The first pair of non-adjacent edges (i, j) that touch or cross, or None."""
+    n = len(p)
+    a = p
+    b = np.roll(p, -1, axis=0)
+    for i in range(n):
+        j = np.arange(i + 1, n)
+        j = j[(j != i) & ((j + 1) % n != i) & ((i + 1) % n != j)]
+        if j.size == 0:
+            continue
+        d1 = cross2(b[i] - a[i], a[j] - a[i])
+        d2 = cross2(b[i] - a[i], b[j] - a[i])
+        d3 = cross2(b[j] - a[j], a[i] - a[j])
+        d4 = cross2(b[j] - a[j], b[i] - a[j])
+        hit = (d1 * d2 <= 0) & (d3 * d4 <= 0)
+        # Collinear, separated segments pass the sign test; check their overlap.
+        coll = (d1 == 0) & (d2 == 0)
+        if np.any(coll):
+            u = b[i] - a[i]
+            uu = float(u @ u)
+            s1 = (a[j] - a[i]) @ u / uu
+            s2 = (b[j] - a[i]) @ u / uu
+            overlap = (np.maximum(s1, s2) >= 0) & (np.minimum(s1, s2) <= 1)
+            hit = np.where(coll, overlap, hit)
+        if np.any(hit):
+            return i, int(j[np.argmax(hit)])
+    return None
+
+
+def check_outline(outline: Any, *, field: str = "outline",
+                  ) -> tuple[FloatArray, tuple[int, ...]]:
+    """Validate a polygon outline; return it counter-clockwise and each vertex's source index.
+
+    Consecutive repeated vertices are an error; vertices on a straight line between their
+    neighbours (interior angle 180°) are dropped, since they are no corner and would split a
+    facet. The polygon must be simple (no edge touches or crosses a non-adjacent edge).
+    """
+    try:
+        p = np.asarray(outline, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(field, outline, "a list of [x, y] vertices") from None
+    if p.ndim != 2 or p.shape[1] != 2:
+        raise InputError(field, outline, "a list of [x, y] vertices")
+    if not np.all(np.isfinite(p)):
+        raise InputError(field, outline, "finite vertex coordinates")
+    if len(p) >= 2 and np.allclose(p[0], p[-1]) and len(p) > 3:
+        p = p[:-1]  # an explicitly closed outline
+    if len(p) < 3:
+        raise InputError(field, len(p), "a polygon with at least 3 vertices")
+    size = float(np.max(np.ptp(p, axis=0)))
+    if size <= 0:
+        raise InputError(field, outline, "a polygon with a non-zero area")
+    idx = list(range(len(p)))
+    step = np.roll(p, -1, axis=0) - p
+    rep = np.hypot(step[:, 0], step[:, 1]) <= _REL_TOL * size
+    if np.any(rep):
+        i = int(np.argmax(rep))
+        raise InputError(f"{field}[{(i + 1) % len(p)}]", p[(i + 1) % len(p)].tolist(),
+                         f"a vertex different from the previous one, vertex {i}")
+    # Drop collinear (straight) vertices.
+    changed = True
+    while changed and len(p) >= 3:
+        changed = False
+        prev = np.roll(p, 1, axis=0)
+        nxt = np.roll(p, -1, axis=0)
+        e1, e2 = p - prev, nxt - p
+        cr = cross2(e1, e2)
+        dot = np.sum(e1 * e2, axis=1)
+        lens = np.hypot(e1[:, 0], e1[:, 1]) * np.hypot(e2[:, 0], e2[:, 1])
+        flat = np.abs(cr) <= _REL_TOL * lens
+        if np.any(flat & (dot < 0)):
+            k = int(np.argmax(flat & (dot < 0)))
+            raise InputError(f"{field}[{idx[k]}]", p[k].tolist(),
+                             "a vertex where the outline does not fold back on itself")
+        straight = flat & (dot > 0)
+        if np.any(straight):
+            k = int(np.argmax(straight))
+            p = np.delete(p, k, axis=0)
+            del idx[k]
+            changed = True
+    if len(p) < 3:
+        raise InputError(field, outline, "a polygon with a non-zero area")
+    hit = _self_intersection(p)
+    if hit is not None:
+        i, j = (idx[hit[0]], idx[hit[1]])
+        raise InputError(field, f"edges {i}-{idx[(hit[0] + 1) % len(p)]} and "
+                         f"{j}-{idx[(hit[1] + 1) % len(p)]} cross",
+                         "a simple polygon (no edge may cross or touch another)")
+    area = polygon_area(p)
+    if abs(area) <= _REL_TOL * size * size:
+        raise InputError(field, outline, "a polygon with a non-zero area")
+    if area < 0:  # clockwise: reverse, keeping the first vertex first
+        p = np.concatenate([p[:1], p[:0:-1]])
+        idx = idx[:1] + idx[:0:-1]
+    return np.ascontiguousarray(p), tuple(idx)
+
+
+@dataclass(frozen=True)
+class MassElement:
+    """A point or disc mass added to the part (an inserted weight), body frame B.
+
+    A disc's centre of mass is its centre; ``radius`` matters for the support pressure, not
+    for the centre of mass. The mass is in any consistent unit (part files use grams).
+    """
+
+    position: tuple[float, float]
+    mass: float
+    radius: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "position", check_point("position", self.position))
+        m = check_finite("mass", self.mass)
+        if m <= 0:
+            raise InputError("mass", self.mass, "a mass > 0")
+        r = check_finite("radius", self.radius)
+        if r < 0:
+            raise InputError("radius", self.radius, "a radius >= 0")
+        object.__setattr__(self, "mass", m)
+        object.__setattr__(self, "radius", r)
+
+
+def mass_centre(outline: ArrayLike, areal_density: float, *,
+                holes: tuple[tuple[tuple[float, float], float], ...] = (),
+                weights: tuple[MassElement, ...] = ()) -> tuple[FloatArray, float]:
+    """Centre of mass and total mass of a uniform plate with round holes and added weights.
+
+    The plate has the areal density ``areal_density`` over the outline, less the discs
+    ``holes`` (centre, radius); each weight adds its mass at its centre.
+
+    Returns
+    -------
+    com : ndarray, shape (2,)
+    mass : float
+    """
+    p = np.asarray(outline, dtype=float)
+    a = abs(polygon_area(p))
+    m_body = areal_density * a
+    moment = m_body * polygon_centroid(p)
+    total = m_body
+    for centre, radius in holes:
+        mh = areal_density * math.pi * radius * radius
+        moment = moment - mh * np.asarray(centre, dtype=float)
+        total -= mh
+    for w in weights:
+        moment = moment + w.mass * np.asarray(w.position, dtype=float)
+        total += w.mass
+    return np.asarray(moment / total), float(total)
+
+
+def effective_offset(alpha: float, finger_radius: float) -> tuple[float, float]:
+    """The effective vertex C' − C in P for round fingers of radius r: (−r cot(α/2), −r)."""
+    return (-finger_radius / math.tan(alpha / 2.0), -finger_radius)
+
+
+@dataclass(frozen=True)
+class PartCorner:
+    """One convex vertex of a part as a pushed corner.
+
+    Attributes
+    ----------
+    index : int
+        The vertex's index in the part's (counter-clockwise) outline.
+    source_index : int
+        Its index in the outline as it was given (a file's vertex list).
+    vertex : (x, y)
+        The vertex C in B.
+    alpha : float
+        Vertex angle α (radians).
+    m_neighbour, n_neighbour : int
+        The outline indices of the far ends of the M facet (x_P, vertex i+1) and of the N
+        facet (vertex i−1).
+    length_m, length_n : float
+        Lengths of the two facets.
+    frame : Pose
+        The part frame P in B (origin C, x_P along the M facet).
+    com_p : (float, float)
+        The centre of mass (η_T, ξ_T) in P.
+    far_angle_m, far_angle_n : float
+        Interior angles at the facets' far vertices.
+    finger_radius : float
+        The finger radius r the effective quantities are for (0: point fingers).
+    """
+
+    index: int
+    source_index: int
+    vertex: tuple[float, float]
+    alpha: float
+    m_neighbour: int
+    n_neighbour: int
+    length_m: float
+    length_n: float
+    frame: Pose
+    com_p: tuple[float, float]
+    far_angle_m: float
+    far_angle_n: float
+    finger_radius: float = 0.0
+
+    @property
+    def point_corner(self) -> Corner:
+        """The corner for point fingers (r = 0): (α, (η_T, ξ_T)) in P."""
+        return Corner(self.alpha, self.com_p)
+
+    @property
+    def corner(self) -> Corner:
+        """The effective corner (α, (η', ξ')) a point finger at the finger's centre sees."""
+        dx, dy = effective_offset(self.alpha, self.finger_radius)
+        return Corner(self.alpha, (self.com_p[0] - dx, self.com_p[1] - dy))
+
+    @property
+    def effective_vertex(self) -> tuple[float, float]:
+        """The effective vertex C' in B (the offset facets' intersection)."""
+        v = self.frame.apply(effective_offset(self.alpha, self.finger_radius))
+        return (float(v[0]), float(v[1]))
+
+    @property
+    def effective_frame(self) -> Pose:
+        """The effective frame P' in B: origin C', axes of P."""
+        v = self.effective_vertex
+        return Pose(v[0], v[1], self.frame.theta)
+
+    def _reach(self, length: float, far_angle: float) -> tuple[float, float]:
+        r = self.finger_radius
+        near = r / math.tan(self.alpha / 2.0)
+        far = r * math.tan((far_angle - math.pi) / 2.0) if far_angle > math.pi else 0.0
+        return (near, length + near - far)
+
+    @property
+    def reach_m(self) -> tuple[float, float]:
+        """Contact positions on the offset M facet (from C') where a round finger touches the
+        flat facet: (r cot(α/2), L + r cot(α/2) − c_far), c_far = r tan((β − π)/2) for a
+        reflex far vertex of interior angle β, else 0."""
+        return self._reach(self.length_m, self.far_angle_m)
+
+    @property
+    def reach_n(self) -> tuple[float, float]:
+        """As :attr:`reach_m`, for the N facet."""
+        return self._reach(self.length_n, self.far_angle_n)
+
+    def with_radius(self, finger_radius: float) -> PartCorner:
+        """The same corner for fingers of another radius."""
+        r = check_finite("finger_radius", finger_radius)
+        if r < 0:
+            raise InputError("finger_radius", finger_radius, "a radius >= 0")
+        return replace(self, finger_radius=r)
+
+    def to_part_frame(self, points: ArrayLike) -> FloatArray:
+        """Map points in B, shape (..., 2), to the effective frame P'."""
+        return self.effective_frame.inverse_apply(points)
+
+    def to_body_frame(self, points: ArrayLike) -> FloatArray:
+        """Map points in the effective frame P', shape (..., 2), to B."""
+        return self.effective_frame.apply(points)
+
+
+@dataclass(frozen=True)
+class Part:
+    """A planar part: a simple polygon outline in its body frame B and its centre of mass.
+
+    Parameters
+    ----------
+    outline : sequence of (x, y)
+        The vertices, in either order (stored counter-clockwise); non-convex outlines are
+        allowed. Collinear vertices are dropped.
+    com : (x, y)
+        The centre of mass in B; it must lie strictly inside the outline.
+    name : str
+    mass : float
+        The part's mass (NaN when unknown).
+    weights : tuple of MassElement
+        Inserted weights (kept for the simulators' pressure models).
+    holes : tuple of ((x, y), radius)
+        Round holes in the body (kept for the simulators).
+
+    Examples
+    --------
+    >>> p = Part([(0, 0), (80, 0), (80, 60), (0, 60)], (40, 30), name="plate")
+    >>> [round(math.degrees(c.alpha)) for c in p.corners()]
+    [90, 90, 90, 90]
+    """
+
+    outline: tuple[tuple[float, float], ...]
+    com: tuple[float, float]
+    name: str = "part"
+    mass: float = math.nan
+    weights: tuple[MassElement, ...] = ()
+    holes: tuple[tuple[tuple[float, float], float], ...] = ()
+    source_index: tuple[int, ...] = field(default=(), compare=False)
+
+    def __post_init__(self) -> None:
+        p, idx = check_outline(self.outline)
+        object.__setattr__(self, "outline", tuple((float(x), float(y)) for x, y in p))
+        if not self.source_index or len(self.source_index) != len(idx):
+            object.__setattr__(self, "source_index", idx)
+        com = check_point("com", self.com)
+        t = np.asarray(com)
+        size = float(np.max(np.ptp(p, axis=0)))
+        if not bool(point_in_polygon(t, p)) or _segment_distance(t, p) <= _REL_TOL * size:
+            raise InputError("com", list(com), "a centre of mass strictly inside the outline")
+        object.__setattr__(self, "com", com)
+        if not isinstance(self.name, str) or not self.name:
+            raise InputError("name", self.name, "a non-empty name")
+
+    @classmethod
+    def from_mass(cls, outline: Any, *, areal_density: float,
+                  weights: tuple[MassElement, ...] = (),
+                  holes: tuple[tuple[tuple[float, float], float], ...] = (),
+                  name: str = "part") -> Part:
+        """A part whose centre of mass follows from its mass elements.
+
+        The body is a plate of uniform ``areal_density`` over the outline less the round
+        ``holes``; each weight adds its mass at its centre (Table I's 50 g weight in a
+        drilled hole).
+        """
+        rho = check_finite("areal_density", areal_density)
+        if rho <= 0:
+            raise InputError("areal_density", areal_density, "a density > 0")
+        p, idx = check_outline(outline)
+        for k, (c, r) in enumerate(holes):
+            check_point(f"holes[{k}].center", c)
+            if not check_finite(f"holes[{k}].radius", r) > 0:
+                raise InputError(f"holes[{k}].radius", r, "a radius > 0")
+        com, mass = mass_centre(p, rho, holes=holes, weights=tuple(weights))
+        if not mass > 0:
+            raise InputError("mass", mass, "a positive total mass (holes larger than the part?)")
+        return cls(tuple(map(tuple, p)), (float(com[0]), float(com[1])), name, mass,
+                   tuple(weights), tuple(holes), idx)
+
+    @property
+    def vertices(self) -> FloatArray:
+        """The outline, shape (n, 2), counter-clockwise."""
+        return np.asarray(self.outline, dtype=float)
+
+    @property
+    def area(self) -> float:
+        return polygon_area(self.vertices)
+
+    def interior_angles(self) -> FloatArray:
+        """The interior angle at every vertex (radians, > π at reflex vertices), shape (n,)."""
+        p = self.vertices
+        to_next = np.roll(p, -1, axis=0) - p
+        to_prev = np.roll(p, 1, axis=0) - p
+        a = np.arctan2(cross2(to_next, to_prev), np.sum(to_next * to_prev, axis=1))
+        return np.asarray(np.where(a <= 0, a + 2 * np.pi, a))
+
+    def corners(self, finger_radius: float = 0.0) -> tuple[PartCorner, ...]:
+        """Every convex vertex as a :class:`PartCorner` (for fingers of ``finger_radius``)."""
+        r = check_finite("finger_radius", finger_radius)
+        if r < 0:
+            raise InputError("finger_radius", finger_radius, "a radius >= 0")
+        ang = self.interior_angles()
+        return tuple(self._corner(i, r, ang) for i in range(len(ang)) if ang[i] < np.pi)
+
+    def corner(self, index: int, finger_radius: float = 0.0, *,
+               source: bool = False) -> PartCorner:
+        """The corner at outline vertex ``index`` (its source index if ``source``)."""
+        n = len(self.outline)
+        if source:
+            if index not in self.source_index:
+                raise InputError("corner", index, f"a vertex index of the outline (0 to "
+                                 f"{max(self.source_index)}, collinear vertices excluded)")
+            index = self.source_index.index(index)
+        if not 0 <= index < n:
+            raise InputError("corner", index, f"a vertex index from 0 to {n - 1}")
+        ang = self.interior_angles()
+        if ang[index] >= np.pi:
+            shown = self.source_index[index] if source else index
+            raise InputError("corner", shown, "a convex vertex (interior angle below 180 "
+                             f"degrees; this one is {math.degrees(ang[index]):.1f})")
+        r = check_finite("finger_radius", finger_radius)
+        if r < 0:
+            raise InputError("finger_radius", finger_radius, "a radius >= 0")
+        return self._corner(index, r, ang)
+
+    def _corner(self, i: int, r: float, ang: FloatArray) -> PartCorner:
+        p = self.vertices
+        n = len(p)
+        c = p[i]
+        jm, jn = (i + 1) % n, (i - 1) % n
+        em, en = p[jm] - c, p[jn] - c
+        frame = Pose(float(c[0]), float(c[1]), math.atan2(float(em[1]), float(em[0])))
+        t = frame.inverse_apply(self.com)
+        return PartCorner(
+            index=i, source_index=self.source_index[i], vertex=(float(c[0]), float(c[1])),
+            alpha=float(ang[i]), m_neighbour=jm, n_neighbour=jn,
+            length_m=float(np.hypot(*em)), length_n=float(np.hypot(*en)), frame=frame,
+            com_p=(float(t[0]), float(t[1])), far_angle_m=float(ang[jm]),
+            far_angle_n=float(ang[jn]), finger_radius=r,
+        )
+
+    def width(self, direction: ArrayLike) -> FloatArray:
+        """The part's extent along the unit vectors at the B angles ``direction``, shape (...)."""
+        a = np.asarray(direction, dtype=float)
+        proj = self.vertices[:, 0] * np.cos(a)[..., None] + \
+            self.vertices[:, 1] * np.sin(a)[..., None]
+        return np.asarray(proj.max(axis=-1) - proj.min(axis=-1))
+
+    def radius(self) -> float:
+        """The largest distance from the centre of mass to the outline (ρ)."""
+        d = self.vertices - np.asarray(self.com)
+        return float(np.max(np.hypot(d[:, 0], d[:, 1])))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "outline_mm": [list(v) for v in self.outline],
+            "com_mm": list(self.com),
+        }

@@ -1,0 +1,778 @@
+"""Planning a push under pose uncertainty (Balorda & Bajd 1994, §II and §III, Fig. 4).
+
+Given a part, its nominal pose in the world and the uncertainty ±ε_x, ±ε_y, ±ε_θ of that
+pose, a two-finger tool and the finger friction μ_c, :func:`plan_push` ranks every convex
+corner of the part and, for the best, returns a :class:`PushPlan`: the tool rotation γ
+(eq. 16), the push direction ψ (§III: ψ = ω − ϑ_f + π/2), the tool's start pose and straight
+path in the world, a safe push distance, the final part pose, the margins and whether the
+push is in the guaranteed class (Fig. 11).
+
+What is free, and what the planner decides (``docs/planning.md``):
+
+* γ is chosen by eq. (16) for each corner (the most symmetric, most stable rest) and is not
+  traded for capture margin.
+* With a required final orientation ω of the part (of its body frame B; the corner's x_P,
+  at the angle φ in B, then ends at ω + φ), ψ = ω + φ − ϑ_f + π/2 is fixed by (corner, γ),
+  and so is the nominal orientation ϑ_0 = θ + φ − ψ + π/2 = ϑ_f − (ω − θ) of the corner in
+  the tool frame: the part must turn by ω − θ, and that turn must lie in eq. (7). The only
+  freedom left is the tool's lateral offset across the pushing direction (it slides the
+  uncertainty set along C_x in Fig. 4) and its start distance (any, behind the part).
+* Without ω (``target=None``), ψ is free as well: it places the uncertainty set in ϑ, and
+  the final orientation follows as ω = ψ + ϑ_f − π/2 − φ.
+
+The uncertainty set is mapped exactly into each corner's (C_x, ϑ) plane: ϑ = θ + φ − ψ + π/2
+and C_x = x_G·(R(θ) C'_B + p) − x_G·g, so a rotation of the part about its reference point
+(the origin of its body frame B, the pose's position) also moves the vertex across the push.
+The planner maximises the scale s by which (ε_x, ε_y, ε_θ) can grow with the set still
+inside the capture region; ``status`` is ``ok`` when s >= 1.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ._serialize import SCHEMA_VERSION, from_dict, to_dict
+from .corner import Corner
+from .errors import InputError
+from .geometry import FloatArray, Pose, check_finite, rotate, unit, wrap_angle
+from .mechanics.guarantee import Guarantee, guaranteed_class, two_contact_positions
+from .mechanics.stage2 import CaptureRegion, capture_region, contact_bound, recommended_spread
+from .mechanics.stage3 import (
+    Stage3Result,
+    Stage3Status,
+    analyze_stage3,
+    com_path,
+    final_orientation,
+    trig_coefficients,
+    vertex_position,
+)
+from .mechanics.symmetry import (
+    MIN_DOMAIN,
+    RotationStatus,
+    ToolRotationResult,
+    signed_symmetry,
+)
+from .part import Part, PartCorner
+from .tool import Tool
+
+__all__ = [
+    "PlanStatus",
+    "CornerRank",
+    "PushPlan",
+    "plan_push",
+    "tool_rotations",
+    "push_distance_bound",
+    "check_uncertainty",
+    "SCALE_MAX",
+]
+
+#: The largest uncertainty scale the planner reports (the set fits SCALE_MAX times over).
+SCALE_MAX = 20.0
+#: Orientation tolerance (radians) to which the push distance bound settles the part.
+SETTLE_TOLERANCE = math.radians(0.1)
+_GAMMA_SAMPLES = 1801
+
+
+class PlanStatus(enum.Enum):
+    """Whether the whole uncertainty set fits the capture region of the chosen corner."""
+
+    OK = "ok"
+    NO_PLAN = "no-plan"
+
+
+@dataclass(frozen=True)
+class CornerRank:
+    """One corner's line in the ranking.
+
+    Attributes
+    ----------
+    corner_index : int
+        The vertex's index in the part's outline as given (the file's numbering).
+    alpha : float
+    status : str
+        ``ok``, ``no-plan`` (fits at a smaller uncertainty), or why the corner cannot be
+        pushed: a stage-3 status (``no-minimum``, ``empty-domain``, ``degenerate-tool``),
+        ``facet-too-short`` (a rest contact lies off its facet) or ``no-region``.
+    scale : float
+        The largest uncertainty scale s that fits (0 if none).
+    margin : float
+        Lateral room (part's length unit) left at the given uncertainty (negative: short).
+    gamma, theta_f, psi : float
+        γ, ϑ_f and ψ for this corner (NaN if not pushable).
+    guarantee : str
+        ``guaranteed`` or ``may-fail`` (Fig. 11).
+    """
+
+    corner_index: int
+    alpha: float
+    status: str
+    scale: float
+    margin: float
+    gamma: float
+    theta_f: float
+    psi: float
+    guarantee: str
+
+
+@dataclass(frozen=True)
+class PushPlan:
+    """A planned push (Balorda & Bajd 1994, Figs. 1 and 4), in the world frame W.
+
+    Lengths in the part's unit, angles in radians (files and the CLI: mm and degrees).
+
+    Attributes
+    ----------
+    status : PlanStatus
+    part_name : str
+    corner_index : int
+        The pushed vertex in the part's outline as given.
+    alpha : float
+        Its vertex angle α.
+    gamma : float
+        Tool rotation γ (eq. 16), counter-clockwise positive about the origin of G.
+    psi : float
+        Push direction ψ: the world angle of y_G.
+    tool_start : Pose
+        The tool frame G in W at the start (``theta = ψ − π/2``).
+    finger_n, finger_m : (x, y)
+        The finger centres in G after γ.
+    finger_radius : float
+    path_start, path_end : (x, y)
+        The straight path of G's origin in W.
+    push_distance : float
+        A safe bound on the travel (approach + stage 2 + stage 3 to within
+        ``settle_tolerance`` of ϑ_f; see :func:`push_distance_bound`).
+    theta_f : float
+        The final orientation ϑ_f of the corner in G (eqs. 13–15).
+    final_pose : Pose
+        The predicted pose of the part's body frame B in W when the tool stops.
+    target : float
+        The required final orientation ω of B in W (NaN: chosen by the planner).
+    nominal : (float, float)
+        The nominal (C_x, ϑ_0) of the effective vertex in G at the start (Fig. 4's centre).
+    margin : float
+        Lateral room: the smallest distance, across the push, from the uncertainty set to
+        the capture region's boundary (negative: by how much it sticks out).
+    margin_theta : float
+        Orientation room: how far the set's ϑ range lies inside the region's (eq. 7).
+    scale : float
+        The largest s for which s·(ε_x, ε_y, ε_θ) still fits (capped at SCALE_MAX).
+    tolerated : (float, float, float)
+        s·(ε_x, ε_y, ε_θ): the largest uncertainty this corner tolerates.
+    guarantee : Guarantee
+    guarantee_interval : (float, float)
+        The stage-3 orientations the part may pass through (checked for Fig. 11).
+    guarantee_leaves : tuple of (float, float)
+        Where in them the CoM leaves the inner half-planes.
+    pose, uncertainty : the nominal part pose (x, y, θ) and (ε_x, ε_y, ε_θ) planned for.
+    mu_contact : float
+    settle_tolerance : float
+    recommended_spread : float
+        The recommended finger spread (after eq. 7) for this corner.
+    warnings : tuple of str
+    ranking : tuple of CornerRank
+        Every convex corner, best first.
+    """
+
+    status: PlanStatus
+    part_name: str
+    corner_index: int
+    alpha: float
+    gamma: float
+    psi: float
+    tool_start: Pose
+    finger_n: tuple[float, float]
+    finger_m: tuple[float, float]
+    finger_radius: float
+    path_start: tuple[float, float]
+    path_end: tuple[float, float]
+    push_distance: float
+    theta_f: float
+    final_pose: Pose
+    target: float
+    nominal: tuple[float, float]
+    margin: float
+    margin_theta: float
+    scale: float
+    tolerated: tuple[float, float, float]
+    guarantee: Guarantee
+    guarantee_interval: tuple[float, float]
+    guarantee_leaves: tuple[tuple[float, float], ...]
+    pose: Pose
+    uncertainty: tuple[float, float, float]
+    mu_contact: float
+    settle_tolerance: float
+    recommended_spread: float
+    warnings: tuple[str, ...]
+    ranking: tuple[CornerRank, ...]
+    schema_version: int = SCHEMA_VERSION
+
+    @property
+    def ok(self) -> bool:
+        return self.status is PlanStatus.OK
+
+    @property
+    def tool_end(self) -> Pose:
+        """The tool frame G in W when the push ends."""
+        return Pose(self.path_end[0], self.path_end[1], self.tool_start.theta)
+
+    def fingers_world(self, travelled: float = 0.0) -> FloatArray:
+        """The finger centres N, M in W after the tool has travelled ``travelled``, (2, 2)."""
+        pts = np.array([self.finger_n, self.finger_m], dtype=float)
+        pts[:, 1] += travelled
+        return self.tool_start.apply(pts)
+
+    def to_dict(self) -> dict[str, Any]:
+        return to_dict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> PushPlan:
+        return from_dict(cls, data)
+
+
+# --------------------------------------------------------------------------- tool rotation
+
+def tool_rotations(corners: list[Corner], tool: Tool, *, min_domain: float = MIN_DOMAIN,
+                   samples: int = _GAMMA_SAMPLES) -> list[ToolRotationResult]:
+    """The best tool rotation γ (eq. 16) for several corners at once.
+
+    The same criterion and selection as :func:`pushplan.mechanics.symmetry.best_tool_rotation`
+    (sample the signed d(γ) on ``samples`` rotations in (−π/2, π/2), refine each sign change
+    inside a run of domains at least ``min_domain`` wide, keep the stable root with the
+    deepest minimum, else the stable sample with the smallest d), but vectorised over the
+    corners and refined by a vectorised Illinois iteration instead of scipy's Brent, so
+    that planning needs no scipy import.
+
+    Returns
+    -------
+    list of ToolRotationResult
+    """
+    if not corners:
+        return []
+    base = tool.rotated(0.0)
+    n0, m0 = base.n, base.m
+    alpha = np.array([c.alpha for c in corners])
+    com = np.array([c.com for c in corners])
+    g = np.linspace(-math.pi / 2, math.pi / 2, samples)
+    # signed_symmetry broadcasts over α and the CoM as well (numpy all through).
+    sd, width = signed_symmetry(g[None, :], alpha[:, None], com[:, None, :],  # type: ignore[arg-type]
+                                n0, m0)
+    valid = np.isfinite(sd) & (width >= min_domain)
+    pair = valid[:, :-1] & valid[:, 1:] & (sd[:, :-1] * sd[:, 1:] <= 0)
+    ci, gi = np.nonzero(pair)
+    a = g[gi].copy()
+    b = g[gi + 1].copy()
+    fa = sd[ci, gi].copy()
+    fb = sd[ci, gi + 1].copy()
+    exact = fa == 0
+    roots = np.where(exact, a, np.nan)
+    keep = ~exact & (fb != 0)
+    if np.any(keep):
+        ci_k, a_k, b_k, fa_k, fb_k = ci[keep], a[keep], b[keep], fa[keep], fb[keep]
+        done = np.zeros(a_k.shape, dtype=bool)
+        for _ in range(60):
+            x = b_k - fb_k * (b_k - a_k) / (fb_k - fa_k)
+            bad = ~(np.isfinite(x) & (x >= np.minimum(a_k, b_k)) & (x <= np.maximum(a_k, b_k)))
+            x = np.where(bad, 0.5 * (a_k + b_k), x)
+            fx, _ = signed_symmetry(x, alpha[ci_k], com[ci_k], n0, m0)  # type: ignore[arg-type]
+            flip = fx * fb_k < 0  # the root lies between b and x: b becomes the other end
+            a_k = np.where(done, a_k, np.where(flip, b_k, a_k))
+            fa_k = np.where(done, fa_k, np.where(flip, fb_k, 0.5 * fa_k))  # Illinois
+            b_k = np.where(done, b_k, x)
+            fb_k = np.where(done, fb_k, fx)
+            done |= (np.abs(b_k - a_k) < 1e-14) | (fb_k == 0)
+            if np.all(done):
+                break
+        roots[keep] = b_k
+    out: list[ToolRotationResult] = []
+    for k, corner in enumerate(corners):
+        rk = [float(r) for r in roots[ci == k] if np.isfinite(r)]
+        results = [(r, analyze_stage3(corner, base.rotated(r))) for r in rk]
+        stable = [(r, s) for r, s in results if s.status is Stage3Status.STABLE]
+        if stable:
+            gamma, res = max(stable, key=lambda rs: rs[1].depth)
+            out.append(ToolRotationResult(RotationStatus.BALANCED, gamma, res.symmetry,
+                                          res.theta_f, res, tuple(rk), min_domain))
+            continue
+        nk = rotate(np.broadcast_to(n0, g.shape + (2,)), g)
+        mk = rotate(np.broadcast_to(m0, g.shape + (2,)), g)
+        tf = final_orientation(corner.alpha, corner.com, nk, mk)
+        ok = valid[k] & np.isfinite(tf)
+        if not np.any(ok):
+            zero = analyze_stage3(corner, base)
+            out.append(ToolRotationResult(RotationStatus.NONE, math.nan, math.nan, math.nan,
+                                          zero, tuple(rk), min_domain))
+            continue
+        i = int(np.argmin(np.where(ok, np.abs(sd[k]), np.inf)))
+        res = analyze_stage3(corner, base.rotated(float(g[i])))
+        out.append(ToolRotationResult(RotationStatus.UNBALANCED, float(g[i]), res.symmetry,
+                                      res.theta_f, res, tuple(rk), min_domain))
+    return out
+
+
+# ------------------------------------------------------------------------- push distance
+
+def _icr(theta: FloatArray, alpha: float, n: FloatArray, m: FloatArray) -> FloatArray:
+    """The instantaneous centre of rotation (normals through M and N meet), shape (..., 2)."""
+    um = unit(theta + np.pi / 2)  # y_P: the M facet's inward normal
+    un = unit(theta + alpha - np.pi / 2)  # the N facet's inward normal
+    d = n - m
+    den = um[..., 0] * un[..., 1] - um[..., 1] * un[..., 0]
+    s = (d[..., 0] * un[..., 1] - d[..., 1] * un[..., 0]) / den
+    return np.asarray(m + s[..., None] * um)
+
+
+def push_distance_bound(corner: Corner, finger_n: ArrayLike, finger_m: ArrayLike,
+                        theta_f: float, entry: tuple[float, float], radius: float, *,
+                        tolerance: float = SETTLE_TOLERANCE, num: int = 400) -> float:
+    """Tool travel in stage 3 to bring ϑ from the farthest entry to within ``tolerance`` of ϑ_f.
+
+    Quasi-statically, with the support's friction modelled by an ellipsoidal limit surface
+    of radius of gyration c (moment = c² × rotation rate), the zero-moment condition about
+    the ICR gives dϑ/ds = −ᴳT_y'(ϑ) / (c² + |T − ICR|²) (``docs/planning.md``): the part
+    slides down ᴳT_y (eq. 13) at a rate that vanishes at ϑ_f. The slowest support is all
+    pressure at the distance ``radius`` ρ from the CoM (c = ρ), so
+
+        s = ∫ (ρ² + |T − ICR|²) / |ᴳT_y'(ϑ)| dϑ
+
+    from the entry orientation farthest from ϑ_f to ϑ_f ∓ tolerance bounds the travel.
+
+    Parameters
+    ----------
+    corner : Corner
+    finger_n, finger_m : array_like, shape (2,)
+    theta_f : float
+    entry : (float, float)
+        The lowest and highest orientation at which the part can enter stage 3.
+    radius : float
+        ρ, the largest distance from the CoM to the part's outline.
+    """
+    n = np.asarray(finger_n, dtype=float)
+    m = np.asarray(finger_m, dtype=float)
+    k = trig_coefficients(corner.alpha, corner.com, n, m)
+    a1, b1, a2, b2 = (float(k[i]) for i in range(4))
+
+    def integral(lo: float, hi: float, towards_hi: bool) -> float:
+        if not hi > lo:
+            return 0.0
+        # Geometric spacing towards the end nearest ϑ_f, where the integrand grows like 1/x.
+        x = np.geomspace(1.0, 1.0 + (hi - lo) / tolerance, num) - 1.0
+        th = hi - x * tolerance if towards_hi else lo + x * tolerance
+        th = np.clip(th, lo, hi)
+        dty = a1 * np.cos(th) - b1 * np.sin(th) + 2 * a2 * np.cos(2 * th) - 2 * b2 * np.sin(2 * th)
+        t = com_path(th, corner.alpha, corner.com, n, m)
+        ic = _icr(th, corner.alpha, n, m)
+        rr = np.sum((t - ic) ** 2, axis=-1)
+        with np.errstate(divide="ignore"):
+            f = (radius ** 2 + rr) / np.maximum(np.abs(dty), 1e-12)
+        return float(np.sum(0.5 * (f[1:] + f[:-1]) * np.abs(np.diff(th))))
+
+    lo_e, hi_e = entry
+    below = integral(lo_e, theta_f - tolerance, True) if lo_e < theta_f - tolerance else 0.0
+    above = integral(theta_f + tolerance, hi_e, False) if hi_e > theta_f + tolerance else 0.0
+    return max(below, above)
+
+
+# ------------------------------------------------------------------------------ planning
+
+def check_uncertainty(uncertainty: Any) -> tuple[float, float, float]:
+    """(ε_x, ε_y, ε_θ), each finite and >= 0, or :class:`InputError`."""
+    try:
+        ex, ey, et = uncertainty
+    except (TypeError, ValueError):
+        raise InputError("uncertainty", uncertainty, "three numbers (ε_x, ε_y, ε_θ)") from None
+    out = []
+    for name, v in (("uncertainty.x", ex), ("uncertainty.y", ey), ("uncertainty.theta", et)):
+        x = check_finite(name, v)
+        if x < 0:
+            raise InputError(name, v, "an uncertainty >= 0")
+        out.append(x)
+    if out[2] >= math.pi / 2:
+        raise InputError("uncertainty.theta", et, "an orientation uncertainty below 90 degrees")
+    return (out[0], out[1], out[2])
+
+
+def _inverse(p: Pose) -> Pose:
+    q = rotate([-p.x, -p.y], -p.theta)
+    return Pose(float(q[0]), float(q[1]), -p.theta)
+
+
+@dataclass
+class _Candidate:
+    pc: PartCorner
+    rot: ToolRotationResult
+    s3: Stage3Result | None
+    status: str
+    scale: float = 0.0
+    margin: float = -math.inf
+    margin_theta: float = -math.inf
+    psi: float = math.nan
+    shift: float = math.nan  # A: C_x = c(θ) + lateral + A
+    region: CaptureRegion | None = None
+
+
+def _placement(region: CaptureRegion, vertex_b: FloatArray, phi: float, pose: Pose,
+               unc: tuple[float, float, float], psis: FloatArray, k: int = 120,
+               ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """For each ψ: the largest scale s, the best shift A, the margins at s = 1.
+
+    The band of orientations at scale s is θ_0 ± s ε_θ; the lateral half-width is
+    s (ε_x |sin ψ| + ε_y |cos ψ|). Samples ±s_j ε_θ for s_j on a grid, accumulated outwards,
+    give the feasibility of every scale at once.
+    """
+    ex, ey, et = unc
+    lo, hi = region.theta_range
+    wmax = region.max_width()
+    w = ex * np.abs(np.sin(psis)) + ey * np.abs(np.cos(psis))  # (P,)
+    caps = [SCALE_MAX]
+    if et > 0:
+        caps.append((hi - lo) / (2 * et))
+    smax_psi = np.full(psis.shape, min(caps))
+    with np.errstate(divide="ignore"):
+        smax_psi = np.where(w > 0, np.minimum(smax_psi, wmax / np.maximum(2 * w, 1e-300)),
+                            smax_psi)
+    smax_psi = np.maximum(smax_psi, 1.0) * 1.0001
+    sj = np.linspace(0.0, 1.0, k + 1)[None, :] * smax_psi[:, None]  # (P, k+1)
+    # Include s = 1 exactly for the margins.
+    sj = np.sort(np.concatenate([sj, np.ones((len(psis), 1))], axis=1), axis=1)
+    offs = np.stack([sj * et, -sj * et], axis=-1)  # (P, K, 2)
+    theta = pose.theta + offs
+    ux, uy = np.sin(psis), -np.cos(psis)  # x_G in W
+    rv = rotate(vertex_b, theta)  # (P, K, 2, 2)
+    c = ux[:, None, None] * (rv[..., 0] + pose.x) + uy[:, None, None] * (rv[..., 1] + pose.y)
+    vt = theta + phi - psis[:, None, None] + np.pi / 2
+    left, right = region.bounds(vt)
+    left = np.where(np.isnan(left), np.inf, left)
+    right = np.where(np.isnan(right), -np.inf, right)
+    gl = np.max(left - c, axis=-1)  # (P, K)
+    gr = np.min(right - c, axis=-1)
+    gl = np.maximum.accumulate(gl, axis=1)
+    gr = np.minimum.accumulate(gr, axis=1)
+    room = gr - gl - 2 * sj * w[:, None]
+    feas = room > 0
+    # The largest feasible scale: the last index of the leading run of feasible samples.
+    first_bad = np.where(np.all(feas, axis=1), feas.shape[1], np.argmin(feas, axis=1))
+    idx = np.clip(first_bad - 1, 0, feas.shape[1] - 1)
+    rows = np.arange(len(psis))
+    scale = np.where(first_bad > 0, sj[rows, idx], 0.0)
+    # Refine linearly between the last feasible and the first infeasible sample.
+    nxt = np.clip(first_bad, 0, feas.shape[1] - 1)
+    r0, r1 = room[rows, idx], room[rows, nxt]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        frac = np.where((first_bad > 0) & (first_bad < feas.shape[1]) & (r0 > r1),
+                        r0 / (r0 - r1), 0.0)
+    scale = np.minimum(scale + frac * (sj[rows, nxt] - sj[rows, idx]), SCALE_MAX)
+    shift_idx = np.where(first_bad > 0, idx, 0)
+    with np.errstate(invalid="ignore"):
+        shift = 0.5 * (gl[rows, shift_idx] + gr[rows, shift_idx])
+    shift = np.where(np.isfinite(shift), shift, 0.0)
+    # Margins at s = 1 for that shift.
+    one = np.argmin(np.abs(sj - 1.0), axis=1)
+    with np.errstate(invalid="ignore"):
+        margin = np.minimum(shift - gl[rows, one], gr[rows, one] - shift) - w
+    margin = np.where(np.isfinite(margin), margin, -np.inf)
+    th0 = pose.theta + phi - psis + np.pi / 2
+    margin_theta = np.minimum(th0 - et - lo, hi - th0 - et)
+    return scale, shift, margin, margin_theta
+
+
+def _box_samples(pose: Pose, unc: tuple[float, float, float], num: int = 21) -> FloatArray:
+    """Poses (x, y, θ) spanning the uncertainty box: its lateral corners × an ε_θ grid."""
+    ex, ey, et = unc
+    th = pose.theta + np.linspace(-et, et, num if et > 0 else 1)
+    corners = np.array([[0, 0], [-ex, -ey], [-ex, ey], [ex, -ey], [ex, ey]], dtype=float)
+    xy = np.array([pose.x, pose.y]) + corners
+    out = np.empty((len(th), len(xy), 3))
+    out[..., 0] = xy[None, :, 0]
+    out[..., 1] = xy[None, :, 1]
+    out[..., 2] = th[:, None]
+    return out.reshape(-1, 3)
+
+
+def _first_hits(outline_g: FloatArray, xs: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """For vertical rays x = xs (shape (F,)) going +y against outlines (S, n, 2):
+    the lowest hit's edge index (−1: miss) and height, shape (S, F)."""
+    a = outline_g
+    b = np.roll(a, -1, axis=1)
+    x = xs[None, :, None]
+    ax_, bx_ = a[:, None, :, 0], b[:, None, :, 0]
+    ay_, by_ = a[:, None, :, 1], b[:, None, :, 1]
+    cross = (np.minimum(ax_, bx_) <= x) & (x <= np.maximum(ax_, bx_)) & (ax_ != bx_)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (x - ax_) / (bx_ - ax_)
+    y = np.where(cross, ay_ + t * (by_ - ay_), np.inf)
+    edge = np.argmin(y, axis=-1)
+    ymin = np.min(y, axis=-1)
+    return np.where(np.isfinite(ymin), edge, -1), ymin
+
+
+def _stage_entry(region: CaptureRegion, s3: Stage3Result, cx: FloatArray, th: FloatArray,
+                 gap_m: FloatArray, gap_n: FloatArray,
+                 ) -> tuple[np.ndarray, FloatArray, FloatArray]:
+    """First finger, stage-2 rotation and the stage-3 entry bound for sample starts.
+
+    During stage 2 a contact only slides away from the vertex (or sticks), so for M first
+    the part enters stage 3 at the latest where the two-contact position λ_M^(2)(ϑ) =
+    |D| sin(α + ϑ − β)/sin α falls to the first contact λ_0; for N first, λ_N^(2)(ϑ) =
+    |D| sin(ϑ − β)/sin α (``docs/planning.md``).
+
+    Returns
+    -------
+    m_first : bool array
+    entry : the entry-orientation bound per sample
+    lam0 : the first contact's distance from C'
+    """
+    a = region.alpha
+    n = np.asarray(region.finger_n)
+    m = np.asarray(region.finger_m)
+    d = m - n
+    dd = float(np.hypot(*d))
+    beta = math.atan2(float(d[1]), float(d[0]))
+    lo, hi = s3.domain
+    m_first = gap_m <= gap_n
+    lam_m0 = (m[0] - cx) / np.cos(th)
+    lam_n0 = (n[0] - cx) / np.cos(th + a)
+    q_m = np.clip(lam_m0 * math.sin(a) / dd, -1.0, 1.0)
+    q_n = np.clip(lam_n0 * math.sin(a) / dd, -1.0, 1.0)
+    ent_m = np.clip(np.maximum(th, np.pi - np.arcsin(q_m) - a + beta), lo, hi)
+    ent_n = np.clip(np.minimum(th, beta + np.arcsin(q_n)), lo, hi)
+    entry = np.where(m_first, ent_m, ent_n)
+    lam0 = np.where(m_first, lam_m0, lam_n0)
+    return m_first, entry, lam0
+
+
+def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
+              uncertainty: tuple[float, float, float], *, mu_contact: float = 0.0,
+              target: float | None = None, corner: int | None = None,
+              clearance: float = 5.0, settle_tolerance: float = SETTLE_TOLERANCE,
+              psi_samples: int = 181) -> PushPlan:
+    """Plan a push of ``part`` from ``pose`` (± ``uncertainty``) with ``tool``.
+
+    Parameters
+    ----------
+    part : Part
+    tool : Tool
+        Fingers at γ = 0 and the finger radius (its ``rotation`` is replaced by γ).
+    pose : Pose or (x, y, θ)
+        The nominal pose of the part's body frame B in the world (radians).
+    uncertainty : (ε_x, ε_y, ε_θ)
+        Half-widths of the pose uncertainty (world x, y and θ about B's origin).
+    mu_contact : float
+        Finger friction μ_c (plan with the lowest value you trust: the region only grows
+        with μ_c).
+    target : float or None
+        The required world orientation ω of the part's body frame B after the push (the
+        pushed corner's x_P then lies at ω + φ, φ its angle in B; for a part whose B is the
+        corner's P this is the paper's ω). None lets the planner choose ψ.
+    corner : int or None
+        Push only this vertex (its index in the outline as given).
+    clearance : float
+        Gap between the fingers and the nearest possible part position at the start.
+    settle_tolerance : float
+        The push distance bound settles ϑ to within this of ϑ_f.
+    psi_samples : int
+        ψ candidates per corner when ``target`` is None.
+
+    Returns
+    -------
+    PushPlan
+        ``status`` is ``no-plan`` when no corner holds the whole uncertainty set; the plan
+        then describes the best corner at its largest tolerated uncertainty (``tolerated``).
+
+    Examples
+    --------
+    >>> part = Part([(0, 0), (100, 0), (100, 80), (0, 80)], (45, 35))
+    >>> plan = plan_push(part, Tool((-28.5, -2.5), (29.4, -2.5)), (0, 0, 0), (2, 2, 0.1),
+    ...                  target=0.0)
+    >>> plan.status.value
+    'ok'
+    """
+    if not isinstance(pose, Pose):
+        try:
+            px, py, pt = pose
+        except (TypeError, ValueError):
+            raise InputError("pose", pose, "three numbers (x, y, θ)") from None
+        pose = Pose(check_finite("pose.x", px), check_finite("pose.y", py),
+                    check_finite("pose.theta", pt))
+    unc = check_uncertainty(uncertainty)
+    mu = check_finite("mu_contact", mu_contact)
+    if mu < 0:
+        raise InputError("mu_contact", mu_contact, "a friction coefficient >= 0")
+    omega = None if target is None else check_finite("target", target)
+    r = tool.finger_radius
+    if corner is not None:
+        pcs: tuple[PartCorner, ...] = (part.corner(corner, r, source=True),)
+    else:
+        pcs = part.corners(r)
+    base = tool.rotated(0.0)
+    rots = tool_rotations([pc.corner for pc in pcs], base)
+    rho = part.radius() + r
+    cands: list[_Candidate] = []
+    for pc, rot in zip(pcs, rots, strict=True):
+        if rot.status is RotationStatus.NONE or not rot.stage3.stable:
+            st = rot.stage3.status.value if not rot.stage3.stable else "no-minimum"
+            cands.append(_Candidate(pc, rot, None, st))
+            continue
+        s3 = rot.stage3
+        lam_m, lam_n = two_contact_positions(s3.theta_f, pc.alpha, s3.finger_n, s3.finger_m)
+        if not (pc.reach_m[0] <= lam_m <= pc.reach_m[1] and
+                pc.reach_n[0] <= lam_n <= pc.reach_n[1]):
+            cands.append(_Candidate(pc, rot, s3, "facet-too-short"))
+            continue
+        reg = capture_region(pc, base.rotated(rot.gamma), mu)
+        lo, hi = reg.theta_range
+        phi = pc.frame.theta
+        if omega is not None:
+            # x_P must end at the world angle ω + φ (B at ω): ψ = ω + φ − ϑ_f + π/2 (§III).
+            psis = np.array([omega + phi - s3.theta_f + np.pi / 2])
+        else:
+            th0 = np.linspace(lo, hi, psi_samples + 2)[1:-1]
+            psis = pose.theta + phi - th0 + np.pi / 2
+        vb = np.asarray(pc.effective_vertex)
+        scale, shift, margin, mth = _placement(reg, vb, phi, pose, unc, psis)
+        best = int(np.lexsort((margin, scale))[-1])
+        cand = _Candidate(pc, rot, s3, "ok" if scale[best] >= 1.0 else "no-plan",
+                          float(scale[best]), float(margin[best]), float(mth[best]),
+                          float(wrap_angle(psis[best])), float(shift[best]), reg)
+        if cand.scale <= 0.0:
+            cand.status = "no-region"
+        cands.append(cand)
+    order = sorted(cands, key=lambda c: (c.region is not None, c.scale, c.margin), reverse=True)
+    results = [(c, _finish(part, c, base, pose, unc, mu, omega, clearance, settle_tolerance,
+                           rho)) if c.region is not None else (c, None) for c in order]
+    # An approach check (another edge struck first) may demote a corner: re-rank.
+    results.sort(key=lambda cr: (cr[1] is not None, cr[0].status == "ok", cr[0].scale,
+                                 cr[0].margin), reverse=True)
+    ranking = tuple(
+        CornerRank(c.pc.source_index, c.pc.alpha, c.status, c.scale, c.margin,
+                   c.rot.gamma if c.s3 else math.nan, c.s3.theta_f if c.s3 else math.nan,
+                   c.psi, info.guarantee.value if info else Guarantee.MAY_FAIL.value)
+        for c, info in results)
+    best_c, best_info = results[0] if results else (None, None)
+    if best_c is None or best_info is None:
+        raise InputError("part", part.name, "a part with at least one corner that the tool "
+                         "can hold (every corner: " + ", ".join(
+                             f"{c.pc.source_index}: {c.status}" for c in cands) + ")")
+    return PushPlan(
+        status=PlanStatus.OK if best_c.status == "ok" else PlanStatus.NO_PLAN,
+        part_name=part.name, corner_index=best_c.pc.source_index, alpha=best_c.pc.alpha,
+        ranking=ranking, pose=pose, uncertainty=unc, mu_contact=mu,
+        settle_tolerance=settle_tolerance, **best_info.fields,
+    )
+
+
+@dataclass
+class _Finished:
+    guarantee: Guarantee
+    fields: dict[str, Any]
+
+
+def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
+            unc: tuple[float, float, float], mu: float, omega: float | None,
+            clearance: float, tol: float, rho: float) -> _Finished:
+    """Start pose, approach check, guarantee, push distance and final pose of a candidate."""
+    assert c.region is not None and c.s3 is not None
+    pc, s3, reg = c.pc, c.s3, c.region
+    psi = c.psi
+    tool = base.rotated(c.rot.gamma)
+    n, m = tool.n, tool.m
+    r = tool.finger_radius
+    u = np.array([math.sin(psi), -math.cos(psi)])  # x_G in W
+    v = np.array([math.cos(psi), math.sin(psi)])  # y_G in W
+    warnings: list[str] = []
+    # The uncertainty set at the achieved scale (at least the given one) for the checks.
+    # (strictly inside the region when the given set does not fit: on its boundary the
+    # rotation sense, and so any distance bound, is undefined).
+    s_eval = 1.0 if c.scale >= 1.0 else 0.9 * c.scale
+    unc_eval = (unc[0] * s_eval, unc[1] * s_eval, unc[2] * s_eval)
+    samples = _box_samples(pose, unc_eval)
+    outline = part.vertices
+    world = rotate(outline[None, :, :], samples[:, None, 2]) + samples[:, None, :2]
+    # Start distance: the fingers behind every possible position by ``clearance``.
+    along = world @ v
+    top_fingers = max(float(n[1]), float(m[1])) + r
+    b = float(np.min(along)) - top_fingers - clearance
+    a = -c.shift  # u·g
+    g = a * u + b * v
+    tool_start = Pose(float(g[0]), float(g[1]), psi - math.pi / 2)
+    # Each sample in G: the effective vertex's C_x, ϑ, and the outline.
+    rel = world - g
+    outline_g = np.stack([rel @ u, rel @ v], axis=-1)
+    ev = rotate(np.asarray(pc.effective_vertex), samples[:, 2]) + samples[:, :2] - g
+    cx = ev @ u
+    th = samples[:, 2] + pc.frame.theta - (psi - math.pi / 2)
+    # Approach: the first edge each finger meets must be its own facet (or none).
+    fx = np.array([n[0] - r, n[0], n[0] + r, m[0] - r, m[0], m[0] + r])
+    edge, yhit = _first_hits(outline_g, fx)
+    nn = len(outline)
+    own_n = (pc.index - 1) % nn
+    own_m = pc.index
+    hit_n = edge[:, :3]
+    hit_m = edge[:, 3:]
+    bad_n = np.any((hit_n >= 0) & (hit_n != own_n) & (hit_n != own_m), axis=1)
+    bad_m = np.any((hit_m >= 0) & (hit_m != own_m) & (hit_m != own_n), axis=1)
+    if np.any(bad_n | bad_m):
+        frac = float(np.mean(bad_n | bad_m))
+        warnings.append(f"in {100 * frac:.0f}% of the sampled start poses a finger meets "
+                        "another edge of the outline before the corner's facets")
+        c.status = "approach-blocked"
+        c.scale = 0.0
+    inside = reg.contains(cx, th)
+    if c.scale >= 1.0 and not np.all(inside):
+        # Sampling tolerance of the placement: report honestly.
+        warnings.append("a sampled start pose lies on the capture region's boundary")
+    # First finger and the stage-3 entry range.
+    gap_m = np.min(yhit[:, 3:], axis=1) - (m[1])
+    gap_n = np.min(yhit[:, :3], axis=1) - (n[1])
+    m_first, entry, lam0 = _stage_entry(reg, s3, cx, th, gap_m, gap_n)
+    interval = (float(min(np.min(entry), s3.theta_f)), float(max(np.max(entry), s3.theta_f)))
+    gres = guaranteed_class(pc.corner, n, m, interval)
+    # Push distance: approach + stage 2 + stage 3 (docs/planning.md).
+    approach = float(np.max(np.minimum(gap_m, gap_n)))
+    lam_b = np.where(m_first,
+                     contact_bound(th, pc.alpha, pc.corner.com, mu, "M", lever_offset=r),
+                     contact_bound(th, pc.alpha, pc.corner.com, mu, "N", lever_offset=r))
+    lever = np.maximum(lam0 - lam_b, 1e-3 * rho) * math.cos(math.atan(mu))
+    tilt = np.where(m_first, th, np.pi - th - pc.alpha)
+    h = np.minimum(lever / (rho ** 2 + lever ** 2), 1.0 / (2.0 * rho))
+    rate = np.maximum(np.cos(tilt), 1e-3) * h
+    stage2 = float(np.max(np.abs(entry - th) / rate))
+    stage3 = push_distance_bound(pc.corner, n, m, s3.theta_f, interval, rho, tolerance=tol)
+    distance = approach + stage2 + stage3
+    end = g + distance * v
+    # Final pose: P' at rest in G, then in W, then B = P' ∘ (P' in B)^-1.
+    vert = vertex_position(s3.theta_f, pc.alpha, n, m)
+    tool_end = Pose(float(end[0]), float(end[1]), psi - math.pi / 2)
+    p_world = tool_end.compose(Pose(float(vert[0]), float(vert[1]), s3.theta_f))
+    b_world = p_world.compose(_inverse(pc.effective_frame))
+    final = Pose(b_world.x, b_world.y, float(wrap_angle(b_world.theta)))
+    spread = recommended_spread(part, pc, tool, mu, lateral_uncertainty=unc[0] + unc[1])
+    warnings.extend(spread.warnings)
+    if gres.status is Guarantee.MAY_FAIL:
+        leaves = ", ".join(f"{math.degrees(a0):.1f} to {math.degrees(b0):.1f} deg"
+                           for a0, b0 in gres.leaves)
+        warnings.append(f"not in the guaranteed class (Fig. 11): the CoM leaves the contact "
+                        f"normals' inner half-planes at ϑ = {leaves}")
+    th0 = pose.theta + pc.frame.theta - psi + math.pi / 2
+    c0 = float((rotate(np.asarray(pc.effective_vertex), pose.theta)
+                + np.array([pose.x, pose.y]) - g) @ u)
+    tolerated = (unc[0] * c.scale, unc[1] * c.scale, unc[2] * c.scale)
+    fields = {
+        "gamma": c.rot.gamma, "psi": psi, "tool_start": tool_start,
+        "finger_n": (float(n[0]), float(n[1])), "finger_m": (float(m[0]), float(m[1])),
+        "finger_radius": r, "path_start": (float(g[0]), float(g[1])),
+        "path_end": (float(end[0]), float(end[1])), "push_distance": distance,
+        "theta_f": s3.theta_f, "final_pose": final,
+        "target": omega if omega is not None else math.nan,
+        "nominal": (c0, float(th0)), "margin": c.margin, "margin_theta": c.margin_theta,
+        "scale": c.scale, "tolerated": tolerated, "guarantee": gres.status,
+        "guarantee_interval": gres.interval, "guarantee_leaves": gres.leaves,
+        "recommended_spread": spread.recommended, "warnings": tuple(warnings),
+    }
+    return _Finished(gres.status, fields)
