@@ -68,7 +68,9 @@ __all__ = [
     "plan_push",
     "tool_rotations",
     "push_distance_bound",
+    "stage2_distance",
     "check_uncertainty",
+    "plan_to_json",
     "SCALE_MAX",
 ]
 
@@ -379,6 +381,60 @@ def push_distance_bound(corner: Corner, finger_n: ArrayLike, finger_m: ArrayLike
     return max(below, above)
 
 
+def stage2_distance(excess: ArrayLike, tilt: ArrayLike, turn: ArrayLike, height: ArrayLike,
+                    radius: float, mu_contact: float) -> FloatArray:
+    """A bound on the tool travel of stage 2 (one finger) for a turn of ``turn`` radians.
+
+    Same support model as :func:`push_distance_bound` (ellipsoidal limit surface, c = ρ):
+    a contact force whose line passes the CoM at the lever d turns the part at
+    dϑ/ds = cos(τ) d / (ρ² + d²), τ the angle between the push and the facet normal. The
+    force lies on the critical line of eqs. (2)–(5) or beyond it, so d >= d_0 =
+    (λ_0 − λ_b) cos δ. A sliding contact (τ > arctan μ_c) slides away from the vertex at
+    least at the rate sin(τ − arctan μ_c) per unit travel, which lengthens the lever at that
+    rate: integrating gives s = (d_1 − d_0)/κ with d_1² = (ρ² + d_0²) e^{2κΔϑ/cos τ} − ρ²
+    (and the rest of the turn at the lever ρ). A sticking contact lengthens the lever only
+    by turning (dd/dϑ = the CoM's height ξ over the facet): s = ρ²/(ξ cos τ) ln(1 + ξΔϑ/d_0).
+
+    Parameters
+    ----------
+    excess : array_like
+        λ_0 − λ_b: how far the first contact lies beyond the bound of eq. (3) or (5).
+    tilt : array_like
+        τ (eq. 2 or 4's argument: ϑ for M, π − ϑ − α for N).
+    turn : array_like
+        The rotation Δϑ to the stage-3 entry.
+    height : array_like
+        The CoM's height over the touched facet (less the finger radius).
+    radius : float
+        ρ.
+    mu_contact : float
+
+    Returns
+    -------
+    ndarray
+    """
+    cone = math.atan(mu_contact)
+    t = np.asarray(tilt, dtype=float)
+    dth = np.asarray(turn, dtype=float)
+    rho2 = radius * radius
+    delta = np.minimum(t, cone)
+    d0 = np.clip(np.asarray(excess, dtype=float) * np.cos(delta), 1e-6 * radius, radius)
+    c = np.maximum(np.cos(t), 1e-3)
+    kappa = np.sin(t - cone)
+    sliding = kappa > 1e-9
+    k = np.where(sliding, kappa, 1.0)
+    with np.errstate(over="ignore"):
+        d1 = np.sqrt(np.maximum((rho2 + d0 ** 2) * np.exp(np.minimum(2 * k * dth / c, 50.0))
+                                - rho2, 0.0))
+    # Past d = ρ the rate is at least c / (2ρ).
+    reach = np.minimum(d1, radius)
+    used = np.log((rho2 + reach ** 2) / (rho2 + d0 ** 2)) / (2 * k) * c
+    s_slide = (reach - d0) / k + np.maximum(dth - used, 0.0) * 2 * radius / c
+    h = np.maximum(np.asarray(height, dtype=float), 1e-6 * radius)
+    s_stick = rho2 / (h * c) * np.log1p(h * dth / d0)
+    return np.asarray(np.where(sliding, s_slide, s_stick))
+
+
 # ------------------------------------------------------------------------------ planning
 
 def check_uncertainty(uncertainty: Any) -> tuple[float, float, float]:
@@ -611,10 +667,23 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
     else:
         pcs = part.corners(r)
     base = tool.rotated(0.0)
-    rots = tool_rotations([pc.corner for pc in pcs], base)
+    # A convex vertex of a non-convex outline may not have the CoM inside its wedge: the
+    # rotation-sense rules of stage 2 then do not apply, and it is no candidate.
+    usable: list[PartCorner] = []
+    outside: list[int] = []
+    for pc in pcs:
+        try:
+            pc.corner  # noqa: B018 (validates the wedge)
+            usable.append(pc)
+        except InputError:
+            outside.append(pc.source_index)
+    if not usable:
+        raise InputError("corner", outside, "a convex corner with the centre of mass inside "
+                         "its wedge")
+    rots = tool_rotations([pc.corner for pc in usable], base)
     rho = part.radius() + r
     cands: list[_Candidate] = []
-    for pc, rot in zip(pcs, rots, strict=True):
+    for pc, rot in zip(usable, rots, strict=True):
         if rot.status is RotationStatus.NONE or not rot.stage3.stable:
             st = rot.stage3.status.value if not rot.stage3.stable else "no-minimum"
             cands.append(_Candidate(pc, rot, None, st))
@@ -653,7 +722,10 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
         CornerRank(c.pc.source_index, c.pc.alpha, c.status, c.scale, c.margin,
                    c.rot.gamma if c.s3 else math.nan, c.s3.theta_f if c.s3 else math.nan,
                    c.psi, info.guarantee.value if info else Guarantee.MAY_FAIL.value)
-        for c, info in results)
+        for c, info in results) + tuple(
+        CornerRank(pc.source_index, pc.alpha, "com-outside-wedge", 0.0, -math.inf, math.nan,
+                   math.nan, math.nan, Guarantee.MAY_FAIL.value)
+        for pc in pcs if pc.source_index in outside)
     best_c, best_info = results[0] if results else (None, None)
     if best_c is None or best_info is None:
         raise InputError("part", part.name, "a part with at least one corner that the tool "
@@ -738,11 +810,11 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
     lam_b = np.where(m_first,
                      contact_bound(th, pc.alpha, pc.corner.com, mu, "M", lever_offset=r),
                      contact_bound(th, pc.alpha, pc.corner.com, mu, "N", lever_offset=r))
-    lever = np.maximum(lam0 - lam_b, 1e-3 * rho) * math.cos(math.atan(mu))
     tilt = np.where(m_first, th, np.pi - th - pc.alpha)
-    h = np.minimum(lever / (rho ** 2 + lever ** 2), 1.0 / (2.0 * rho))
-    rate = np.maximum(np.cos(tilt), 1e-3) * h
-    stage2 = float(np.max(np.abs(entry - th) / rate))
+    height = np.where(m_first, pc.corner.xi,
+                      pc.corner.eta * math.sin(pc.alpha) - pc.corner.xi * math.cos(pc.alpha)) - r
+    stage2 = float(np.max(stage2_distance(lam0 - lam_b, tilt, np.abs(entry - th), height,
+                                          rho, mu)))
     stage3 = push_distance_bound(pc.corner, n, m, s3.theta_f, interval, rho, tolerance=tol)
     distance = approach + stage2 + stage3
     end = g + distance * v
@@ -776,3 +848,53 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
         "recommended_spread": spread.recommended, "warnings": tuple(warnings),
     }
     return _Finished(gres.status, fields)
+
+
+def _finite(x: float) -> float | None:
+    return x if math.isfinite(x) else None
+
+
+def plan_to_json(plan: PushPlan) -> dict[str, Any]:
+    """The plan in files' and the command line's units (mm, degrees) with the full plan.
+
+    The top-level keys are those of ``pushplan plan --json``; ``plan`` holds
+    :meth:`PushPlan.to_dict` (radians), from which :func:`pushplan.io.load_plan` rebuilds it.
+    """
+    deg = math.degrees
+    fp = plan.final_pose
+    return {
+        "status": plan.status.value,
+        "part": plan.part_name,
+        "corner_index": plan.corner_index,
+        "alpha_deg": deg(plan.alpha),
+        "gamma_deg": deg(plan.gamma),
+        "push_direction_deg": deg(plan.psi),
+        "tool_start_mm": list(plan.path_start),
+        "tool_start_theta_deg": deg(plan.tool_start.theta),
+        "tool_end_mm": list(plan.path_end),
+        "finger_n_mm": list(plan.finger_n),
+        "finger_m_mm": list(plan.finger_m),
+        "finger_radius_mm": plan.finger_radius,
+        "push_distance_mm": _finite(plan.push_distance),
+        "final_pose": {"x_mm": fp.x, "y_mm": fp.y, "theta_deg": deg(fp.theta)},
+        "theta_f_deg": deg(plan.theta_f),
+        "target_deg": _finite(deg(plan.target)),
+        "margin": _finite(plan.margin),
+        "margin_theta_deg": _finite(deg(plan.margin_theta)),
+        "scale": plan.scale,
+        "tolerated_uncertainty": {"x_mm": plan.tolerated[0], "y_mm": plan.tolerated[1],
+                                  "theta_deg": deg(plan.tolerated[2])},
+        "guarantee": plan.guarantee.value,
+        "guarantee_leaves_deg": [[deg(a), deg(b)] for a, b in plan.guarantee_leaves],
+        "recommended_spread_mm": plan.recommended_spread,
+        "mu_contact": plan.mu_contact,
+        "warnings": list(plan.warnings),
+        "corners": [
+            {"corner_index": r.corner_index, "alpha_deg": deg(r.alpha), "status": r.status,
+             "scale": r.scale, "margin": _finite(r.margin), "gamma_deg": _finite(deg(r.gamma)),
+             "theta_f_deg": _finite(deg(r.theta_f)), "push_direction_deg": _finite(deg(r.psi)),
+             "guarantee": r.guarantee}
+            for r in plan.ranking],
+        "plan": plan.to_dict(),
+        "schema_version": plan.schema_version,
+    }
