@@ -20,6 +20,11 @@ demo: $(STAMP)
 		--gamma-deg 14.8 --plot out/fig8.png --force
 	$(BIN)/pushplan analyze --alpha-deg 90 --com 39.6,30.2 --finger-n=-28.5,-2.5 --finger-m=29.4,-2.5 \
 		--gamma-deg 14.8 --json > out/analyze.json
+	$(BIN)/pushplan plan examples/parts/paper-alpha90-row5.yaml --tool examples/tools/paper-tool.yaml \
+		--pose 200,100,10 --uncertainty 2,2,5 --target-deg 0 --plot out/plan --json --force \
+		-o out/plan.json
+	$(BIN)/pushplan plan examples/parts/l-bracket.yaml --tool examples/tools/paper-tool.yaml \
+		--pose 200,100,10 --uncertainty 1,1,3 | tee out/plan-l-bracket.txt
 	@echo "demo outputs written under out/"
 
 lint: $(STAMP)

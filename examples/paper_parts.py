@@ -34,7 +34,7 @@ HOLE_RADIUS = 5.0
 
 def _n_vertex(alpha_deg: float, length: float) -> list[float]:
     a = math.radians(alpha_deg)
-    return [round(length * math.cos(a), 3), round(length * math.sin(a), 3)]
+    return [round(length * math.cos(a), 9), round(length * math.sin(a), 9)]
 
 
 #: Outlines in each part's own frame, which is the pushed corner's part frame P: the corner
@@ -69,7 +69,7 @@ def part_yaml(alpha_deg: float, row: int, holes: np.ndarray, j: int) -> str:
         f"part with the {WEIGHT_G:g} g weight in hole {j + 1}.",
         "# Derived by examples/paper_parts.py (docs/parts.md); vertex 0 is the pushed corner.",
         f"name: paper-alpha{alpha_deg:g}-row{row}",
-        "outline_mm: [" + ", ".join(f"[{x:g}, {y:g}]" for x, y in outline) + "]",
+        "outline_mm: [" + ", ".join(f"[{x:.10g}, {y:.10g}]" for x, y in outline) + "]",
         "corner: 0",
         "mass:",
         f"  body: {{areal_density_g_per_mm2: {AREAL_DENSITY:.6g}}}",

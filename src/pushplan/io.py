@@ -214,7 +214,7 @@ _EXPECTED = {
 }
 
 
-def _raise_validation(path: str, exc: Any, kind: str) -> None:
+def _raise_validation(path: str, exc: Any, kind: str, allowed: list[str]) -> None:
     err = exc.errors(include_url=False)[0]
     loc = ".".join(str(x) for x in err.get("loc", ()))
     typ = err.get("type", "")
@@ -229,12 +229,14 @@ def _raise_validation(path: str, exc: Any, kind: str) -> None:
         expected = f"a number {op} {bound}"
     elif typ == "value_error":
         expected = str(err.get("msg", "")).removeprefix("Value error, ")
-        value = "(these keys)" if isinstance(value, dict) else value
+        value = f"keys {sorted(value)}" if isinstance(value, dict) else value
     elif typ == "too_short" and "outline" in loc:
         expected = "a polygon with at least 3 vertices"
         value = f"{len(value)} vertices" if isinstance(value, list) else value
     elif typ in ("model_type", "dict_type") and not loc:
         expected = f"a {kind} description (a mapping of keys to values)"
+    elif typ == "extra_forbidden" and len(err.get("loc", ())) == 1:
+        expected = "a known key (" + ", ".join(allowed) + ")"
     else:
         expected = _EXPECTED.get(typ, str(err.get("msg", "a valid value")).lower())
     if isinstance(value, (dict, list)) and len(str(value)) > 60:
@@ -249,7 +251,7 @@ def _validate(path: str, data: Any, model: str, kind: str) -> Any:
     try:
         return cls.model_validate(data)
     except ValidationError as exc:
-        _raise_validation(path, exc, kind)
+        _raise_validation(path, exc, kind, [k for k in cls.model_fields if k != "schema_version"])
 
 
 _PART_FIELDS = {"outline": "outline_mm", "com": "com_mm", "mass": "mass", "corner": "corner",

@@ -129,6 +129,10 @@ def check_outline(outline: Any, *, field: str = "outline",
     size = float(np.max(np.ptp(p, axis=0)))
     if size <= 0:
         raise InputError(field, outline, "a polygon with a non-zero area")
+    centred = p - p.mean(axis=0)
+    if np.linalg.svd(centred, compute_uv=False)[-1] <= _REL_TOL * size:
+        raise InputError(field, outline, "a polygon with a non-zero area (the vertices lie on "
+                         "one line)")
     idx = list(range(len(p)))
     step = np.roll(p, -1, axis=0) - p
     rep = np.hypot(step[:, 0], step[:, 1]) <= _REL_TOL * size

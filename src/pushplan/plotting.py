@@ -18,6 +18,11 @@ from .mechanics.stage3 import Stage3Result, com_height, com_path, vertex_positio
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
 
+    from .mechanics.stage2 import CaptureRegion
+    from .part import Part
+    from .planning import PushPlan
+    from .tool import Tool
+
 __all__ = [
     "pyplot",
     "plot_com_path",
@@ -25,6 +30,10 @@ __all__ = [
     "plot_stage3",
     "save_stage3_figure",
     "save_figure",
+    "plot_capture_region",
+    "plot_uncertainty_set",
+    "plot_push_world",
+    "save_plan_figures",
 ]
 
 
@@ -166,3 +175,134 @@ def save_stage3_figure(r: Stage3Result, path: str | os.PathLike[str], *,
         if res.stage3.stable:
             better = res.stage3
     save_figure(plot_stage3(r, better), path, force=force)
+
+
+def plot_capture_region(region: CaptureRegion, ax: Axes | None = None, *,
+                        frictionless: bool = True, color: str = "C0") -> Axes:
+    """Fig. 4: the capture region in the (C_x, ϑ) plane (eqs. 2–7).
+
+    The region for the region's μ_c is drawn solid and, with ``frictionless``, the region
+    for μ_c = 0 dashed, as in the paper.
+    """
+    ax = _axes(ax)
+    sets = [(region, "-", f"μ_c = {region.mu_contact:g}")]
+    if frictionless and region.mu_contact > 0:
+        sets.append((region.frictionless(), "--", "μ_c = 0"))
+    for reg, style, label in sets:
+        for k, poly in enumerate(reg.polygons()):
+            ax.plot(poly[:, 0], np.degrees(poly[:, 1]), style, color=color,
+                    label=label if k == 0 else None)
+    ax.axvline(region.finger_n[0], color="0.6", lw=0.8, ls=":")
+    ax.axvline(region.finger_m[0], color="0.6", lw=0.8, ls=":")
+    ax.set_xlabel("C_x [mm]")
+    ax.set_ylabel("ϑ [deg]")
+    ax.set_title("Fig. 4: the capture region of stage 2")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def _plan_geometry(plan: PushPlan, part: Part, tool: Tool) -> tuple[Any, Any]:
+    from .mechanics.stage2 import capture_region
+
+    pc = part.corner(plan.corner_index, tool.finger_radius, source=True)
+    reg = capture_region(pc, tool.rotated(0.0).rotated(plan.gamma), plan.mu_contact)
+    return pc, reg
+
+
+def plot_uncertainty_set(plan: PushPlan, part: Part, ax: Axes | None = None, *,
+                         color: str = "C3", num: int = 61) -> Axes:
+    """The plan's uncertainty set mapped exactly into (C_x, ϑ) of the chosen corner."""
+    from .geometry import rotate
+
+    ax = _axes(ax)
+    pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
+    ex, ey, et = plan.uncertainty
+    psi = plan.psi
+    u = np.array([math.sin(psi), -math.cos(psi)])
+    th = plan.pose.theta + np.linspace(-et, et, num)
+    g = np.asarray(plan.path_start)
+    c = (rotate(np.asarray(pc.effective_vertex), th) + np.array([plan.pose.x, plan.pose.y])
+         - g) @ u
+    w = ex * abs(u[0]) + ey * abs(u[1])
+    vt = np.degrees(th + pc.frame.theta - psi + math.pi / 2)
+    xs = np.concatenate([c - w, (c + w)[::-1], [c[0] - w]])
+    ys = np.concatenate([vt, vt[::-1], [vt[0]]])
+    ax.plot(xs, ys, color=color, lw=1.5, label="uncertainty set")
+    ax.plot(*plan.nominal[:1], math.degrees(plan.nominal[1]), "+", color=color, ms=10)
+    ax.legend(fontsize=8)
+    return ax
+
+
+def plot_push_world(plan: PushPlan, part: Part, ax: Axes | None = None) -> Axes:
+    """The part and the tool at the start and at the end of the push, in the world frame."""
+    from .geometry import Pose
+
+    ax = _axes(ax)
+    outline = part.vertices
+    closed = np.vstack([outline, outline[:1]])
+    ex, ey, et = plan.uncertainty
+    for dth in (-et, et):
+        p = Pose(plan.pose.x, plan.pose.y, plan.pose.theta + dth).apply(closed)
+        ax.plot(p[:, 0], p[:, 1], color="0.75", lw=0.8)
+    start = plan.pose.apply(closed)
+    end = plan.final_pose.apply(closed)
+    ax.fill(start[:, 0], start[:, 1], color="C0", alpha=0.25, label="part at the start")
+    ax.fill(end[:, 0], end[:, 1], color="C2", alpha=0.35, label="part at the end")
+    for pose, col in ((plan.pose, "C0"), (plan.final_pose, "C2")):
+        t = pose.apply(np.asarray(part.com))
+        ax.plot(t[0], t[1], "*", color=col, ms=9)
+    r = max(plan.finger_radius, 1.0)
+    for travelled, col in ((0.0, "C0"), (plan.push_distance, "C2")):
+        if not math.isfinite(travelled):
+            continue
+        for f in plan.fingers_world(travelled):
+            ax.add_patch(_circle((float(f[0]), float(f[1])), r, col))
+            ax.plot(float(f[0]), float(f[1]), "o", color=col, ms=5, mfc="none")
+    s, e = np.asarray(plan.path_start), np.asarray(plan.path_end)
+    if np.all(np.isfinite(e)):
+        ax.annotate("", xy=(float(e[0]), float(e[1])), xytext=(float(s[0]), float(s[1])),
+                    arrowprops={"arrowstyle": "->", "color": "k", "lw": 1})
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    ax.set_title(f"push of corner {plan.corner_index}: ψ = {math.degrees(plan.psi):.1f}°, "
+                 f"γ = {math.degrees(plan.gamma):.1f}°, {plan.push_distance:.0f} mm")
+    ax.legend(fontsize=8, loc="best")
+    return ax
+
+
+def _circle(centre: tuple[float, float], radius: float, color: str) -> Any:
+    pyplot()
+    from matplotlib.patches import Circle
+
+    return Circle(centre, radius, color=color)
+
+
+def save_plan_figures(plan: PushPlan, part: Part, tool: Tool,
+                      folder: str | os.PathLike[str], *, force: bool = False) -> list[str]:
+    """Draw Fig. 4 with the uncertainty set, the world-frame push and Fig. 8 into ``folder``.
+
+    Returns the paths written: ``fig4-capture-region.png``, ``push-world.png`` and
+    ``fig8-stage3.png``.
+    """
+    from .mechanics.stage3 import analyze_stage3
+    from .output import check_output_path
+
+    out = os.fspath(folder)
+    os.makedirs(out, exist_ok=True)
+    names = [os.path.join(out, n) for n in ("fig4-capture-region.png", "push-world.png",
+                                            "fig8-stage3.png")]
+    for n in names:
+        check_output_path(n, force=force, field="--plot")
+    plt = pyplot()
+    pc, reg = _plan_geometry(plan, part, tool)
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    plot_capture_region(reg, ax)
+    plot_uncertainty_set(plan, part, ax)
+    save_figure(fig, names[0], force=force)
+    fig, ax = plt.subplots(figsize=(7, 6))
+    plot_push_world(plan, part, ax)
+    save_figure(fig, names[1], force=force)
+    r = analyze_stage3(pc.corner, tool.rotated(plan.gamma))
+    save_figure(plot_stage3(r), names[2], force=force)
+    return names

@@ -11,11 +11,11 @@ import sys
 from collections.abc import Sequence
 
 from ..errors import PushplanError
-from . import analyze, reproduce
+from . import analyze, plan, reproduce
 
 __all__ = ["main"]
 
-_MODULES = (analyze, reproduce)
+_MODULES = (analyze, reproduce, plan)
 
 
 class _Parser(argparse.ArgumentParser):

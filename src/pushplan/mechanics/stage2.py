@@ -338,7 +338,14 @@ def recommended_spread(part: Part, corner: PartCorner, tool: Tool, mu_contact: f
     """
     reg = capture_region(corner, tool, mu_contact)
     lo, hi = reg.theta_range
-    th = np.linspace(lo, hi, num)
+    # The cross-section is piecewise sinusoidal in ϑ with its minima where x_G is normal to
+    # an edge: add those orientations to the grid.
+    v = part.vertices
+    e = np.roll(v, -1, axis=0) - v
+    edge = np.arctan2(e[:, 1], e[:, 0])
+    cand = corner.frame.theta - edge[:, None] + np.array([-np.pi / 2, np.pi / 2])[None, :]
+    cand = (cand.ravel() - lo) % (2 * np.pi) + lo
+    th = np.sort(np.concatenate([np.linspace(lo, hi, num), cand[cand < hi]]))
     # x_G lies at the B angle φ − ϑ (x_P at φ in B, x_G at −ϑ from x_P).
     widths = part.width(corner.frame.theta - th) + 2.0 * tool.finger_radius
     k = int(np.argmin(widths))

@@ -1,0 +1,125 @@
+"""``pushplan plan``: plan a push of a part file under pose uncertainty (stage 2, Fig. 4)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError
+from ..planning import PushPlan, plan_push, plan_to_json
+from ._common import emit, fmt, parse_number, parse_numbers
+
+__all__ = ["register", "run"]
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "plan", help="plan a push for a part file under pose uncertainty",
+        description="Choose the corner, the tool rotation γ (eq. 16), the push direction ψ and "
+                    "the tool's start so that the whole pose uncertainty lies inside the "
+                    "stage-2 capture region (eqs. 2-7, Fig. 4). mm and degrees.")
+    p.add_argument("part", metavar="PART", help="part file (YAML or JSON)")
+    p.add_argument("--tool", required=True, metavar="TOOL", help="tool file (YAML or JSON)")
+    p.add_argument("--pose", required=True, metavar="X,Y,THETA_DEG",
+                   help="nominal pose of the part's frame in the world: mm, mm, degrees")
+    p.add_argument("--uncertainty", required=True, metavar="EX,EY,ETHETA_DEG",
+                   help="half-widths of the pose uncertainty: mm, mm, degrees")
+    p.add_argument("--mu-contact", metavar="MU",
+                   help="finger friction μ_c (default: the tool file's, else 0)")
+    p.add_argument("--target-deg", metavar="OMEGA",
+                   help="required final orientation ω of the part's frame in the world, "
+                        "degrees (default: the planner chooses ψ)")
+    p.add_argument("--corner", metavar="K",
+                   help="push only vertex K (0-based, as in the part file)")
+    p.add_argument("--plot", metavar="DIR",
+                   help="draw Fig. 4, the world-frame push and Fig. 8 into DIR")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("-o", "--output", metavar="FILE", help="write the output to FILE")
+    p.add_argument("--force", action="store_true", help="overwrite existing output files")
+    p.set_defaults(func=run)
+
+
+def _table(plan: PushPlan) -> str:
+    d = plan_to_json(plan)
+    fp = d["final_pose"]
+    tol = d["tolerated_uncertainty"]
+    rows = [
+        ("status", d["status"] + ("" if plan.ok else "  (the uncertainty set does not fit)")),
+        ("part", d["part"]),
+        ("corner", f"{d['corner_index']} (α = {fmt(d['alpha_deg'], 1)} deg)"),
+        ("tool rotation γ", f"{fmt(d['gamma_deg'])} deg"),
+        ("push direction ψ", f"{fmt(d['push_direction_deg'])} deg"),
+        ("tool start", f"({fmt(d['tool_start_mm'][0])}, {fmt(d['tool_start_mm'][1])}) mm"),
+        ("tool end", f"({fmt(d['tool_end_mm'][0])}, {fmt(d['tool_end_mm'][1])}) mm"),
+        ("push distance (bound)", f"{fmt(d['push_distance_mm'] or math.inf, 1)} mm"),
+        ("final orientation ϑ_f", f"{fmt(d['theta_f_deg'])} deg"),
+        ("final pose", f"({fmt(fp['x_mm'])}, {fmt(fp['y_mm'])}) mm, "
+                       f"{fmt(fp['theta_deg'])} deg"),
+        ("lateral margin", f"{fmt(d['margin'] if d['margin'] is not None else math.nan)} mm"),
+        ("uncertainty scale", f"{fmt(plan.scale, 2)} (tolerates ±{fmt(tol['x_mm'], 2)} mm, "
+                              f"±{fmt(tol['y_mm'], 2)} mm, ±{fmt(tol['theta_deg'], 2)} deg)"),
+        ("guarantee (Fig. 11)", d["guarantee"]),
+        ("recommended spread", f"{fmt(d['recommended_spread_mm'], 1)} mm"),
+    ]
+    w = max(len(k) for k, _ in rows)
+    out = "".join(f"{k:<{w}}  {v}\n" for k, v in rows)
+    out += "\ncorners (best first):\n"
+    out += f"  {'corner':>6} {'alpha':>6} {'scale':>6} {'margin':>7} {'γ':>7}  status\n"
+    for c in d["corners"]:
+        out += (f"  {c['corner_index']:>6} {c['alpha_deg']:>6.1f} {c['scale']:>6.2f} "
+                f"{fmt(c['margin'] if c['margin'] is not None else math.nan, 2):>7} "
+                f"{fmt(c['gamma_deg'] if c['gamma_deg'] is not None else math.nan, 1):>7}  "
+                f"{c['status']}\n")
+    for wmsg in plan.warnings:
+        out += f"warning: {wmsg}\n"
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..io import load_part_spec, load_tool
+
+    x, y, th = parse_numbers("--pose", args.pose, 3, "x,y,theta_deg")
+    ex, ey, et = parse_numbers("--uncertainty", args.uncertainty, 3, "ex,ey,etheta_deg")
+    for name, v in (("--uncertainty", ex), ("--uncertainty", ey), ("--uncertainty", et)):
+        if v < 0:
+            raise InputError(name, args.uncertainty, "three half-widths >= 0")
+    if et >= 90:
+        raise InputError("--uncertainty", args.uncertainty,
+                         "an orientation uncertainty below 90 degrees")
+    spec = load_part_spec(args.part)
+    tool = load_tool(args.tool)
+    mu = tool.mu_contact if tool.mu_contact is not None else 0.0
+    if args.mu_contact is not None:
+        mu = parse_number("--mu-contact", args.mu_contact)
+        if mu < 0:
+            raise InputError("--mu-contact", args.mu_contact, "a friction coefficient >= 0")
+    target = None
+    if args.target_deg is not None:
+        target = math.radians(parse_number("--target-deg", args.target_deg))
+    corner = spec.corner
+    if args.corner is not None:
+        try:
+            corner = int(args.corner)
+        except ValueError:
+            raise InputError("--corner", args.corner, "a vertex index (an integer)") from None
+        try:
+            spec.part.corner(corner, source=True)
+        except InputError as exc:
+            raise InputError("--corner", args.corner, exc.expected) from None
+    if args.plot:
+        plot_dir = Path(args.plot)
+        if plot_dir.exists() and not plot_dir.is_dir():
+            raise InputError("--plot", args.plot, "a folder")
+    plan = plan_push(spec.part, tool.tool, (x, y, math.radians(th)),
+                     (ex, ey, math.radians(et)), mu_contact=mu, target=target, corner=corner)
+    emit(args, plan_to_json(plan), _table(plan))
+    if args.plot:
+        from ..plotting import save_plan_figures
+
+        paths = save_plan_figures(plan, spec.part, tool.tool, args.plot, force=args.force)
+        if not args.json:
+            sys.stderr.write("plots: " + ", ".join(str(p) for p in paths) + "\n")
+    return 0

@@ -1,0 +1,2 @@
+name: plate
+com_mm: [25, 20]

@@ -1,0 +1,2 @@
+name: tool
+finger_radius_mm: 1

@@ -1,0 +1,2 @@
+name: tool
+spread_mm: 0

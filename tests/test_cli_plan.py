@@ -1,0 +1,77 @@
+"""``pushplan plan`` end to end."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conftest import DATA, EXAMPLES
+from pushplan.cli import main
+
+PART = str(EXAMPLES / "parts" / "paper-alpha90-row5.yaml")
+TOOL = str(EXAMPLES / "tools" / "paper-tool.yaml")
+KEYS = {"corner_index", "alpha_deg", "gamma_deg", "push_direction_deg", "tool_start_mm",
+        "push_distance_mm", "final_pose", "theta_f_deg", "margin", "status", "guarantee",
+        "corners"}
+
+
+def test_json_keys(capsys):
+    assert main(["plan", PART, "--tool", TOOL, "--pose", "100,50,10", "--uncertainty", "2,2,5",
+                 "--target-deg", "0", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert KEYS <= set(data)
+    assert data["status"] in ("ok", "no-plan") and data["guarantee"] in ("guaranteed",
+                                                                         "may-fail")
+    assert set(data["final_pose"]) == {"x_mm", "y_mm", "theta_deg"}
+    assert data["final_pose"]["theta_deg"] == pytest.approx(0.0, abs=1e-9)
+    assert len(data["tool_start_mm"]) == 2 and data["corners"][0]["corner_index"] == 0
+
+
+def test_table_and_plots(tmp_path, capsys):
+    out = tmp_path / "plots"
+    assert main(["plan", PART, "--tool", TOOL, "--pose", "0,0,0", "--uncertainty", "1,1,3",
+                 "--plot", str(out)]) == 0
+    assert "push direction" in capsys.readouterr().out
+    names = sorted(p.name for p in out.iterdir())
+    assert names == ["fig4-capture-region.png", "fig8-stage3.png", "push-world.png"]
+    assert all((out / n).read_bytes()[:4] == b"\x89PNG" for n in names)
+    # Refuses to overwrite without --force.
+    assert main(["plan", PART, "--tool", TOOL, "--pose", "0,0,0", "--uncertainty", "1,1,3",
+                 "--plot", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("bad", sorted((DATA / "bad").iterdir()), ids=lambda p: p.name)
+def test_bad_files_exit_2_without_traceback(bad):
+    args = ["plan", PART, "--tool", str(bad)] if "tool" in bad.name else \
+        ["plan", str(bad), "--tool", TOOL]
+    exe = str(Path(sys.executable).parent / "pushplan")
+    proc = subprocess.run([exe, *args, "--pose", "0,0,0",
+                           "--uncertainty", "1,1,1"], capture_output=True, text=True,
+                          timeout=60)
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and str(bad) in lines[0]
+
+
+@pytest.mark.parametrize("args, field", [
+    (["--pose", "0,0"], "--pose"),
+    (["--uncertainty", "1,-1,2"], "--uncertainty"),
+    (["--mu-contact", "-0.1"], "--mu-contact"),
+    (["--corner", "x"], "--corner"),
+    (["--corner", "9"], "--corner"),
+])
+def test_bad_options(args, field, capsys):
+    base = {"--pose": "0,0,0", "--uncertainty": "1,1,1"}
+    opts = dict(zip(args[::2], args[1::2], strict=True))
+    argv = ["plan", PART, "--tool", TOOL]
+    for k, v in {**base, **opts}.items():
+        argv += [f"{k}={v}"]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert field in err and len(err.strip().splitlines()) == 1

@@ -1,0 +1,159 @@
+"""The planner: γ as eq. (16), world-frame numbers by an independent transformation."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import EXAMPLES
+from mason import valid_start
+from pushplan.corner import Corner
+from pushplan.io import load_part_spec, load_tool
+from pushplan.mechanics.guarantee import Guarantee, guaranteed_class, inner_margin
+from pushplan.mechanics.symmetry import best_tool_rotation
+from pushplan.planning import PlanStatus, PushPlan, plan_push, tool_rotations
+from pushplan.reference import TABLE_I, TABLE_I_FINGER_M, TABLE_I_FINGER_N
+from pushplan.tool import Tool
+
+TOOL = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M)
+PARTS = sorted((EXAMPLES / "parts").glob("*.yaml"))
+
+
+def test_vectorised_gamma_equals_best_tool_rotation():
+    corners = [Corner(math.radians(r.alpha_deg), (r.eta_mm, r.xi_mm)) for r in TABLE_I]
+    for c, fast in zip(corners, tool_rotations(corners, TOOL), strict=True):
+        ref = best_tool_rotation(c, TOOL)
+        assert fast.status is ref.status
+        assert fast.gamma == pytest.approx(ref.gamma, abs=1e-10)
+        assert fast.theta_f == pytest.approx(ref.theta_f, abs=1e-10)
+
+
+def _rot(a):
+    return np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+
+
+def _check_world(plan: PushPlan, part, pose, target):
+    """Independent check with plain rotation matrices: the final pose puts the corner's two
+    facets on the fingers at the tool's end position, at the required orientation."""
+    outline = np.asarray(part.outline)
+    i = [k for k, s in enumerate(part.source_index) if s == plan.corner_index][0]
+    n = len(outline)
+    fp = plan.final_pose
+    world = outline @ _rot(fp.theta).T + [fp.x, fp.y]
+    c, cm, cn = world[i], world[(i + 1) % n], world[(i - 1) % n]
+    psi = plan.psi
+    # The tool frame at the end: origin at path_end, x_G = (sin psi, -cos psi).
+    g_rot = _rot(psi - math.pi / 2)
+    fingers = np.array([plan.finger_n, plan.finger_m]) @ g_rot.T + plan.path_end
+    assert np.allclose(plan.path_end, np.asarray(plan.path_start) + plan.push_distance
+                       * np.array([math.cos(psi), math.sin(psi)]))
+    r = plan.finger_radius
+    for f, a, b in ((fingers[1], c, cm), (fingers[0], c, cn)):
+        d = b - a
+        # Signed distance of the finger centre from the facet line (outside positive) = r.
+        dist = ((f - a)[0] * d[1] - (f - a)[1] * d[0]) / np.hypot(*d)
+        assert dist == pytest.approx(r, abs=1e-6)
+        s = np.dot(f - a, d) / np.dot(d, d)
+        assert 0.0 <= s <= 1.0  # the contact lies on the facet
+    # Orientation: the M facet's angle in the world is theta_f from x_G.
+    ang = math.atan2(*(cm - c)[::-1])
+    assert math.remainder(ang - (psi - math.pi / 2) - plan.theta_f, 2 * math.pi) == \
+        pytest.approx(0.0, abs=1e-9)
+    if target is not None:
+        assert math.remainder(fp.theta - target, 2 * math.pi) == pytest.approx(0.0, abs=1e-9)
+    # The start: the nominal vertex in the tool's start frame is the plan's (C_x, theta_0).
+    start = np.asarray(pose[:2]) + _rot(pose[2]) @ np.asarray(
+        part.corner(i, plan.finger_radius).effective_vertex)
+    local = _rot(psi - math.pi / 2).T @ (start - np.asarray(plan.path_start))
+    assert local[0] == pytest.approx(plan.nominal[0], abs=1e-9)
+    # Every part position in the set starts ahead of the fingers.
+    ex, ey, et = plan.uncertainty
+    for dth in np.linspace(-et, et, 9):
+        for dx in (-ex, ex):
+            for dy in (-ey, ey):
+                w = outline @ _rot(pose[2] + dth).T + [pose[0] + dx, pose[1] + dy]
+                y = (w - plan.path_start) @ np.array([math.cos(psi), math.sin(psi)])
+                assert np.min(y) > max(plan.finger_n[1], plan.finger_m[1]) + r
+
+
+@pytest.mark.parametrize("path", PARTS, ids=[p.stem for p in PARTS])
+@pytest.mark.parametrize("target", [0.0, None], ids=["omega0", "free"])
+def test_plan_for_every_example_part(path, target):
+    spec = load_part_spec(path)
+    tool = load_tool(EXAMPLES / "tools" / "paper-tool.yaml")
+    # With omega = 0 the part must turn by 5 deg; free: the planner picks the turn.
+    pose = (120.0, -40.0, math.radians(5.0 if target is not None else 25.0))
+    unc = (1.0, 1.0, math.radians(3.0))
+    plan = plan_push(spec.part, tool.tool, pose, unc, mu_contact=0.3, target=target,
+                     corner=spec.corner)
+    _check_world(plan, spec.part, pose, target)
+    if target is None or plan.ok:
+        assert plan.status is PlanStatus.OK, plan.ranking
+        assert plan.scale >= 1.0 and plan.margin > 0
+    else:
+        # The alpha = 60 deg parts with the CoM far out (Table I rows 1, 3) leave the paper's
+        # narrow tool too little room at the fixed turn; the plan says how much fits.
+        assert 0 <= plan.scale < 1 and plan.tolerated[0] == pytest.approx(plan.scale * unc[0])
+    assert math.isfinite(plan.push_distance) and plan.push_distance > 0
+    assert PushPlan.from_dict(plan.to_dict()).final_pose == plan.final_pose
+
+
+def test_whole_uncertainty_set_obeys_mason_rule():
+    # Sample the world uncertainty box, map each pose independently to (C_x, theta), and
+    # check it with the independent Mason implementation (finite facets).
+    spec = load_part_spec(EXAMPLES / "parts" / "paper-alpha90-row5.yaml")
+    pose = (50.0, 30.0, math.radians(-20.0))
+    unc = (2.0, 1.5, math.radians(6.0))
+    plan = plan_push(spec.part, TOOL, pose, unc, mu_contact=0.3, target=math.radians(10))
+    assert plan.ok
+    pc = spec.part.corner(plan.corner_index, source=True)
+    rng = np.random.default_rng(3)
+    k = 3000
+    x = pose[0] + rng.uniform(-unc[0], unc[0], k)
+    y = pose[1] + rng.uniform(-unc[1], unc[1], k)
+    th = pose[2] + rng.uniform(-unc[2], unc[2], k)
+    v = np.stack([x, y], 1) + np.einsum("kij,j->ki", np.stack(
+        [np.stack([np.cos(th), -np.sin(th)], -1), np.stack([np.sin(th), np.cos(th)], -1)], 1),
+        np.asarray(pc.vertex))
+    u = np.array([math.sin(plan.psi), -math.cos(plan.psi)])
+    cx = (v - plan.path_start) @ u
+    vt = th + pc.frame.theta - plan.psi + math.pi / 2
+    ok = valid_start(cx, vt, pc.alpha, pc.com_p, plan.finger_n, plan.finger_m, 0.3,
+                     lengths=(pc.length_m, pc.length_n))
+    assert np.all(ok)
+
+
+def test_no_plan_reports_the_tolerated_uncertainty():
+    spec = load_part_spec(EXAMPLES / "parts" / "paper-alpha90-row5.yaml")
+    plan = plan_push(spec.part, TOOL, (0, 0, 0), (15.0, 15.0, math.radians(30)), mu_contact=0.0,
+                     target=0.0)
+    assert plan.status is PlanStatus.NO_PLAN
+    assert 0 < plan.scale < 1
+    # At the tolerated uncertainty a plan exists.
+    tol = plan.tolerated
+    again = plan_push(spec.part, TOOL, (0, 0, 0), tuple(0.97 * t for t in tol), mu_contact=0.0,
+                      target=0.0)
+    assert again.ok
+
+
+def test_guarantee_by_icr_half_planes():
+    # Independent: the CoM on the inner sides of the two normal lines through the fingers.
+    c = Corner(math.radians(90), (39.6, 30.2))
+    n, m = TOOL.n, TOOL.m
+    from pushplan.mechanics.stage3 import com_path, vertex_position
+
+    th = np.radians(np.linspace(5, 85, 81))
+    cv = vertex_position(th, c.alpha, n, m)
+    t = com_path(th, c.alpha, c.com, n, m)
+    # Normal through M is perpendicular to the M facet; the inner side contains C.
+    dm = np.stack([np.cos(th), np.sin(th)], -1)
+    dn = np.stack([np.cos(th + c.alpha), np.sin(th + c.alpha)], -1)
+    side_m = np.sign(np.sum((t - m) * dm, -1)) == np.sign(np.sum((cv - m) * dm, -1))
+    side_n = np.sign(np.sum((t - n) * dn, -1)) == np.sign(np.sum((cv - n) * dn, -1))
+    assert np.array_equal(inner_margin(th, c, n, m) > 0, side_m & side_n)
+    res = guaranteed_class(c, n, m)
+    assert res.status is Guarantee.MAY_FAIL and res.leaves
+    inside = guaranteed_class(c, n, m, (math.radians(38), math.radians(41)))
+    assert inside.status is Guarantee.GUARANTEED
