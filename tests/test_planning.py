@@ -11,7 +11,7 @@ from pushplan.corner import Corner
 from pushplan.io import load_part_spec, load_tool
 from pushplan.mechanics.guarantee import Guarantee, guaranteed_class, inner_margin
 from pushplan.mechanics.symmetry import best_tool_rotation
-from pushplan.planning import PlanStatus, PushPlan, plan_push, tool_rotations
+from pushplan.planning import PlanStatus, PushPlan, plan_push
 from pushplan.reference import TABLE_I, TABLE_I_FINGER_M, TABLE_I_FINGER_N
 from pushplan.tool import Tool
 from tests.conftest import EXAMPLES
@@ -21,13 +21,22 @@ TOOL = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M)
 PARTS = sorted((EXAMPLES / "parts").glob("*.yaml"))
 
 
-def test_vectorised_gamma_equals_best_tool_rotation():
+def test_vectorised_gamma_roots_equal_scipy_brentq():
+    # The vectorised Illinois iteration against scipy's Brent root finder on the same d(γ).
+    from scipy.optimize import brentq
+
+    from pushplan.mechanics.symmetry import best_tool_rotations, signed_symmetry
+
     corners = [Corner(math.radians(r.alpha_deg), (r.eta_mm, r.xi_mm)) for r in TABLE_I]
-    for c, fast in zip(corners, tool_rotations(corners, TOOL), strict=True):
+    for c, fast in zip(corners, best_tool_rotations(corners, TOOL), strict=True):
         ref = best_tool_rotation(c, TOOL)
         assert fast.status is ref.status
-        assert fast.gamma == pytest.approx(ref.gamma, abs=1e-10)
-        assert fast.theta_f == pytest.approx(ref.theta_f, abs=1e-10)
+        for root in fast.candidates:
+            def d(x, c=c):
+                return float(signed_symmetry(np.array([x]), c.alpha, c.com, TOOL.n,
+                                             TOOL.m)[0][0])
+            exact = brentq(d, root - 1e-3, root + 1e-3, xtol=1e-14)
+            assert root == pytest.approx(exact, abs=1e-10)
 
 
 def _rot(a):

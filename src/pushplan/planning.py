@@ -45,19 +45,11 @@ from .mechanics.guarantee import Guarantee, guaranteed_class, two_contact_positi
 from .mechanics.stage2 import CaptureRegion, capture_region, contact_bound, recommended_spread
 from .mechanics.stage3 import (
     Stage3Result,
-    Stage3Status,
-    analyze_stage3,
     com_path,
-    final_orientation,
     trig_coefficients,
     vertex_position,
 )
-from .mechanics.symmetry import (
-    MIN_DOMAIN,
-    RotationStatus,
-    ToolRotationResult,
-    signed_symmetry,
-)
+from .mechanics.symmetry import RotationStatus, ToolRotationResult, best_tool_rotations
 from .part import Part, PartCorner
 from .tool import Tool
 
@@ -66,7 +58,6 @@ __all__ = [
     "CornerRank",
     "PushPlan",
     "plan_push",
-    "tool_rotations",
     "push_distance_bound",
     "stage2_distance",
     "check_uncertainty",
@@ -239,84 +230,6 @@ class PushPlan:
 
 
 # --------------------------------------------------------------------------- tool rotation
-
-def tool_rotations(corners: list[Corner], tool: Tool, *, min_domain: float = MIN_DOMAIN,
-                   samples: int = _GAMMA_SAMPLES) -> list[ToolRotationResult]:
-    """The best tool rotation γ (eq. 16) for several corners at once.
-
-    The same criterion and selection as :func:`pushplan.mechanics.symmetry.best_tool_rotation`
-    (sample the signed d(γ) on ``samples`` rotations in (−π/2, π/2), refine each sign change
-    inside a run of domains at least ``min_domain`` wide, keep the stable root with the
-    deepest minimum, else the stable sample with the smallest d), but vectorised over the
-    corners and refined by a vectorised Illinois iteration instead of scipy's Brent, so
-    that planning needs no scipy import.
-
-    Returns
-    -------
-    list of ToolRotationResult
-    """
-    if not corners:
-        return []
-    base = tool.rotated(0.0)
-    n0, m0 = base.n, base.m
-    alpha = np.array([c.alpha for c in corners])
-    com = np.array([c.com for c in corners])
-    g = np.linspace(-math.pi / 2, math.pi / 2, samples)
-    # signed_symmetry broadcasts over α and the CoM as well (numpy all through).
-    sd, width = signed_symmetry(g[None, :], alpha[:, None], com[:, None, :],  # type: ignore[arg-type]
-                                n0, m0)
-    valid = np.isfinite(sd) & (width >= min_domain)
-    pair = valid[:, :-1] & valid[:, 1:] & (sd[:, :-1] * sd[:, 1:] <= 0)
-    ci, gi = np.nonzero(pair)
-    a = g[gi].copy()
-    b = g[gi + 1].copy()
-    fa = sd[ci, gi].copy()
-    fb = sd[ci, gi + 1].copy()
-    exact = fa == 0
-    roots = np.where(exact, a, np.nan)
-    keep = ~exact & (fb != 0)
-    if np.any(keep):
-        ci_k, a_k, b_k, fa_k, fb_k = ci[keep], a[keep], b[keep], fa[keep], fb[keep]
-        done = np.zeros(a_k.shape, dtype=bool)
-        for _ in range(60):
-            x = b_k - fb_k * (b_k - a_k) / (fb_k - fa_k)
-            bad = ~(np.isfinite(x) & (x >= np.minimum(a_k, b_k)) & (x <= np.maximum(a_k, b_k)))
-            x = np.where(bad, 0.5 * (a_k + b_k), x)
-            fx, _ = signed_symmetry(x, alpha[ci_k], com[ci_k], n0, m0)  # type: ignore[arg-type]
-            flip = fx * fb_k < 0  # the root lies between b and x: b becomes the other end
-            a_k = np.where(done, a_k, np.where(flip, b_k, a_k))
-            fa_k = np.where(done, fa_k, np.where(flip, fb_k, 0.5 * fa_k))  # Illinois
-            b_k = np.where(done, b_k, x)
-            fb_k = np.where(done, fb_k, fx)
-            done |= (np.abs(b_k - a_k) < 1e-14) | (fb_k == 0)
-            if np.all(done):
-                break
-        roots[keep] = b_k
-    out: list[ToolRotationResult] = []
-    for k, corner in enumerate(corners):
-        rk = [float(r) for r in roots[ci == k] if np.isfinite(r)]
-        results = [(r, analyze_stage3(corner, base.rotated(r))) for r in rk]
-        stable = [(r, s) for r, s in results if s.status is Stage3Status.STABLE]
-        if stable:
-            gamma, res = max(stable, key=lambda rs: rs[1].depth)
-            out.append(ToolRotationResult(RotationStatus.BALANCED, gamma, res.symmetry,
-                                          res.theta_f, res, tuple(rk), min_domain))
-            continue
-        nk = rotate(np.broadcast_to(n0, g.shape + (2,)), g)
-        mk = rotate(np.broadcast_to(m0, g.shape + (2,)), g)
-        tf = final_orientation(corner.alpha, corner.com, nk, mk)
-        ok = valid[k] & np.isfinite(tf)
-        if not np.any(ok):
-            zero = analyze_stage3(corner, base)
-            out.append(ToolRotationResult(RotationStatus.NONE, math.nan, math.nan, math.nan,
-                                          zero, tuple(rk), min_domain))
-            continue
-        i = int(np.argmin(np.where(ok, np.abs(sd[k]), np.inf)))
-        res = analyze_stage3(corner, base.rotated(float(g[i])))
-        out.append(ToolRotationResult(RotationStatus.UNBALANCED, float(g[i]), res.symmetry,
-                                      res.theta_f, res, tuple(rk), min_domain))
-    return out
-
 
 # ------------------------------------------------------------------------- push distance
 
@@ -680,7 +593,7 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
     if not usable:
         raise InputError("corner", outside, "a convex corner with the centre of mass inside "
                          "its wedge")
-    rots = tool_rotations([pc.corner for pc in usable], base)
+    rots = best_tool_rotations([pc.corner for pc in usable], base)
     rho = part.radius() + r
     cands: list[_Candidate] = []
     for pc, rot in zip(usable, rots, strict=True):

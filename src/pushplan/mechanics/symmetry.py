@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import enum
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -30,6 +31,7 @@ from .stage3 import (
     _final_orientation_details,
     analyze_stage3,
     com_height,
+    final_orientation,
     orientation_domain,
 )
 
@@ -39,6 +41,7 @@ __all__ = [
     "signed_symmetry",
     "stability_margin",
     "best_tool_rotation",
+    "best_tool_rotations",
 ]
 
 #: Default smallest domain width (radians) a candidate rotation must keep.
@@ -58,7 +61,7 @@ class RotationStatus(enum.Enum):
     NONE = "none"
 
 
-def signed_symmetry(gamma: ArrayLike, alpha: float, com: ArrayLike, finger_n: ArrayLike,
+def signed_symmetry(gamma: ArrayLike, alpha: ArrayLike, com: ArrayLike, finger_n: ArrayLike,
                     finger_m: ArrayLike) -> tuple[FloatArray, FloatArray]:
     """ᴳT_y(ϑ_h) − ᴳT_y(ϑ_l) (eq. 16 before the absolute value) and the domain width.
 
@@ -66,7 +69,7 @@ def signed_symmetry(gamma: ArrayLike, alpha: float, com: ArrayLike, finger_n: Ar
     ----------
     gamma : array_like, shape (k,)
         Tool rotations (radians), applied to both fingers about the origin of G.
-    alpha, com : the corner.
+    alpha, com : the corner(s); they broadcast against ``gamma`` (shapes (...), (..., 2)).
     finger_n, finger_m : array_like, shape (2,)
         The fingers at γ = 0.
 
@@ -152,9 +155,10 @@ def best_tool_rotation(corner: Corner, tool: Tool, *, min_domain: float = MIN_DO
 
     The signed d(γ) is sampled on ``samples`` rotations in ``gamma_range``; every sign
     change inside a run of rotations with a domain at least ``min_domain`` wide is refined by
-    Brent's root finder. Among the roots with a stable ϑ_f, the one with the deepest
-    minimum (the largest stability margin) wins; if there is none, the sampled rotation with
-    the smallest d and a stable ϑ_f is returned with the status UNBALANCED.
+    a bracketing root finder (:func:`best_tool_rotations`). Among the roots with a stable
+    ϑ_f, the one with the deepest minimum (the largest stability margin) wins; if there is
+    none, the sampled rotation with the smallest d and a stable ϑ_f is returned with the
+    status UNBALANCED.
 
     Parameters
     ----------
@@ -173,51 +177,17 @@ def best_tool_rotation(corner: Corner, tool: Tool, *, min_domain: float = MIN_DO
     >>> r.status.value, round(math.degrees(r.gamma), 1)  # Table I, row 5: 14.8
     ('balanced', 15.3)
     """
-    from scipy.optimize import brentq
-
     if criterion not in ("symmetry", "margin"):
         raise ValueError(f"criterion: expected 'symmetry' or 'margin', got {criterion!r}")
     base = tool.rotated(0.0)
-    n0, m0 = base.n, base.m
-    g = np.linspace(gamma_range[0], gamma_range[1], samples)
-    sd, width = signed_symmetry(g, corner.alpha, corner.com, n0, m0)
-    valid = np.isfinite(sd) & (width >= min_domain)
     if criterion == "margin":
+        g = np.linspace(gamma_range[0], gamma_range[1], samples)
+        sd, width = signed_symmetry(g, corner.alpha, corner.com, base.n, base.m)
+        valid = np.isfinite(sd) & (width >= min_domain)
         return _max_margin(corner, base, g, valid, min_domain)
 
-    def f(x: float) -> float:
-        return float(signed_symmetry(np.array([x]), corner.alpha, corner.com, n0, m0)[0][0])
-
-    roots: list[float] = []
-    for i in range(samples - 1):
-        if valid[i] and valid[i + 1] and sd[i] * sd[i + 1] <= 0:
-            if sd[i] == 0:
-                roots.append(float(g[i]))
-            elif sd[i + 1] != 0:
-                roots.append(float(brentq(f, g[i], g[i + 1], xtol=1e-13)))
-    results = [(r, analyze_stage3(corner, base.rotated(r))) for r in roots]
-    stable = [(r, s) for r, s in results if s.status is Stage3Status.STABLE]
-    if stable:
-        gamma, res = max(stable, key=lambda rs: rs[1].depth)
-        status = RotationStatus.BALANCED
-    else:
-        order = np.argsort(np.where(valid, np.abs(sd), np.inf))
-        found: tuple[float, Stage3Result] | None = None
-        for i in order[: min(samples, 200)]:
-            if not valid[i]:
-                break
-            s = analyze_stage3(corner, base.rotated(float(g[i])))
-            if s.status is Stage3Status.STABLE:
-                found = (float(g[i]), s)
-                break
-        if found is None:
-            zero = analyze_stage3(corner, base)
-            return ToolRotationResult(RotationStatus.NONE, math.nan, math.nan, math.nan, zero,
-                                      tuple(roots), min_domain)
-        gamma, res = found
-        status = RotationStatus.UNBALANCED
-    return ToolRotationResult(status, gamma, res.symmetry, res.theta_f, res, tuple(roots),
-                              min_domain)
+    return best_tool_rotations([corner], base, min_domain=min_domain,
+                               gamma_range=gamma_range, samples=samples)[0]
 
 
 def _max_margin(corner: Corner, base: Tool, g: FloatArray, valid: NDArray[np.bool_],
@@ -248,3 +218,80 @@ def _max_margin(corner: Corner, base: Tool, g: FloatArray, valid: NDArray[np.boo
     s = analyze_stage3(corner, base.rotated(gamma))
     return ToolRotationResult(RotationStatus.MAX_MARGIN, gamma, s.symmetry, s.theta_f, s, (),
                               min_domain, "margin")
+
+
+def best_tool_rotations(corners: Sequence[Corner], tool: Tool, *,
+                        min_domain: float = MIN_DOMAIN,
+                        gamma_range: tuple[float, float] = (-math.pi / 2, math.pi / 2),
+                        samples: int = 1801) -> list[ToolRotationResult]:
+    """The best tool rotation γ (eq. 16) for several corners at once.
+
+    Samples the signed d(γ) on ``samples`` rotations in ``gamma_range``, refines every sign
+    change inside a run of domains at least ``min_domain`` wide by a vectorised Illinois
+    (regula falsi) iteration, keeps the stable root with the deepest minimum, else the
+    stable sample with the smallest d (status UNBALANCED). Vectorised over the corners, and
+    numpy only (planning needs no scipy import).
+
+    Returns
+    -------
+    list of ToolRotationResult
+    """
+    if not corners:
+        return []
+    base = tool.rotated(0.0)
+    n0, m0 = base.n, base.m
+    alpha = np.array([c.alpha for c in corners])
+    com = np.array([c.com for c in corners])
+    g = np.linspace(gamma_range[0], gamma_range[1], samples)
+    sd, width = signed_symmetry(g[None, :], alpha[:, None], com[:, None, :], n0, m0)
+    valid = np.isfinite(sd) & (width >= min_domain)
+    pair = valid[:, :-1] & valid[:, 1:] & (sd[:, :-1] * sd[:, 1:] <= 0)
+    ci, gi = np.nonzero(pair)
+    a = g[gi].copy()
+    b = g[gi + 1].copy()
+    fa = sd[ci, gi].copy()
+    fb = sd[ci, gi + 1].copy()
+    exact = fa == 0
+    roots = np.where(exact, a, np.nan)
+    keep = ~exact & (fb != 0)
+    if np.any(keep):
+        ci_k, a_k, b_k, fa_k, fb_k = ci[keep], a[keep], b[keep], fa[keep], fb[keep]
+        done = np.zeros(a_k.shape, dtype=bool)
+        for _ in range(60):
+            x = b_k - fb_k * (b_k - a_k) / (fb_k - fa_k)
+            bad = ~(np.isfinite(x) & (x >= np.minimum(a_k, b_k)) & (x <= np.maximum(a_k, b_k)))
+            x = np.where(bad, 0.5 * (a_k + b_k), x)
+            fx, _ = signed_symmetry(x, alpha[ci_k], com[ci_k], n0, m0)
+            flip = fx * fb_k < 0  # the root lies between b and x: b becomes the other end
+            a_k = np.where(done, a_k, np.where(flip, b_k, a_k))
+            fa_k = np.where(done, fa_k, np.where(flip, fb_k, 0.5 * fa_k))  # Illinois
+            b_k = np.where(done, b_k, x)
+            fb_k = np.where(done, fb_k, fx)
+            done |= (np.abs(b_k - a_k) < 1e-14) | (fb_k == 0)
+            if np.all(done):
+                break
+        roots[keep] = b_k
+    out: list[ToolRotationResult] = []
+    for k, corner in enumerate(corners):
+        rk = [float(r) for r in roots[ci == k] if np.isfinite(r)]
+        results = [(r, analyze_stage3(corner, base.rotated(r))) for r in rk]
+        stable = [(r, s) for r, s in results if s.status is Stage3Status.STABLE]
+        if stable:
+            gamma, res = max(stable, key=lambda rs: rs[1].depth)
+            out.append(ToolRotationResult(RotationStatus.BALANCED, gamma, res.symmetry,
+                                          res.theta_f, res, tuple(rk), min_domain))
+            continue
+        nk = rotate(np.broadcast_to(n0, g.shape + (2,)), g)
+        mk = rotate(np.broadcast_to(m0, g.shape + (2,)), g)
+        tf = final_orientation(corner.alpha, corner.com, nk, mk)
+        ok = valid[k] & np.isfinite(tf)
+        if not np.any(ok):
+            zero = analyze_stage3(corner, base)
+            out.append(ToolRotationResult(RotationStatus.NONE, math.nan, math.nan, math.nan,
+                                          zero, tuple(rk), min_domain))
+            continue
+        i = int(np.argmin(np.where(ok, np.abs(sd[k]), np.inf)))
+        res = analyze_stage3(corner, base.rotated(float(g[i])))
+        out.append(ToolRotationResult(RotationStatus.UNBALANCED, float(g[i]), res.symmetry,
+                                      res.theta_f, res, tuple(rk), min_domain))
+    return out
