@@ -18,6 +18,11 @@ from .mechanics.stage3 import Stage3Result, com_height, com_path, vertex_positio
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
 
+    from .mechanics.stage2 import CaptureRegion
+    from .part import Part
+    from .planning import PushPlan
+    from .tool import Tool
+
 __all__ = [
     "pyplot",
     "plot_com_path",
@@ -25,6 +30,10 @@ __all__ = [
     "plot_stage3",
     "save_stage3_figure",
     "save_figure",
+    "plot_capture_region",
+    "plot_uncertainty_set",
+    "plot_push_world",
+    "save_plan_figures",
 ]
 
 
@@ -45,6 +54,12 @@ def _axes(ax: Any) -> Any:
         plt = pyplot()
         _, ax = plt.subplots(figsize=(5, 4))
     return ax
+
+
+def _xy(p: Any) -> tuple[float, float]:
+    """A point as a pair of floats (for matplotlib's typed text/annotate)."""
+    a = np.asarray(p, dtype=float)
+    return float(a[0]), float(a[1])
 
 
 def _theta_grid(r: Stage3Result, num: int = 400) -> np.ndarray:
@@ -166,3 +181,201 @@ def save_stage3_figure(r: Stage3Result, path: str | os.PathLike[str], *,
         if res.stage3.stable:
             better = res.stage3
     save_figure(plot_stage3(r, better), path, force=force)
+
+
+def plot_conventions(ax: Axes | None = None, *, alpha: float = math.radians(100),
+                     com: tuple[float, float] = (39.6, 30.2), theta: float = math.radians(35),
+                     gamma: float = math.radians(15)) -> Axes:
+    """The conventions figure: frames G and P, fingers N and M, ϑ, (η_T, ξ_T) and γ.
+
+    Drawn with the stage-3 kinematics (eqs. 10–12), so the picture is a real configuration:
+    the part touches both fingers at the orientation ``theta``.
+    """
+    from matplotlib.patches import Arc, FancyArrowPatch, Polygon
+
+    from .geometry import rotate, unit
+
+    ax = _axes(ax)
+    n0, m0 = np.array([-28.5, -2.5]), np.array([29.4, -2.5])
+    n, m = rotate(n0, gamma), rotate(m0, gamma)
+    c = vertex_position(theta, alpha, n, m)
+    um, un = unit(theta), unit(theta + alpha)
+    far = 110.0
+    part = Polygon([c, c + far * um, c + far * um + far * un, c + far * un], closed=True,
+                   fc="0.92", ec="0.3", lw=1.2)
+    ax.add_patch(part)
+    t = c + rotate(com, theta)
+    # Frame G.
+    kw: dict[str, Any] = dict(arrowstyle="-|>", mutation_scale=12, lw=1.5)
+    ax.add_patch(FancyArrowPatch((0, 0), (30, 0), color="k", **kw))
+    ax.add_patch(FancyArrowPatch((0, 0), (0, 30), color="k", **kw))
+    ax.text(24, 3, "x_G", fontsize=9)
+    ax.text(-9, 31, "y_G (push)", fontsize=9)
+    # Fingers at γ = 0 (faint) and after γ.
+    ax.plot(*np.array([n0, m0]).T, "o", mfc="none", mec="0.6", ms=8)
+    ax.plot(*np.array([n, m]).T, "o", color="C0", ms=8)
+    ax.annotate("N (left)", (float(n[0]), float(n[1])), xytext=(-44, -14),
+                textcoords="offset points", fontsize=9)
+    ax.annotate("M (right)", (float(m[0]), float(m[1])), xytext=(6, -14),
+                textcoords="offset points", fontsize=9)
+    ax.add_patch(Arc((0, 0), 2 * float(np.hypot(*m0)), 2 * float(np.hypot(*m0)), theta1=-5,
+                     theta2=math.degrees(gamma) - 5, color="C0", lw=1))
+    ax.text(float(m[0]) + 3, float(m[1]) - 12, "γ > 0: counter-clockwise", color="C0",
+            fontsize=8)
+    # Frame P at C.
+    ax.add_patch(FancyArrowPatch(tuple(c), tuple(c + 30 * um), color="C3", **kw))
+    ax.add_patch(FancyArrowPatch(tuple(c), tuple(c + 30 * unit(theta + math.pi / 2)),
+                                 color="C3", **kw))
+    ax.text(*_xy(c + 33 * um), "x_P", color="C3", fontsize=9)
+    ax.text(*_xy(c + 33 * unit(theta + math.pi / 2)), "y_P", color="C3", fontsize=9)
+    ax.plot([c[0], c[0] + 35], [c[1], c[1]], ":", color="C3", lw=1)
+    ax.add_patch(Arc(tuple(c), 40, 40, theta1=0, theta2=math.degrees(theta), color="C3"))
+    ax.text(c[0] + 22, c[1] + 2, "ϑ", color="C3", fontsize=11)
+    ax.add_patch(Arc(tuple(c), 24, 24, theta1=math.degrees(theta),
+                     theta2=math.degrees(theta + alpha), color="0.3"))
+    ax.text(*_xy(c + 15 * unit(theta + alpha / 2)), "α", fontsize=11)
+    foot = c + com[0] * um
+    ax.plot([c[0], foot[0], t[0]], [c[1], foot[1], t[1]], "--", color="C2", lw=1)
+    ax.text(*_xy(c + 0.6 * com[0] * um + 7 * unit(theta - math.pi / 2)), "η_T", color="C2")
+    ax.text(*_xy(0.5 * (foot + t) + 3 * um), "ξ_T", color="C2")
+    ax.plot(*t, "*", color="C2", ms=12)
+    ax.text(t[0] + 3, t[1] + 3, "T (CoM)", color="C2", fontsize=9)
+    ax.plot(*c, "ks", ms=5)
+    ax.text(c[0] + 3, c[1] - 8, "C (pushed vertex)", fontsize=9)
+    ax.set_xlim(-70, 90)
+    ax.set_ylim(-45, 95)
+    ax.set_aspect("equal")
+    ax.set_title("pushplan conventions: tool frame G, part frame P")
+    ax.set_xlabel("mm")
+    return ax
+
+
+def plot_capture_region(region: CaptureRegion, ax: Axes | None = None, *,
+                        frictionless: bool = True, color: str = "C0") -> Axes:
+    """Fig. 4: the capture region in the (C_x, ϑ) plane (eqs. 2–7).
+
+    The region for the region's μ_c is drawn solid and, with ``frictionless``, the region
+    for μ_c = 0 dashed, as in the paper.
+    """
+    ax = _axes(ax)
+    sets = [(region, "-", f"μ_c = {region.mu_contact:g}")]
+    if frictionless and region.mu_contact > 0:
+        sets.append((region.frictionless(), "--", "μ_c = 0"))
+    for reg, style, label in sets:
+        for k, poly in enumerate(reg.polygons()):
+            ax.plot(poly[:, 0], np.degrees(poly[:, 1]), style, color=color,
+                    label=label if k == 0 else None)
+    ax.axvline(region.finger_n[0], color="0.6", lw=0.8, ls=":")
+    ax.axvline(region.finger_m[0], color="0.6", lw=0.8, ls=":")
+    ax.set_xlabel("C_x [mm]")
+    ax.set_ylabel("ϑ [deg]")
+    ax.set_title("Fig. 4: the capture region of stage 2")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def _plan_geometry(plan: PushPlan, part: Part, tool: Tool) -> tuple[Any, Any]:
+    from .mechanics.stage2 import capture_region
+
+    pc = part.corner(plan.corner_index, tool.finger_radius, source=True)
+    reg = capture_region(pc, tool.rotated(0.0).rotated(plan.gamma), plan.mu_contact)
+    return pc, reg
+
+
+def plot_uncertainty_set(plan: PushPlan, part: Part, ax: Axes | None = None, *,
+                         color: str = "C3", num: int = 61) -> Axes:
+    """The plan's uncertainty set mapped exactly into (C_x, ϑ) of the chosen corner."""
+    from .geometry import rotate
+
+    ax = _axes(ax)
+    pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
+    ex, ey, et = plan.uncertainty
+    psi = plan.psi
+    u = np.array([math.sin(psi), -math.cos(psi)])
+    th = plan.pose.theta + np.linspace(-et, et, num)
+    g = np.asarray(plan.path_start)
+    c = (rotate(np.asarray(pc.effective_vertex), th) + np.array([plan.pose.x, plan.pose.y])
+         - g) @ u
+    w = ex * abs(u[0]) + ey * abs(u[1])
+    vt = np.degrees(th + pc.frame.theta - psi + math.pi / 2)
+    xs = np.concatenate([c - w, (c + w)[::-1], [c[0] - w]])
+    ys = np.concatenate([vt, vt[::-1], [vt[0]]])
+    ax.plot(xs, ys, color=color, lw=1.5, label="uncertainty set")
+    ax.plot(*plan.nominal[:1], math.degrees(plan.nominal[1]), "+", color=color, ms=10)
+    ax.legend(fontsize=8)
+    return ax
+
+
+def plot_push_world(plan: PushPlan, part: Part, ax: Axes | None = None) -> Axes:
+    """The part and the tool at the start and at the end of the push, in the world frame."""
+    from .geometry import Pose
+
+    ax = _axes(ax)
+    outline = part.vertices
+    closed = np.vstack([outline, outline[:1]])
+    ex, ey, et = plan.uncertainty
+    for dth in (-et, et):
+        p = Pose(plan.pose.x, plan.pose.y, plan.pose.theta + dth).apply(closed)
+        ax.plot(p[:, 0], p[:, 1], color="0.75", lw=0.8)
+    start = plan.pose.apply(closed)
+    end = plan.final_pose.apply(closed)
+    ax.fill(start[:, 0], start[:, 1], color="C0", alpha=0.25, label="part at the start")
+    ax.fill(end[:, 0], end[:, 1], color="C2", alpha=0.35, label="part at the end")
+    for pose, col in ((plan.pose, "C0"), (plan.final_pose, "C2")):
+        t = pose.apply(np.asarray(part.com))
+        ax.plot(t[0], t[1], "*", color=col, ms=9)
+    r = max(plan.finger_radius, 1.0)
+    for travelled, col in ((0.0, "C0"), (plan.push_distance, "C2")):
+        if not math.isfinite(travelled):
+            continue
+        for f in plan.fingers_world(travelled):
+            ax.add_patch(_circle((float(f[0]), float(f[1])), r, col))
+            ax.plot(float(f[0]), float(f[1]), "o", color=col, ms=5, mfc="none")
+    s, e = np.asarray(plan.path_start), np.asarray(plan.path_end)
+    if np.all(np.isfinite(e)):
+        ax.annotate("", xy=(float(e[0]), float(e[1])), xytext=(float(s[0]), float(s[1])),
+                    arrowprops={"arrowstyle": "->", "color": "k", "lw": 1})
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    ax.set_title(f"push of corner {plan.corner_index}: ψ = {math.degrees(plan.psi):.1f}°, "
+                 f"γ = {math.degrees(plan.gamma):.1f}°, {plan.push_distance:.0f} mm")
+    ax.legend(fontsize=8, loc="best")
+    return ax
+
+
+def _circle(centre: tuple[float, float], radius: float, color: str) -> Any:
+    pyplot()
+    from matplotlib.patches import Circle
+
+    return Circle(centre, radius, color=color)
+
+
+def save_plan_figures(plan: PushPlan, part: Part, tool: Tool,
+                      folder: str | os.PathLike[str], *, force: bool = False) -> list[str]:
+    """Draw Fig. 4 with the uncertainty set, the world-frame push and Fig. 8 into ``folder``.
+
+    Returns the paths written: ``fig4-capture-region.png``, ``push-world.png`` and
+    ``fig8-stage3.png``.
+    """
+    from .mechanics.stage3 import analyze_stage3
+    from .output import check_output_path
+
+    out = os.fspath(folder)
+    os.makedirs(out, exist_ok=True)
+    names = [os.path.join(out, n) for n in ("fig4-capture-region.png", "push-world.png",
+                                            "fig8-stage3.png")]
+    for n in names:
+        check_output_path(n, force=force, field="--plot")
+    plt = pyplot()
+    pc, reg = _plan_geometry(plan, part, tool)
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    plot_capture_region(reg, ax)
+    plot_uncertainty_set(plan, part, ax)
+    save_figure(fig, names[0], force=force)
+    fig, ax = plt.subplots(figsize=(7, 6))
+    plot_push_world(plan, part, ax)
+    save_figure(fig, names[1], force=force)
+    r = analyze_stage3(pc.corner, tool.rotated(plan.gamma))
+    save_figure(plot_stage3(r), names[2], force=force)
+    return names

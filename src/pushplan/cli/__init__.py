@@ -7,15 +7,16 @@ work. Errors in the user's input print one line and exit with status 2.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Sequence
 
 from ..errors import PushplanError
-from . import analyze, reproduce
+from . import analyze, plan, reproduce
 
 __all__ = ["main"]
 
-_MODULES = (analyze, reproduce)
+_MODULES = (analyze, reproduce, plan)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -41,8 +42,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status."""
+    # The command line uses no pydantic plugins; skipping their entry-point scan saves
+    # start-up time (pydantic reads this when it is first imported, by the file loaders).
+    os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help (0) or a usage error (2), already printed
+        return int(exc.code or 0)
     try:
         status: int = args.func(args)
     except PushplanError as exc:
@@ -54,7 +61,3 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:
         return 0
     return status
-
-
-if __name__ == "__main__":  # pragma: no cover
-    raise SystemExit(main())

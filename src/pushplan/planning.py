@@ -1,0 +1,813 @@
+"""Planning a push under pose uncertainty (Balorda & Bajd 1994, §II and §III, Fig. 4).
+
+Given a part, its nominal pose in the world and the uncertainty ±ε_x, ±ε_y, ±ε_θ of that
+pose, a two-finger tool and the finger friction μ_c, :func:`plan_push` ranks every convex
+corner of the part and, for the best, returns a :class:`PushPlan`: the tool rotation γ
+(eq. 16), the push direction ψ (§III: ψ = ω − ϑ_f + π/2), the tool's start pose and straight
+path in the world, a safe push distance, the final part pose, the margins and whether the
+push is in the guaranteed class (Fig. 11).
+
+What is free, and what the planner decides (``docs/planning.md``):
+
+* γ is chosen by eq. (16) for each corner (the most symmetric, most stable rest) and is not
+  traded for capture margin.
+* With a required final orientation ω of the part (of its body frame B; the corner's x_P,
+  at the angle φ in B, then ends at ω + φ), ψ = ω + φ − ϑ_f + π/2 is fixed by (corner, γ),
+  and so is the nominal orientation ϑ_0 = θ + φ − ψ + π/2 = ϑ_f − (ω − θ) of the corner in
+  the tool frame: the part must turn by ω − θ, and that turn must lie in eq. (7). The only
+  freedom left is the tool's lateral offset across the pushing direction (it slides the
+  uncertainty set along C_x in Fig. 4) and its start distance (any, behind the part).
+* Without ω (``target=None``), ψ is free as well: it places the uncertainty set in ϑ, and
+  the final orientation follows as ω = ψ + ϑ_f − π/2 − φ.
+
+The uncertainty set is mapped exactly into each corner's (C_x, ϑ) plane: ϑ = θ + φ − ψ + π/2
+and C_x = x_G·(R(θ) C'_B + p) − x_G·g, so a rotation of the part about its reference point
+(the origin of its body frame B, the pose's position) also moves the vertex across the push.
+The planner maximises the scale s by which (ε_x, ε_y, ε_θ) can grow with the set still
+inside the capture region; ``status`` is ``ok`` when s >= 1.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ._serialize import SCHEMA_VERSION, from_dict, to_dict
+from .corner import Corner
+from .errors import InputError
+from .geometry import FloatArray, Pose, check_finite, rotate, unit, wrap_angle
+from .mechanics.guarantee import Guarantee, guaranteed_class, two_contact_positions
+from .mechanics.stage2 import CaptureRegion, capture_region, contact_bound, recommended_spread
+from .mechanics.stage3 import (
+    Stage3Result,
+    com_path,
+    trig_coefficients,
+    vertex_position,
+)
+from .mechanics.symmetry import RotationStatus, ToolRotationResult, best_tool_rotations
+from .part import Part, PartCorner
+from .tool import Tool
+
+__all__ = [
+    "PlanStatus",
+    "CornerRank",
+    "PushPlan",
+    "plan_push",
+    "push_distance_bound",
+    "stage2_distance",
+    "check_uncertainty",
+    "plan_to_json",
+    "SCALE_MAX",
+]
+
+#: The largest uncertainty scale the planner reports (the set fits SCALE_MAX times over).
+SCALE_MAX = 20.0
+#: Orientation tolerance (radians) to which the push distance bound settles the part.
+SETTLE_TOLERANCE = math.radians(0.1)
+_GAMMA_SAMPLES = 1801
+
+
+class PlanStatus(enum.Enum):
+    """Whether the whole uncertainty set fits the capture region of the chosen corner."""
+
+    OK = "ok"
+    NO_PLAN = "no-plan"
+
+
+@dataclass(frozen=True)
+class CornerRank:
+    """One corner's line in the ranking.
+
+    Attributes
+    ----------
+    corner_index : int
+        The vertex's index in the part's outline as given (the file's numbering).
+    alpha : float
+    status : str
+        ``ok``, ``no-plan`` (fits at a smaller uncertainty), or why the corner cannot be
+        pushed: a stage-3 status (``no-minimum``, ``empty-domain``, ``degenerate-tool``),
+        ``facet-too-short`` (a rest contact lies off its facet) or ``no-region``.
+    scale : float
+        The largest uncertainty scale s that fits (0 if none).
+    margin : float
+        Lateral room (part's length unit) left at the given uncertainty (negative: short).
+    gamma, theta_f, psi : float
+        γ, ϑ_f and ψ for this corner (NaN if not pushable).
+    guarantee : str
+        ``guaranteed`` or ``may-fail`` (Fig. 11).
+    """
+
+    corner_index: int
+    alpha: float
+    status: str
+    scale: float
+    margin: float
+    gamma: float
+    theta_f: float
+    psi: float
+    guarantee: str
+
+
+@dataclass(frozen=True)
+class PushPlan:
+    """A planned push (Balorda & Bajd 1994, Figs. 1 and 4), in the world frame W.
+
+    Lengths in the part's unit, angles in radians (files and the CLI: mm and degrees).
+
+    Attributes
+    ----------
+    status : PlanStatus
+    part_name : str
+    corner_index : int
+        The pushed vertex in the part's outline as given.
+    alpha : float
+        Its vertex angle α.
+    gamma : float
+        Tool rotation γ (eq. 16), counter-clockwise positive about the origin of G.
+    psi : float
+        Push direction ψ: the world angle of y_G.
+    tool_start : Pose
+        The tool frame G in W at the start (``theta = ψ − π/2``).
+    finger_n, finger_m : (x, y)
+        The finger centres in G after γ.
+    finger_radius : float
+    path_start, path_end : (x, y)
+        The straight path of G's origin in W.
+    push_distance : float
+        A safe bound on the travel (approach + stage 2 + stage 3 to within
+        ``settle_tolerance`` of ϑ_f; see :func:`push_distance_bound`).
+    theta_f : float
+        The final orientation ϑ_f of the corner in G (eqs. 13–15).
+    final_pose : Pose
+        The predicted pose of the part's body frame B in W when the tool stops.
+    target : float
+        The required final orientation ω of B in W (NaN: chosen by the planner).
+    nominal : (float, float)
+        The nominal (C_x, ϑ_0) of the effective vertex in G at the start (Fig. 4's centre).
+    margin : float
+        Lateral room: the smallest distance, across the push, from the uncertainty set to
+        the capture region's boundary (negative: by how much it sticks out).
+    margin_theta : float
+        Orientation room: how far the set's ϑ range lies inside the region's (eq. 7).
+    scale : float
+        The largest s for which s·(ε_x, ε_y, ε_θ) still fits (capped at SCALE_MAX).
+    tolerated : (float, float, float)
+        s·(ε_x, ε_y, ε_θ): the largest uncertainty this corner tolerates.
+    guarantee : Guarantee
+    guarantee_interval : (float, float)
+        The stage-3 orientations the part may pass through (checked for Fig. 11).
+    guarantee_leaves : tuple of (float, float)
+        Where in them the CoM leaves the inner half-planes.
+    pose, uncertainty : the nominal part pose (x, y, θ) and (ε_x, ε_y, ε_θ) planned for.
+    mu_contact : float
+    settle_tolerance : float
+    recommended_spread : float
+        The recommended finger spread (after eq. 7) for this corner.
+    warnings : tuple of str
+    ranking : tuple of CornerRank
+        Every convex corner, best first.
+    """
+
+    status: PlanStatus
+    part_name: str
+    corner_index: int
+    alpha: float
+    gamma: float
+    psi: float
+    tool_start: Pose
+    finger_n: tuple[float, float]
+    finger_m: tuple[float, float]
+    finger_radius: float
+    path_start: tuple[float, float]
+    path_end: tuple[float, float]
+    push_distance: float
+    theta_f: float
+    final_pose: Pose
+    target: float
+    nominal: tuple[float, float]
+    margin: float
+    margin_theta: float
+    scale: float
+    tolerated: tuple[float, float, float]
+    guarantee: Guarantee
+    guarantee_interval: tuple[float, float]
+    guarantee_leaves: tuple[tuple[float, float], ...]
+    pose: Pose
+    uncertainty: tuple[float, float, float]
+    mu_contact: float
+    settle_tolerance: float
+    recommended_spread: float
+    warnings: tuple[str, ...]
+    ranking: tuple[CornerRank, ...]
+    schema_version: int = SCHEMA_VERSION
+
+    @property
+    def ok(self) -> bool:
+        return self.status is PlanStatus.OK
+
+    @property
+    def tool_end(self) -> Pose:
+        """The tool frame G in W when the push ends."""
+        return Pose(self.path_end[0], self.path_end[1], self.tool_start.theta)
+
+    def fingers_world(self, travelled: float = 0.0) -> FloatArray:
+        """The finger centres N, M in W after the tool has travelled ``travelled``, (2, 2)."""
+        pts = np.array([self.finger_n, self.finger_m], dtype=float)
+        pts[:, 1] += travelled
+        return self.tool_start.apply(pts)
+
+    def to_dict(self) -> dict[str, Any]:
+        return to_dict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> PushPlan:
+        return from_dict(cls, data)
+
+
+# --------------------------------------------------------------------------- tool rotation
+
+# ------------------------------------------------------------------------- push distance
+
+def _icr(theta: FloatArray, alpha: float, n: FloatArray, m: FloatArray) -> FloatArray:
+    """The instantaneous centre of rotation (normals through M and N meet), shape (..., 2)."""
+    um = unit(theta + np.pi / 2)  # y_P: the M facet's inward normal
+    un = unit(theta + alpha - np.pi / 2)  # the N facet's inward normal
+    d = n - m
+    den = um[..., 0] * un[..., 1] - um[..., 1] * un[..., 0]
+    s = (d[..., 0] * un[..., 1] - d[..., 1] * un[..., 0]) / den
+    return np.asarray(m + s[..., None] * um)
+
+
+def push_distance_bound(corner: Corner, finger_n: ArrayLike, finger_m: ArrayLike,
+                        theta_f: float, entry: tuple[float, float], radius: float, *,
+                        tolerance: float = SETTLE_TOLERANCE, num: int = 400) -> float:
+    """Tool travel in stage 3 to bring ϑ from the farthest entry to within ``tolerance`` of ϑ_f.
+
+    Quasi-statically, with the support's friction modelled by an ellipsoidal limit surface
+    of radius of gyration c (moment = c² × rotation rate), the zero-moment condition about
+    the ICR gives dϑ/ds = −ᴳT_y'(ϑ) / (c² + |T − ICR|²) (``docs/planning.md``): the part
+    slides down ᴳT_y (eq. 13) at a rate that vanishes at ϑ_f. The slowest support is all
+    pressure at the distance ``radius`` ρ from the CoM (c = ρ), so
+
+        s = ∫ (ρ² + |T − ICR|²) / |ᴳT_y'(ϑ)| dϑ
+
+    from the entry orientation farthest from ϑ_f to ϑ_f ∓ tolerance bounds the travel.
+
+    Parameters
+    ----------
+    corner : Corner
+    finger_n, finger_m : array_like, shape (2,)
+    theta_f : float
+    entry : (float, float)
+        The lowest and highest orientation at which the part can enter stage 3.
+    radius : float
+        ρ, the largest distance from the CoM to the part's outline.
+    """
+    n = np.asarray(finger_n, dtype=float)
+    m = np.asarray(finger_m, dtype=float)
+    k = trig_coefficients(corner.alpha, corner.com, n, m)
+    a1, b1, a2, b2 = (float(k[i]) for i in range(4))
+
+    def integral(lo: float, hi: float, towards_hi: bool) -> float:
+        if not hi > lo:
+            return 0.0
+        # Geometric spacing towards the end nearest ϑ_f, where the integrand grows like 1/x.
+        x = np.geomspace(1.0, 1.0 + (hi - lo) / tolerance, num) - 1.0
+        th = hi - x * tolerance if towards_hi else lo + x * tolerance
+        th = np.clip(th, lo, hi)
+        dty = a1 * np.cos(th) - b1 * np.sin(th) + 2 * a2 * np.cos(2 * th) - 2 * b2 * np.sin(2 * th)
+        t = com_path(th, corner.alpha, corner.com, n, m)
+        ic = _icr(th, corner.alpha, n, m)
+        rr = np.sum((t - ic) ** 2, axis=-1)
+        with np.errstate(divide="ignore"):
+            f = (radius ** 2 + rr) / np.maximum(np.abs(dty), 1e-12)
+        return float(np.sum(0.5 * (f[1:] + f[:-1]) * np.abs(np.diff(th))))
+
+    lo_e, hi_e = entry
+    below = integral(lo_e, theta_f - tolerance, True) if lo_e < theta_f - tolerance else 0.0
+    above = integral(theta_f + tolerance, hi_e, False) if hi_e > theta_f + tolerance else 0.0
+    return max(below, above)
+
+
+def stage2_distance(excess: ArrayLike, tilt: ArrayLike, turn: ArrayLike, height: ArrayLike,
+                    radius: float, mu_contact: float) -> FloatArray:
+    """A bound on the tool travel of stage 2 (one finger) for a turn of ``turn`` radians.
+
+    Same support model as :func:`push_distance_bound` (ellipsoidal limit surface, c = ρ):
+    a contact force whose line passes the CoM at the lever d turns the part at
+    dϑ/ds = cos(τ) d / (ρ² + d²), τ the angle between the push and the facet normal. The
+    force lies on the critical line of eqs. (2)–(5) or beyond it, so d >= d_0 =
+    (λ_0 − λ_b) cos δ. A sliding contact (τ > arctan μ_c) slides away from the vertex at
+    least at the rate sin(τ − arctan μ_c) per unit travel, which lengthens the lever at that
+    rate: integrating gives s = (d_1 − d_0)/κ with d_1² = (ρ² + d_0²) e^{2κΔϑ/cos τ} − ρ²
+    (and the rest of the turn at the lever ρ). A sticking contact lengthens the lever only
+    by turning (dd/dϑ = the CoM's height ξ over the facet): s = ρ²/(ξ cos τ) ln(1 + ξΔϑ/d_0).
+
+    Parameters
+    ----------
+    excess : array_like
+        λ_0 − λ_b: how far the first contact lies beyond the bound of eq. (3) or (5).
+    tilt : array_like
+        τ (eq. 2 or 4's argument: ϑ for M, π − ϑ − α for N).
+    turn : array_like
+        The rotation Δϑ to the stage-3 entry.
+    height : array_like
+        The CoM's height over the touched facet (less the finger radius).
+    radius : float
+        ρ.
+    mu_contact : float
+
+    Returns
+    -------
+    ndarray
+    """
+    cone = math.atan(mu_contact)
+    t = np.asarray(tilt, dtype=float)
+    dth = np.asarray(turn, dtype=float)
+    rho2 = radius * radius
+    delta = np.minimum(t, cone)
+    d0 = np.clip(np.asarray(excess, dtype=float) * np.cos(delta), 1e-6 * radius, radius)
+    c = np.maximum(np.cos(t), 1e-3)
+    kappa = np.sin(t - cone)
+    sliding = kappa > 1e-9
+    k = np.where(sliding, kappa, 1.0)
+    with np.errstate(over="ignore"):
+        d1 = np.sqrt(np.maximum((rho2 + d0 ** 2) * np.exp(np.minimum(2 * k * dth / c, 50.0))
+                                - rho2, 0.0))
+    # Past d = ρ the rate is at least c / (2ρ).
+    reach = np.minimum(d1, radius)
+    used = np.log((rho2 + reach ** 2) / (rho2 + d0 ** 2)) / (2 * k) * c
+    s_slide = (reach - d0) / k + np.maximum(dth - used, 0.0) * 2 * radius / c
+    h = np.maximum(np.asarray(height, dtype=float), 1e-6 * radius)
+    s_stick = rho2 / (h * c) * np.log1p(h * dth / d0)
+    return np.asarray(np.where(sliding, s_slide, s_stick))
+
+
+# ------------------------------------------------------------------------------ planning
+
+def check_uncertainty(uncertainty: Any) -> tuple[float, float, float]:
+    """(ε_x, ε_y, ε_θ), each finite and >= 0, or :class:`InputError`."""
+    try:
+        ex, ey, et = uncertainty
+    except (TypeError, ValueError):
+        raise InputError("uncertainty", uncertainty, "three numbers (ε_x, ε_y, ε_θ)") from None
+    out = []
+    for name, v in (("uncertainty.x", ex), ("uncertainty.y", ey), ("uncertainty.theta", et)):
+        x = check_finite(name, v)
+        if x < 0:
+            raise InputError(name, v, "an uncertainty >= 0")
+        out.append(x)
+    if out[2] >= math.pi / 2:
+        raise InputError("uncertainty.theta", et, "an orientation uncertainty below 90 degrees")
+    return (out[0], out[1], out[2])
+
+
+def _inverse(p: Pose) -> Pose:
+    q = rotate([-p.x, -p.y], -p.theta)
+    return Pose(float(q[0]), float(q[1]), -p.theta)
+
+
+@dataclass
+class _Candidate:
+    pc: PartCorner
+    rot: ToolRotationResult
+    s3: Stage3Result | None
+    status: str
+    scale: float = 0.0
+    margin: float = -math.inf
+    margin_theta: float = -math.inf
+    psi: float = math.nan
+    shift: float = math.nan  # A: C_x = c(θ) + lateral + A
+    region: CaptureRegion | None = None
+
+
+def _placement(region: CaptureRegion, vertex_b: FloatArray, phi: float, pose: Pose,
+               unc: tuple[float, float, float], psis: FloatArray, k: int = 120,
+               ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """For each ψ: the largest scale s, the best shift A, the margins at s = 1.
+
+    The band of orientations at scale s is θ_0 ± s ε_θ; the lateral half-width is
+    s (ε_x |sin ψ| + ε_y |cos ψ|). Samples ±s_j ε_θ for s_j on a grid, accumulated outwards,
+    give the feasibility of every scale at once.
+    """
+    ex, ey, et = unc
+    lo, hi = region.theta_range
+    wmax = region.max_width()
+    w = ex * np.abs(np.sin(psis)) + ey * np.abs(np.cos(psis))  # (P,)
+    caps = [SCALE_MAX]
+    if et > 0:
+        caps.append((hi - lo) / (2 * et))
+    smax_psi = np.full(psis.shape, min(caps))
+    with np.errstate(divide="ignore"):
+        smax_psi = np.where(w > 0, np.minimum(smax_psi, wmax / np.maximum(2 * w, 1e-300)),
+                            smax_psi)
+    smax_psi = np.maximum(smax_psi, 1.0) * 1.0001
+    sj = np.linspace(0.0, 1.0, k + 1)[None, :] * smax_psi[:, None]  # (P, k+1)
+    # Include s = 1 exactly for the margins.
+    sj = np.sort(np.concatenate([sj, np.ones((len(psis), 1))], axis=1), axis=1)
+    offs = np.stack([sj * et, -sj * et], axis=-1)  # (P, K, 2)
+    theta = pose.theta + offs
+    ux, uy = np.sin(psis), -np.cos(psis)  # x_G in W
+    rv = rotate(vertex_b, theta)  # (P, K, 2, 2)
+    c = ux[:, None, None] * (rv[..., 0] + pose.x) + uy[:, None, None] * (rv[..., 1] + pose.y)
+    vt = theta + phi - psis[:, None, None] + np.pi / 2
+    left, right = region.bounds(vt)
+    left = np.where(np.isnan(left), np.inf, left)
+    right = np.where(np.isnan(right), -np.inf, right)
+    gl = np.max(left - c, axis=-1)  # (P, K)
+    gr = np.min(right - c, axis=-1)
+    gl = np.maximum.accumulate(gl, axis=1)
+    gr = np.minimum.accumulate(gr, axis=1)
+    room = gr - gl - 2 * sj * w[:, None]
+    feas = room > 0
+    # The largest feasible scale: the last index of the leading run of feasible samples.
+    first_bad = np.where(np.all(feas, axis=1), feas.shape[1], np.argmin(feas, axis=1))
+    idx = np.clip(first_bad - 1, 0, feas.shape[1] - 1)
+    rows = np.arange(len(psis))
+    scale = np.where(first_bad > 0, sj[rows, idx], 0.0)
+    # Refine linearly between the last feasible and the first infeasible sample.
+    nxt = np.clip(first_bad, 0, feas.shape[1] - 1)
+    r0, r1 = room[rows, idx], room[rows, nxt]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        frac = np.where((first_bad > 0) & (first_bad < feas.shape[1]) & (r0 > r1),
+                        r0 / (r0 - r1), 0.0)
+    scale = np.minimum(scale + frac * (sj[rows, nxt] - sj[rows, idx]), SCALE_MAX)
+    shift_idx = np.where(first_bad > 0, idx, 0)
+    with np.errstate(invalid="ignore"):
+        shift = 0.5 * (gl[rows, shift_idx] + gr[rows, shift_idx])
+    shift = np.where(np.isfinite(shift), shift, 0.0)
+    # Margins at s = 1 for that shift.
+    one = np.argmin(np.abs(sj - 1.0), axis=1)
+    with np.errstate(invalid="ignore"):
+        margin = np.minimum(shift - gl[rows, one], gr[rows, one] - shift) - w
+    margin = np.where(np.isfinite(margin), margin, -np.inf)
+    th0 = pose.theta + phi - psis + np.pi / 2
+    margin_theta = np.minimum(th0 - et - lo, hi - th0 - et)
+    return scale, shift, margin, margin_theta
+
+
+def _box_samples(pose: Pose, unc: tuple[float, float, float], num: int = 21) -> FloatArray:
+    """Poses (x, y, θ) spanning the uncertainty box: its lateral corners × an ε_θ grid."""
+    ex, ey, et = unc
+    th = pose.theta + np.linspace(-et, et, num if et > 0 else 1)
+    corners = np.array([[0, 0], [-ex, -ey], [-ex, ey], [ex, -ey], [ex, ey]], dtype=float)
+    xy = np.array([pose.x, pose.y]) + corners
+    out = np.empty((len(th), len(xy), 3))
+    out[..., 0] = xy[None, :, 0]
+    out[..., 1] = xy[None, :, 1]
+    out[..., 2] = th[:, None]
+    return out.reshape(-1, 3)
+
+
+def _first_hits(outline_g: FloatArray, xs: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """For vertical rays x = xs (shape (F,)) going +y against outlines (S, n, 2):
+    the lowest hit's edge index (−1: miss) and height, shape (S, F)."""
+    a = outline_g
+    b = np.roll(a, -1, axis=1)
+    x = xs[None, :, None]
+    ax_, bx_ = a[:, None, :, 0], b[:, None, :, 0]
+    ay_, by_ = a[:, None, :, 1], b[:, None, :, 1]
+    cross = (np.minimum(ax_, bx_) <= x) & (x <= np.maximum(ax_, bx_)) & (ax_ != bx_)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (x - ax_) / (bx_ - ax_)
+    y = np.where(cross, ay_ + t * (by_ - ay_), np.inf)
+    edge = np.argmin(y, axis=-1)
+    ymin = np.min(y, axis=-1)
+    return np.where(np.isfinite(ymin), edge, -1), ymin
+
+
+def _stage_entry(region: CaptureRegion, s3: Stage3Result, cx: FloatArray, th: FloatArray,
+                 gap_m: FloatArray, gap_n: FloatArray,
+                 ) -> tuple[np.ndarray, FloatArray, FloatArray]:
+    """First finger, stage-2 rotation and the stage-3 entry bound for sample starts.
+
+    During stage 2 a contact only slides away from the vertex (or sticks), so for M first
+    the part enters stage 3 at the latest where the two-contact position λ_M^(2)(ϑ) =
+    |D| sin(α + ϑ − β)/sin α falls to the first contact λ_0; for N first, λ_N^(2)(ϑ) =
+    |D| sin(ϑ − β)/sin α (``docs/planning.md``).
+
+    Returns
+    -------
+    m_first : bool array
+    entry : the entry-orientation bound per sample
+    lam0 : the first contact's distance from C'
+    """
+    a = region.alpha
+    n = np.asarray(region.finger_n)
+    m = np.asarray(region.finger_m)
+    d = m - n
+    dd = float(np.hypot(*d))
+    beta = math.atan2(float(d[1]), float(d[0]))
+    lo, hi = s3.domain
+    m_first = gap_m <= gap_n
+    lam_m0 = (m[0] - cx) / np.cos(th)
+    lam_n0 = (n[0] - cx) / np.cos(th + a)
+    q_m = np.clip(lam_m0 * math.sin(a) / dd, -1.0, 1.0)
+    q_n = np.clip(lam_n0 * math.sin(a) / dd, -1.0, 1.0)
+    ent_m = np.clip(np.maximum(th, np.pi - np.arcsin(q_m) - a + beta), lo, hi)
+    ent_n = np.clip(np.minimum(th, beta + np.arcsin(q_n)), lo, hi)
+    entry = np.where(m_first, ent_m, ent_n)
+    lam0 = np.where(m_first, lam_m0, lam_n0)
+    return m_first, entry, lam0
+
+
+def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
+              uncertainty: tuple[float, float, float], *, mu_contact: float = 0.0,
+              target: float | None = None, corner: int | None = None,
+              clearance: float = 5.0, settle_tolerance: float = SETTLE_TOLERANCE,
+              psi_samples: int = 181) -> PushPlan:
+    """Plan a push of ``part`` from ``pose`` (± ``uncertainty``) with ``tool``.
+
+    Parameters
+    ----------
+    part : Part
+    tool : Tool
+        Fingers at γ = 0 and the finger radius (its ``rotation`` is replaced by γ).
+    pose : Pose or (x, y, θ)
+        The nominal pose of the part's body frame B in the world (radians).
+    uncertainty : (ε_x, ε_y, ε_θ)
+        Half-widths of the pose uncertainty (world x, y and θ about B's origin).
+    mu_contact : float
+        Finger friction μ_c (plan with the lowest value you trust: the region only grows
+        with μ_c).
+    target : float or None
+        The required world orientation ω of the part's body frame B after the push (the
+        pushed corner's x_P then lies at ω + φ, φ its angle in B; for a part whose B is the
+        corner's P this is the paper's ω). None lets the planner choose ψ.
+    corner : int or None
+        Push only this vertex (its index in the outline as given).
+    clearance : float
+        Gap between the fingers and the nearest possible part position at the start.
+    settle_tolerance : float
+        The push distance bound settles ϑ to within this of ϑ_f.
+    psi_samples : int
+        ψ candidates per corner when ``target`` is None.
+
+    Returns
+    -------
+    PushPlan
+        ``status`` is ``no-plan`` when no corner holds the whole uncertainty set; the plan
+        then describes the best corner at its largest tolerated uncertainty (``tolerated``).
+
+    Examples
+    --------
+    >>> part = Part([(0, 0), (60, 0), (60, 50), (0, 50)], (28, 24))
+    >>> plan = plan_push(part, Tool((-28.5, -2.5), (29.4, -2.5)), (0, 0, 0), (2, 2, 0.1),
+    ...                  target=0.0)
+    >>> plan.status.value
+    'ok'
+    """
+    if not isinstance(pose, Pose):
+        try:
+            px, py, pt = pose
+        except (TypeError, ValueError):
+            raise InputError("pose", pose, "three numbers (x, y, θ)") from None
+        pose = Pose(check_finite("pose.x", px), check_finite("pose.y", py),
+                    check_finite("pose.theta", pt))
+    unc = check_uncertainty(uncertainty)
+    mu = check_finite("mu_contact", mu_contact)
+    if mu < 0:
+        raise InputError("mu_contact", mu_contact, "a friction coefficient >= 0")
+    omega = None if target is None else check_finite("target", target)
+    r = tool.finger_radius
+    if corner is not None:
+        pcs: tuple[PartCorner, ...] = (part.corner(corner, r, source=True),)
+    else:
+        pcs = part.corners(r)
+    base = tool.rotated(0.0)
+    # A convex vertex of a non-convex outline may not have the CoM inside its wedge: the
+    # rotation-sense rules of stage 2 then do not apply, and it is no candidate.
+    usable: list[PartCorner] = []
+    outside: list[int] = []
+    for pc in pcs:
+        try:
+            pc.corner  # noqa: B018 (validates the wedge)
+            usable.append(pc)
+        except InputError:
+            outside.append(pc.source_index)
+    if not usable:
+        raise InputError("corner", outside, "a convex corner with the centre of mass inside "
+                         "its wedge")
+    rots = best_tool_rotations([pc.corner for pc in usable], base)
+    rho = part.radius() + r
+    cands: list[_Candidate] = []
+    for pc, rot in zip(usable, rots, strict=True):
+        if rot.status is RotationStatus.NONE or not rot.stage3.stable:
+            st = rot.stage3.status.value if not rot.stage3.stable else "no-minimum"
+            cands.append(_Candidate(pc, rot, None, st))
+            continue
+        s3 = rot.stage3
+        lam_m, lam_n = two_contact_positions(s3.theta_f, pc.alpha, s3.finger_n, s3.finger_m)
+        if not (pc.reach_m[0] <= lam_m <= pc.reach_m[1] and
+                pc.reach_n[0] <= lam_n <= pc.reach_n[1]):
+            cands.append(_Candidate(pc, rot, s3, "facet-too-short"))
+            continue
+        reg = capture_region(pc, base.rotated(rot.gamma), mu)
+        lo, hi = reg.theta_range
+        phi = pc.frame.theta
+        if omega is not None:
+            # x_P must end at the world angle ω + φ (B at ω): ψ = ω + φ − ϑ_f + π/2 (§III).
+            psis = np.array([omega + phi - s3.theta_f + np.pi / 2])
+        else:
+            th0 = np.linspace(lo, hi, psi_samples + 2)[1:-1]
+            psis = pose.theta + phi - th0 + np.pi / 2
+        vb = np.asarray(pc.effective_vertex)
+        scale, shift, margin, mth = _placement(reg, vb, phi, pose, unc, psis)
+        best = int(np.lexsort((margin, scale))[-1])
+        cand = _Candidate(pc, rot, s3, "ok" if scale[best] >= 1.0 else "no-plan",
+                          float(scale[best]), float(margin[best]), float(mth[best]),
+                          float(wrap_angle(psis[best])), float(shift[best]), reg)
+        if cand.scale <= 0.0:
+            cand.status = "no-region"
+        cands.append(cand)
+    order = sorted(cands, key=lambda c: (c.region is not None, c.scale, c.margin), reverse=True)
+    results = [(c, _finish(part, c, base, pose, unc, mu, omega, clearance, settle_tolerance,
+                           rho)) if c.region is not None else (c, None) for c in order]
+    # An approach check (another edge struck first) may demote a corner: re-rank.
+    results.sort(key=lambda cr: (cr[1] is not None, cr[0].status == "ok", cr[0].scale,
+                                 cr[0].margin), reverse=True)
+    ranking = tuple(
+        CornerRank(c.pc.source_index, c.pc.alpha, c.status, c.scale, c.margin,
+                   c.rot.gamma if c.s3 else math.nan, c.s3.theta_f if c.s3 else math.nan,
+                   c.psi, info.guarantee.value if info else Guarantee.MAY_FAIL.value)
+        for c, info in results) + tuple(
+        CornerRank(pc.source_index, pc.alpha, "com-outside-wedge", 0.0, -math.inf, math.nan,
+                   math.nan, math.nan, Guarantee.MAY_FAIL.value)
+        for pc in pcs if pc.source_index in outside)
+    best_c, best_info = results[0] if results else (None, None)
+    if best_c is None or best_info is None:
+        raise InputError("part", part.name, "a part with at least one corner that the tool "
+                         "can hold (every corner: " + ", ".join(
+                             f"{c.pc.source_index}: {c.status}" for c in cands) + ")")
+    return PushPlan(
+        status=PlanStatus.OK if best_c.status == "ok" else PlanStatus.NO_PLAN,
+        part_name=part.name, corner_index=best_c.pc.source_index, alpha=best_c.pc.alpha,
+        ranking=ranking, pose=pose, uncertainty=unc, mu_contact=mu,
+        settle_tolerance=settle_tolerance, **best_info.fields,
+    )
+
+
+@dataclass
+class _Finished:
+    guarantee: Guarantee
+    fields: dict[str, Any]
+
+
+def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
+            unc: tuple[float, float, float], mu: float, omega: float | None,
+            clearance: float, tol: float, rho: float) -> _Finished:
+    """Start pose, approach check, guarantee, push distance and final pose of a candidate."""
+    assert c.region is not None and c.s3 is not None
+    pc, s3, reg = c.pc, c.s3, c.region
+    psi = c.psi
+    tool = base.rotated(c.rot.gamma)
+    n, m = tool.n, tool.m
+    r = tool.finger_radius
+    u = np.array([math.sin(psi), -math.cos(psi)])  # x_G in W
+    v = np.array([math.cos(psi), math.sin(psi)])  # y_G in W
+    warnings: list[str] = []
+    # The uncertainty set at the achieved scale (at least the given one) for the checks.
+    # (strictly inside the region when the given set does not fit: on its boundary the
+    # rotation sense, and so any distance bound, is undefined).
+    s_eval = 1.0 if c.scale >= 1.0 else 0.9 * c.scale
+    unc_eval = (unc[0] * s_eval, unc[1] * s_eval, unc[2] * s_eval)
+    samples = _box_samples(pose, unc_eval)
+    outline = part.vertices
+    world = rotate(outline[None, :, :], samples[:, None, 2]) + samples[:, None, :2]
+    # Start distance: the fingers behind every possible position by ``clearance``.
+    along = world @ v
+    top_fingers = max(float(n[1]), float(m[1])) + r
+    b = float(np.min(along)) - top_fingers - clearance
+    a = -c.shift  # u·g
+    g = a * u + b * v
+    tool_start = Pose(float(g[0]), float(g[1]), psi - math.pi / 2)
+    # Each sample in G: the effective vertex's C_x, ϑ, and the outline.
+    rel = world - g
+    outline_g = np.stack([rel @ u, rel @ v], axis=-1)
+    ev = rotate(np.asarray(pc.effective_vertex), samples[:, 2]) + samples[:, :2] - g
+    cx = ev @ u
+    th = samples[:, 2] + pc.frame.theta - (psi - math.pi / 2)
+    # Approach: the first edge each finger meets must be its own facet (or none).
+    fx = np.array([n[0] - r, n[0], n[0] + r, m[0] - r, m[0], m[0] + r])
+    edge, yhit = _first_hits(outline_g, fx)
+    nn = len(outline)
+    own_n = (pc.index - 1) % nn
+    own_m = pc.index
+    hit_n = edge[:, :3]
+    hit_m = edge[:, 3:]
+    bad_n = np.any((hit_n >= 0) & (hit_n != own_n) & (hit_n != own_m), axis=1)
+    bad_m = np.any((hit_m >= 0) & (hit_m != own_m) & (hit_m != own_n), axis=1)
+    if np.any(bad_n | bad_m):
+        frac = float(np.mean(bad_n | bad_m))
+        warnings.append(f"in {100 * frac:.0f}% of the sampled start poses a finger meets "
+                        "another edge of the outline before the corner's facets")
+        c.status = "approach-blocked"
+        c.scale = 0.0
+    inside = reg.contains(cx, th)
+    if c.scale >= 1.0 and not np.all(inside):
+        # Sampling tolerance of the placement: report honestly.
+        warnings.append("a sampled start pose lies on the capture region's boundary")
+    # First finger and the stage-3 entry range.
+    gap_m = np.min(yhit[:, 3:], axis=1) - (m[1])
+    gap_n = np.min(yhit[:, :3], axis=1) - (n[1])
+    m_first, entry, lam0 = _stage_entry(reg, s3, cx, th, gap_m, gap_n)
+    interval = (float(min(np.min(entry), s3.theta_f)), float(max(np.max(entry), s3.theta_f)))
+    gres = guaranteed_class(pc.corner, n, m, interval)
+    # Push distance: approach + stage 2 + stage 3 (docs/planning.md).
+    approach = float(np.max(np.minimum(gap_m, gap_n)))
+    lam_b = np.where(m_first,
+                     contact_bound(th, pc.alpha, pc.corner.com, mu, "M", lever_offset=r),
+                     contact_bound(th, pc.alpha, pc.corner.com, mu, "N", lever_offset=r))
+    tilt = np.where(m_first, th, np.pi - th - pc.alpha)
+    height = np.where(m_first, pc.corner.xi,
+                      pc.corner.eta * math.sin(pc.alpha) - pc.corner.xi * math.cos(pc.alpha)) - r
+    stage2 = float(np.max(stage2_distance(lam0 - lam_b, tilt, np.abs(entry - th), height,
+                                          rho, mu)))
+    stage3 = push_distance_bound(pc.corner, n, m, s3.theta_f, interval, rho, tolerance=tol)
+    distance = approach + stage2 + stage3
+    end = g + distance * v
+    # Final pose: P' at rest in G, then in W, then B = P' ∘ (P' in B)^-1.
+    vert = vertex_position(s3.theta_f, pc.alpha, n, m)
+    tool_end = Pose(float(end[0]), float(end[1]), psi - math.pi / 2)
+    p_world = tool_end.compose(Pose(float(vert[0]), float(vert[1]), s3.theta_f))
+    b_world = p_world.compose(_inverse(pc.effective_frame))
+    final = Pose(b_world.x, b_world.y, float(wrap_angle(b_world.theta)))
+    spread = recommended_spread(part, pc, tool, mu, lateral_uncertainty=unc[0] + unc[1])
+    warnings.extend(spread.warnings)
+    if gres.status is Guarantee.MAY_FAIL:
+        leaves = ", ".join(f"{math.degrees(a0):.1f} to {math.degrees(b0):.1f} deg"
+                           for a0, b0 in gres.leaves)
+        warnings.append(f"not in the guaranteed class (Fig. 11): the CoM leaves the contact "
+                        f"normals' inner half-planes at ϑ = {leaves}")
+    th0 = pose.theta + pc.frame.theta - psi + math.pi / 2
+    c0 = float((rotate(np.asarray(pc.effective_vertex), pose.theta)
+                + np.array([pose.x, pose.y]) - g) @ u)
+    tolerated = (unc[0] * c.scale, unc[1] * c.scale, unc[2] * c.scale)
+    fields = {
+        "gamma": c.rot.gamma, "psi": psi, "tool_start": tool_start,
+        "finger_n": (float(n[0]), float(n[1])), "finger_m": (float(m[0]), float(m[1])),
+        "finger_radius": r, "path_start": (float(g[0]), float(g[1])),
+        "path_end": (float(end[0]), float(end[1])), "push_distance": distance,
+        "theta_f": s3.theta_f, "final_pose": final,
+        "target": omega if omega is not None else math.nan,
+        "nominal": (c0, float(th0)), "margin": c.margin, "margin_theta": c.margin_theta,
+        "scale": c.scale, "tolerated": tolerated, "guarantee": gres.status,
+        "guarantee_interval": gres.interval, "guarantee_leaves": gres.leaves,
+        "recommended_spread": spread.recommended, "warnings": tuple(warnings),
+    }
+    return _Finished(gres.status, fields)
+
+
+def _finite(x: float) -> float | None:
+    return x if math.isfinite(x) else None
+
+
+def plan_to_json(plan: PushPlan) -> dict[str, Any]:
+    """The plan in files' and the command line's units (mm, degrees) with the full plan.
+
+    The top-level keys are those of ``pushplan plan --json``; ``plan`` holds
+    :meth:`PushPlan.to_dict` (radians), from which :func:`pushplan.io.load_plan` rebuilds it.
+    """
+    deg = math.degrees
+    fp = plan.final_pose
+    return {
+        "status": plan.status.value,
+        "part": plan.part_name,
+        "corner_index": plan.corner_index,
+        "alpha_deg": deg(plan.alpha),
+        "gamma_deg": deg(plan.gamma),
+        "push_direction_deg": deg(plan.psi),
+        "tool_start_mm": list(plan.path_start),
+        "tool_start_theta_deg": deg(plan.tool_start.theta),
+        "tool_end_mm": list(plan.path_end),
+        "finger_n_mm": list(plan.finger_n),
+        "finger_m_mm": list(plan.finger_m),
+        "finger_radius_mm": plan.finger_radius,
+        "push_distance_mm": _finite(plan.push_distance),
+        "final_pose": {"x_mm": fp.x, "y_mm": fp.y, "theta_deg": deg(fp.theta)},
+        "theta_f_deg": deg(plan.theta_f),
+        "target_deg": _finite(deg(plan.target)),
+        "margin": _finite(plan.margin),
+        "margin_theta_deg": _finite(deg(plan.margin_theta)),
+        "scale": plan.scale,
+        "tolerated_uncertainty": {"x_mm": plan.tolerated[0], "y_mm": plan.tolerated[1],
+                                  "theta_deg": deg(plan.tolerated[2])},
+        "guarantee": plan.guarantee.value,
+        "guarantee_leaves_deg": [[deg(a), deg(b)] for a, b in plan.guarantee_leaves],
+        "recommended_spread_mm": plan.recommended_spread,
+        "mu_contact": plan.mu_contact,
+        "warnings": list(plan.warnings),
+        "corners": [
+            {"corner_index": r.corner_index, "alpha_deg": deg(r.alpha), "status": r.status,
+             "scale": r.scale, "margin": _finite(r.margin), "gamma_deg": _finite(deg(r.gamma)),
+             "theta_f_deg": _finite(deg(r.theta_f)), "push_direction_deg": _finite(deg(r.psi)),
+             "guarantee": r.guarantee}
+            for r in plan.ranking],
+        "plan": plan.to_dict(),
+        "schema_version": plan.schema_version,
+    }
