@@ -28,7 +28,7 @@ from dataclasses import replace
 from pushplan import Corner, Tool, analyze_stage3, best_tool_rotation
 from pushplan.errors import InputError
 from pushplan.reference import TABLE_I, TABLE_I_FINGER_M, TABLE_I_FINGER_N, TableIRow
-from pushplan.sim.corner_push import corner_push, round_finger_corner
+from pushplan.sim.corner_push import corner_push, round_finger_corner, starts_around
 from pushplan.sim.mujoco import MujocoSettings, build_push, run_push, run_pushes
 from pushplan.sim.scene import PushScene, Wiggle
 
@@ -50,37 +50,31 @@ def setup(row: TableIRow) -> tuple[Corner, Tool, float, tuple[float, float]]:
 def start(corner: Corner, tool: Tool, theta0: float, **kw: object) -> PushScene:
     try:
         return corner_push(corner, tool, theta0, **kw)  # type: ignore[arg-type]
-    except InputError:  # empty frictionless capture region (rows 1, 3): start in stage 3
+    except InputError:  # an empty capture interval there: start in stage 3
         return corner_push(corner, tool, theta0, start="stage3", **kw)  # type: ignore[arg-type]
-
-
-def either_side(theta_f: float, domain: tuple[float, float]) -> list[float]:
-    lo, hi = domain
-    return [theta_f - min(math.radians(15), 0.6 * (theta_f - lo)),
-            theta_f + min(math.radians(15), 0.6 * (hi - theta_f))]
 
 
 def table_i(settings: MujocoSettings, workers: int | None) -> None:
     scenes, meta = [], []
     for row in TABLE_I:
-        corner, tool, theta_f, dom = setup(row)
-        for th0 in either_side(theta_f, dom):
-            scenes.append(start(corner, tool, th0, push_distance=600.0))
-            meta.append((row, theta_f, th0))
+        corner, tool, theta_f, _ = setup(row)
+        for th0, kind in starts_around(corner, tool, theta_f):
+            scenes.append(corner_push(corner, tool, th0, push_distance=600.0, start=kind))
+            meta.append((row, theta_f, th0, kind))
     t0 = time.perf_counter()
     outs = run_pushes(scenes, settings, workers=workers, desc="table I")
     wall = time.perf_counter() - t0
     print("\n1. Table I, frictionless, MuJoCo final ϑ against the analytic ϑ_f (degrees)")
-    print(" row  alpha  gamma   theta_f  start    mujoco    error  settle_mm success")
+    print(" row  alpha  gamma   theta_f  start  from       mujoco    error  settle_mm success")
     worst = 0.0
-    for o, (row, theta_f, th0) in zip(outs, meta, strict=True):
+    for o, (row, theta_f, th0, kind) in zip(outs, meta, strict=True):
         err = math.degrees(o.final_pose.theta - theta_f)
         worst = max(worst, abs(err))
         g = math.degrees(best_tool_rotation(Corner(math.radians(row.alpha_deg),
                                                    (row.eta_mm, row.xi_mm)),
                                             Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M)).gamma)
         print(f"  {row.row}   {row.alpha_deg:5.0f} {g:6.2f}  {math.degrees(theta_f):8.3f}"
-              f" {math.degrees(th0):6.1f}  {math.degrees(o.final_pose.theta):8.3f}"
+              f" {math.degrees(th0):6.1f}  {kind:8s} {math.degrees(o.final_pose.theta):8.3f}"
               f"  {err:+7.3f}  {o.settle_distance:8.1f}  {o.success}")
     print(f"  worst |error| {worst:.3f} deg over {len(outs)} pushes ({wall:.1f} s wall)")
 
@@ -104,9 +98,9 @@ def wiggle_spread(settings: MujocoSettings, workers: int | None) -> None:
 def study_scenes() -> tuple[list[PushScene], list[tuple[str, float]]]:
     scenes, meta = [], []
     for r in (3, 5, 7):
-        corner, tool, theta_f, dom = setup(TABLE_I[r - 1])
-        for th0 in either_side(theta_f, dom):
-            scenes.append(start(corner, tool, th0, push_distance=600.0))
+        corner, tool, theta_f, _ = setup(TABLE_I[r - 1])
+        for th0, kind in starts_around(corner, tool, theta_f):
+            scenes.append(corner_push(corner, tool, th0, push_distance=600.0, start=kind))
             meta.append(("frictionless", theta_f))
     corner, tool, theta_f, _ = setup(TABLE_I[4])
     for d in (-30.0, 30.0):

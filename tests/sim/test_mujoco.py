@@ -22,10 +22,11 @@ from pushplan import Corner, Tool, analyze_stage3, best_tool_rotation
 from pushplan.errors import InputError, MissingExtraError
 from pushplan.geometry import Pose, rotate, unit
 from pushplan.mechanics.stage3 import vertex_position
+from pushplan.part import point_in_polygon, polygon_area, polygon_centroid
 from pushplan.progress import progress
 from pushplan.reference import TABLE_I, TABLE_I_FINGER_M, TABLE_I_FINGER_N, TableIRow
-from pushplan.sim._convex import area_centroid, contains, convex_pieces
-from pushplan.sim.corner_push import corner_push, round_finger_corner
+from pushplan.sim._convex import convex_pieces
+from pushplan.sim.corner_push import corner_push, round_finger_corner, starts_around
 from pushplan.sim.scene import PushScene, SupportPressure, Wiggle
 
 #: Round fingers of radius 0.5 mm (the paper's prismatic bars are not points).
@@ -49,8 +50,8 @@ def _table_setup(row: TableIRow) -> tuple[Corner, Tool, float, tuple[float, floa
 
 
 def _start(corner: Corner, tool: Tool, theta0: float, **kw: object) -> PushScene:
-    """Start in the capture region; where it is empty for frictionless fingers (Table I rows
-    1 and 3), start with both fingers just short of the facets (stage 3)."""
+    """Start in the capture region; where it is empty at ``theta0`` (Table I rows 1 and 3
+    everywhere near ϑ_f, frictionless), start with both fingers just short of the facets."""
     try:
         return corner_push(corner, tool, theta0, **kw)  # type: ignore[arg-type]
     except InputError:
@@ -114,11 +115,11 @@ def test_convex_pieces_tile_a_non_convex_outline() -> None:
             e = np.roll(pc, -1, axis=0) - pc
             turn = e[:, 0] * np.roll(e, -1, axis=0)[:, 1] - e[:, 1] * np.roll(e, -1, axis=0)[:, 0]
             assert np.all(turn >= -1e-9)
-        assert sum(area_centroid(pc)[0] for pc in pieces) == pytest.approx(
-            area_centroid(outline)[0], rel=1e-12)
+        assert sum(polygon_area(pc) for pc in pieces) == pytest.approx(
+            polygon_area(outline), rel=1e-12)
         pts = rng.uniform(-5, 65, size=(4000, 2))
-        inside = contains(outline, pts)
-        in_piece = np.any([contains(pc, pts) for pc in pieces], axis=0)
+        inside = point_in_polygon(pts, outline)
+        in_piece = np.any([point_in_polygon(pts, pc) for pc in pieces], axis=0)
         assert np.array_equal(inside, in_piece)
 
 
@@ -172,7 +173,7 @@ def test_body_com_is_the_scenes(support: str) -> None:
     mujoco = importlib.import_module("mujoco")
 
     outline = ((0, 0), (60, 0), (60, 15), (15, 15), (15, 50), (0, 50))
-    _, centroid = area_centroid(outline)
+    centroid = polygon_centroid(outline)
     com = (8.0, 30.0)
     assert not np.allclose(com, centroid)
     pose = Pose(120.0, -40.0, 0.7)
@@ -202,15 +203,17 @@ def test_table_i_frictionless_final_orientation() -> None:
     between the fingers."""
     from pushplan.sim.mujoco import MujocoSettings, run_pushes
 
-    scenes, expect = [], []
+    scenes, expect, kinds = [], [], []
     for row in TABLE_I:
-        corner, tool, theta_f, (lo, hi) = _table_setup(row)
-        # Either side of ϑ_f, inside the stage-3 domain (row 8's is only 5° wide).
-        for theta0 in (theta_f - min(math.radians(15), 0.6 * (theta_f - lo)),
-                       theta_f + min(math.radians(15), 0.6 * (hi - theta_f))):
-            # 600 mm: the slowest part (row 3) needs ~450 mm to settle within 0.1°.
-            scenes.append(_start(corner, tool, theta0, push_distance=600.0))
+        corner, tool, theta_f, _ = _table_setup(row)
+        # Either side of ϑ_f, in the capture region where it has one (eq. 6), inside the
+        # stage-3 domain (row 8's is only 5° wide).
+        for theta0, kind in starts_around(corner, tool, theta_f):
+            # 600 mm: the slowest part (row 3) needs ~370 mm to settle within 0.1°.
+            scenes.append(corner_push(corner, tool, theta0, push_distance=600.0, start=kind))
             expect.append(theta_f)
+            kinds.append(kind)
+    assert kinds.count("capture") >= 12
     outs = run_pushes(scenes, MujocoSettings(speed=100.0), workers=1, progress=False)
     errors = [math.degrees(o.final_pose.theta - f) for o, f in zip(outs, expect, strict=True)]
     assert max(abs(e) for e in errors) < 0.2, errors
@@ -343,7 +346,7 @@ os.environ["DISPLAY"] = ""
 import mujoco  # first, with the default platform
 import math
 from pushplan import Corner, Tool
-from pushplan.sim.corner_push import corner_push, round_finger_corner
+from pushplan.sim.corner_push import corner_push, round_finger_corner, starts_around
 from pushplan.sim.mujoco import render_push
 corner = Corner(math.radians(90), (39.6, 30.2))
 tool = Tool((-28.5, -2.5), (29.4, -2.5), finger_radius=0.5)
@@ -382,7 +385,7 @@ def test_non_convex_part_comes_to_the_analytic_rest() -> None:
     from pushplan.sim.mujoco import MujocoSettings, build_push, run_push
 
     outline = ((0, 0), (120, 0), (120, 30), (30, 30), (30, 100), (0, 100))
-    _, centroid = area_centroid(outline)
+    centroid = polygon_centroid(outline)
     corner = Corner(math.pi / 2, (float(centroid[0]), float(centroid[1])))
     tool0 = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M, finger_radius=RADIUS)
     tool = tool0.rotated(best_tool_rotation(corner, tool0).gamma)

@@ -3,7 +3,8 @@
 A physics engine collides convex shapes only, so a non-convex part outline is cut into convex
 pieces: ear clipping triangulates the simple polygon, and the Hertel–Mehlhorn pass then
 removes every diagonal whose removal keeps both neighbours convex (at most four times the
-optimal number of pieces). Points are ``(n, 2)`` arrays, counter-clockwise outlines.
+optimal number of pieces). Points are ``(n, 2)`` arrays, counter-clockwise outlines; areas,
+centroids and inside tests are those of :mod:`pushplan.part`.
 """
 
 from __future__ import annotations
@@ -13,12 +14,10 @@ from numpy.typing import ArrayLike
 
 from ..errors import InputError
 from ..geometry import FloatArray, cross2
+from ..part import polygon_area
 
 __all__ = [
-    "signed_area",
     "counter_clockwise",
-    "area_centroid",
-    "contains",
     "triangulate",
     "convex_pieces",
     "edge_distances",
@@ -27,46 +26,15 @@ __all__ = [
 _EPS = 1e-12
 
 
-def signed_area(outline: ArrayLike) -> float:
-    """The signed area (shoelace formula), positive for a counter-clockwise outline."""
-    p = np.asarray(outline, dtype=float)
-    q = np.roll(p, -1, axis=0)
-    return float(0.5 * np.sum(cross2(p, q)))
-
-
 def counter_clockwise(outline: ArrayLike) -> FloatArray:
     """The outline as an ``(n, 2)`` array in counter-clockwise order."""
     p = np.asarray(outline, dtype=float)
     if p.ndim != 2 or p.shape[1] != 2 or p.shape[0] < 3:
         raise InputError("outline", outline, "at least three (x, y) vertices")
-    a = signed_area(p)
+    a = polygon_area(p)
     if abs(a) <= _EPS:
         raise InputError("outline", outline, "a polygon with a non-zero area")
     return p if a > 0 else p[::-1].copy()
-
-
-def area_centroid(outline: ArrayLike) -> tuple[float, FloatArray]:
-    """The area and the area centroid of a simple polygon."""
-    p = counter_clockwise(outline)
-    q = np.roll(p, -1, axis=0)
-    c = cross2(p, q)
-    area = 0.5 * float(np.sum(c))
-    centroid = np.sum((p + q) * c[:, None], axis=0) / (6.0 * area)
-    return area, np.asarray(centroid)
-
-
-def contains(outline: ArrayLike, points: ArrayLike) -> np.ndarray:
-    """Whether each point lies strictly inside the polygon (even–odd rule), shape (...)."""
-    p = np.asarray(outline, dtype=float)
-    x = np.asarray(points, dtype=float)
-    px, py = x[..., 0, None], x[..., 1, None]
-    a = p
-    b = np.roll(p, -1, axis=0)
-    straddle = (a[:, 1] > py) != (b[:, 1] > py)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        xint = a[:, 0] + (py - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
-    hits = straddle & (px < xint)
-    return np.asarray(np.sum(hits, axis=-1) % 2 == 1)
 
 
 def _is_convex(a: FloatArray, b: FloatArray, c: FloatArray) -> bool:

@@ -44,14 +44,8 @@ import numpy as np
 
 from ..errors import InputError, MissingExtraError, PushplanError
 from ..geometry import FloatArray, Pose, check_finite, wrap_angle
-from ._convex import (
-    area_centroid,
-    contains,
-    convex_pieces,
-    counter_clockwise,
-    edge_distances,
-    signed_area,
-)
+from ..part import point_in_polygon, polygon_area, polygon_centroid
+from ._convex import convex_pieces, counter_clockwise, edge_distances
 from .scene import PushOutcome, PushScene, SupportPressure
 
 __all__ = [
@@ -175,7 +169,7 @@ class MujocoSettings:
 
 def _grid_points(outline: FloatArray, count: int) -> FloatArray:
     """About ``count`` points on a square grid inside the outline."""
-    area, _ = area_centroid(outline)
+    area = polygon_area(outline)
     lo, hi = outline.min(axis=0), outline.max(axis=0)
     h = math.sqrt(area / count)
     for _ in range(20):
@@ -183,7 +177,7 @@ def _grid_points(outline: FloatArray, count: int) -> FloatArray:
         ys = np.arange(lo[1] + h / 2, hi[1], h)
         gx, gy = np.meshgrid(xs, ys)
         grid = np.stack([gx.ravel(), gy.ravel()], axis=-1)
-        pts: FloatArray = np.asarray(grid[contains(outline, grid)], dtype=float)
+        pts: FloatArray = np.asarray(grid[point_in_polygon(grid, outline)], dtype=float)
         if len(pts) >= count:
             return pts
         h *= 0.85
@@ -311,10 +305,10 @@ def _prism_vertices(piece: FloatArray, z0: float, z1: float) -> FloatArray:
 
 def _insert(outline: FloatArray, com: FloatArray) -> tuple[float, FloatArray]:
     """The insert's share of the mass and its position: the lightest insert inside the part."""
-    _, centroid = area_centroid(outline)
+    centroid = polygon_centroid(outline)
     for f in (0.25, 0.4, 0.5, 0.6, 0.75, 0.9, 0.95, 0.99):
         q = (com - (1 - f) * centroid) / f
-        if bool(contains(outline, q)):
+        if bool(point_in_polygon(q, outline)):
             return f, q
     return 0.99, (com - 0.01 * centroid) / 0.99
 
@@ -372,7 +366,7 @@ def build_push(scene: PushScene, settings: MujocoSettings | None = None) -> Mujo
             dt = min(dt, 1.0 / (freq * 100))
     pieces = convex_pieces(outline)
     f_ins, q_ins = _insert(outline, com)
-    areas = [area_centroid(pc)[0] for pc in pieces]
+    areas = [polygon_area(pc) for pc in pieces]
     total = sum(areas)
     body_mass = (1 - f_ins) * mass
     ins_mass = f_ins * mass
@@ -746,7 +740,7 @@ def _success(push: MujocoPush, final: Pose, travel: float) -> bool:
     """
     sc = push.scene
     outline = counter_clockwise(sc.outline)
-    flipped = signed_area(sc.outline) < 0
+    flipped = polygon_area(sc.outline) < 0
     size = push.settings.size / push.scale
     radius = push.finger_radius / push.scale
     tol = radius + 0.01 * size
