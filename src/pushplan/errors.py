@@ -62,9 +62,11 @@ class FileFormatError(InputError):
 class OutputExistsError(PushplanError, FileExistsError):
     """An output file exists already and overwriting it was not asked for."""
 
-    def __init__(self, path: str) -> None:
+    def __init__(self, path: str, field: str | None = None) -> None:
         self.path = path
-        super().__init__(f"{path}: output file exists already; pass --force to overwrite it")
+        self.field = field
+        where = f"{field}: {path}" if field else path
+        super().__init__(f"{where}: output file exists already; pass --force to overwrite it")
 
 
 class MissingExtraError(PushplanError, ImportError):

@@ -21,6 +21,8 @@ __all__ = [
     "wrap_angle",
     "check_finite",
     "check_point",
+    "check_coordinates",
+    "MAX_COORDINATE",
     "Pose",
 ]
 
@@ -96,7 +98,10 @@ def check_finite(name: str, value: Any) -> float:
 
 
 def check_point(name: str, value: Any) -> tuple[float, float]:
-    """Return ``value`` as a pair of finite floats or raise :class:`InputError`."""
+    """Return ``value`` as a pair of finite floats or raise :class:`InputError`.
+
+    Coordinates must not exceed :data:`MAX_COORDINATE` in magnitude.
+    """
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -105,7 +110,21 @@ def check_point(name: str, value: Any) -> tuple[float, float]:
         raise InputError(name, value, "two numbers x,y")
     if not np.all(np.isfinite(arr)):
         raise InputError(name, value, "two finite numbers x,y")
+    check_coordinates(name, arr)
     return (float(arr[0]), float(arr[1]))
+
+
+#: The largest coordinate magnitude accepted (any length unit): squares and products of
+#: coordinates (areas, moments, eq. 16's d products) must stay far from overflow, and a part
+#: of this size relative to its features is nonsense anyway.
+MAX_COORDINATE = 1e100
+
+
+def check_coordinates(name: str, points: NDArray[np.float64]) -> None:
+    """Raise :class:`InputError` if a finite coordinate exceeds :data:`MAX_COORDINATE`."""
+    if points.size and float(np.max(np.abs(points))) > MAX_COORDINATE:
+        raise InputError(name, points.tolist(), f"coordinates of magnitude at most "
+                         f"{MAX_COORDINATE:g}")
 
 
 @dataclass(frozen=True)

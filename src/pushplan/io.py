@@ -29,22 +29,32 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
+from ._serialize import SCHEMA_VERSION
 from .errors import FileFormatError, InputError, MissingExtraError
-from .geometry import rotate
+from .geometry import Pose, rotate
+from .mechanics.stage2 import MU_CONTACT_MAX
 from .output import write_atomic
 from .part import MassElement, Part, polygon_area
 from .planning import PushPlan, plan_to_json
 from .tool import Tool
 
 __all__ = ["PartSpec", "ToolSpec", "load_part", "load_part_spec", "load_tool", "save_part",
-           "save_tool", "save_plan", "load_plan", "read_document"]
+           "save_tool", "save_plan", "load_plan", "read_document", "MAX_FILE_BYTES",
+           "MAX_VERTICES"]
 
 PathLike = str | os.PathLike[str]
+
+#: The largest part, tool or plan file read (a part file of MAX_VERTICES vertices is
+#: about 0.3 MiB); anything larger is refused before it is parsed.
+MAX_FILE_BYTES = 1 << 20
+#: The most vertices a part file's outline may have (simplify a finer CAD outline).
+MAX_VERTICES = 10_000
 
 
 @dataclass(frozen=True)
@@ -72,11 +82,74 @@ def _yaml() -> Any:
     return yaml
 
 
+class _DuplicateKey(Exception):
+    """A mapping names the same key twice (YAML and JSON parsers keep the last silently)."""
+
+    def __init__(self, key: Any, where: str) -> None:
+        self.key = key
+        self.where = where
+        super().__init__(f"duplicate key {key!r}")
+
+
+#: YAML 1.2's floats: PyYAML (YAML 1.1) reads ``1e-3`` and ``1.0e3`` as text.
+_YAML12_FLOAT = re.compile(r"^[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)$")
+
+
+@lru_cache(maxsize=1)
+def _loader() -> Any:
+    """A safe YAML loader (libyaml's when present) that refuses duplicate keys and reads
+    YAML 1.2 floats such as ``1e-3``."""
+    yaml = _yaml()
+    base = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    merge = "tag:yaml.org,2002:merge"
+
+    class Loader(base):  # type: ignore[misc, valid-type]
+        def construct_mapping(self, node: Any, deep: bool = False) -> Any:
+            seen: set[Any] = set()
+            for key_node, _ in node.value:
+                if key_node.tag == merge:
+                    continue
+                key = self.construct_object(key_node, deep=True)
+                try:
+                    fresh = key not in seen
+                except TypeError:  # an unhashable key: the base class reports it
+                    break
+                if not fresh:
+                    raise _DuplicateKey(key, f"line {key_node.start_mark.line + 1}")
+                seen.add(key)
+            return super().construct_mapping(node, deep=deep)
+
+    Loader.add_implicit_resolver("tag:yaml.org,2002:float", _YAML12_FLOAT,
+                                 list("-+0123456789."))
+    return Loader
+
+
+def _json_object(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in out:
+            raise _DuplicateKey(key, "")
+        out[key] = value
+    return out
+
+
+def _json_constant(name: str) -> float:
+    raise ValueError(f"{name} is not JSON")
+
+
 def read_document(path: PathLike) -> Any:
-    """The parsed content of a YAML or JSON file (JSON by the ``.json`` suffix)."""
+    """The parsed content of a YAML or JSON file (JSON by the ``.json`` suffix).
+
+    Files over :data:`MAX_FILE_BYTES`, non-UTF-8 text, syntax errors, duplicate keys and
+    JSON's non-standard ``NaN``/``Infinity`` are :class:`FileFormatError`.
+    """
     p = Path(path)
     name = str(path)
     try:
+        size = p.stat().st_size
+        if size > MAX_FILE_BYTES and p.is_file():
+            raise FileFormatError(name, "", f"{size} bytes",
+                                  f"a file of at most {MAX_FILE_BYTES} bytes")
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise FileFormatError(name, "", name, "an existing file") from None
@@ -88,19 +161,29 @@ def read_document(path: PathLike) -> Any:
         raise FileFormatError(name, "", name, f"a readable file ({exc.strerror})") from None
     if not text.strip():
         raise FileFormatError(name, "", "", "a non-empty file")
-    if p.suffix.lower() == ".json":
-        try:
-            return json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise FileFormatError(name, f"line {exc.lineno}", exc.msg, "valid JSON") from None
-    yaml = _yaml()
     try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"line {mark.line + 1}" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise FileFormatError(name, where, problem, "valid YAML") from None
+        if p.suffix.lower() == ".json":
+            try:
+                return json.loads(text, object_pairs_hook=_json_object,
+                                  parse_constant=_json_constant)
+            except json.JSONDecodeError as exc:
+                raise FileFormatError(name, f"line {exc.lineno}", exc.msg,
+                                      "valid JSON") from None
+            except (ValueError, RecursionError) as exc:
+                raise FileFormatError(name, "", str(exc), "valid JSON") from None
+        yaml = _yaml()
+        try:
+            data = yaml.load(text, Loader=_loader())  # a safe loader (see _loader)
+        except yaml.YAMLError as exc:
+            mark = getattr(exc, "problem_mark", None)
+            where = f"line {mark.line + 1}" if mark is not None else ""
+            problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+            raise FileFormatError(name, where, problem, "valid YAML") from None
+        except RecursionError:
+            raise FileFormatError(name, "", "nesting too deep", "valid YAML") from None
+    except _DuplicateKey as exc:
+        raise FileFormatError(name, exc.where, exc.key, "each key once (a duplicate key)") \
+            from None
     if data is None:
         raise FileFormatError(name, "", "", "a non-empty file")
     return data
@@ -111,7 +194,7 @@ def read_document(path: PathLike) -> Any:
 @lru_cache(maxsize=1)
 def _models() -> dict[str, Any]:
     try:
-        from typing import Annotated
+        from typing import Annotated, Literal
 
         from pydantic import BaseModel, ConfigDict, Field, Strict, model_validator
     except ImportError:
@@ -156,11 +239,11 @@ def _models() -> dict[str, Any]:
     class PartFile(BaseModel):
         model_config = strict
         name: Str = Field(min_length=1)
-        outline_mm: list[pair] = Field(min_length=3)
+        outline_mm: list[pair] = Field(min_length=3, max_length=MAX_VERTICES)
         com_mm: pair | None = None
         mass: Mass | None = None
         corner: Int | None = Field(default=None, ge=0)
-        schema_version: Int = 1
+        schema_version: Literal[1] = 1
 
         @model_validator(mode="after")
         def _one(self) -> PartFile:
@@ -176,8 +259,8 @@ def _models() -> dict[str, Any]:
         spread_mm: Num | None = Field(default=None, gt=0)
         rotation_deg: Num | None = None
         finger_radius_mm: Num = Field(default=0.0, ge=0)
-        mu_contact: Num | None = Field(default=None, ge=0)
-        schema_version: Int = 1
+        mu_contact: Num | None = Field(default=None, ge=0, le=MU_CONTACT_MAX)
+        schema_version: Literal[1] = 1
 
         @model_validator(mode="after")
         def _fingers(self) -> ToolFile:
@@ -211,6 +294,8 @@ _EXPECTED = {
     "model_type": "a mapping of keys to values",
     "dict_type": "a mapping of keys to values",
     "finite_number": "a finite number",
+    "string_too_short": "a non-empty string",
+    "literal_error": "schema version 1",
 }
 
 
@@ -230,8 +315,11 @@ def _raise_validation(path: str, exc: Any, kind: str, allowed: list[str]) -> Non
     elif typ == "value_error":
         expected = str(err.get("msg", "")).removeprefix("Value error, ")
         value = f"keys {sorted(value)}" if isinstance(value, dict) else value
-    elif typ == "too_short" and "outline" in loc:
+    elif typ == "too_short" and loc == "outline_mm":
         expected = "a polygon with at least 3 vertices"
+        value = f"{len(value)} vertices" if isinstance(value, list) else value
+    elif typ == "too_long" and loc == "outline_mm":
+        expected = f"an outline of at most {MAX_VERTICES} vertices"
         value = f"{len(value)} vertices" if isinstance(value, list) else value
     elif typ in ("model_type", "dict_type") and not loc:
         expected = f"a {kind} description (a mapping of keys to values)"
@@ -255,7 +343,8 @@ def _validate(path: str, data: Any, model: str, kind: str) -> Any:
 
 
 _PART_FIELDS = {"outline": "outline_mm", "com": "com_mm", "mass": "mass", "corner": "corner",
-                "areal_density": "mass.body", "name": "name"}
+                "areal_density": "mass.body", "name": "name", "holes": "mass.holes",
+                "weights": "mass.weights"}
 
 
 def _rename(field: str, table: dict[str, str]) -> str:
@@ -363,15 +452,38 @@ def save_plan(plan: PushPlan, path: PathLike, *, force: bool = False) -> Path:
     return write_atomic(path, text, force=force)
 
 
+#: The plan's fields that a robot program needs: they must be finite numbers in a plan file.
+_PLAN_FINITE = ("gamma", "psi", "tool_start", "finger_n", "finger_m", "finger_radius",
+                "path_start", "path_end", "push_distance", "theta_f", "final_pose")
+
+
 def load_plan(path: PathLike) -> PushPlan:
-    """Read a plan written by :func:`save_plan` or ``pushplan plan --json``."""
+    """Read a plan written by :func:`save_plan` or ``pushplan plan --json``.
+
+    The file's ``schema_version`` (at the top and in ``plan``) must be the current one, and
+    the tool path, the final pose and the push's angles must be finite numbers.
+    """
     name = str(path)
     data = read_document(path)
-    if isinstance(data, dict) and isinstance(data.get("plan"), dict):
+    if isinstance(data, dict) and "plan" in data:
+        version = data.get("schema_version", SCHEMA_VERSION)
+        if version != SCHEMA_VERSION:
+            raise FileFormatError(name, "schema_version", version,
+                                  f"schema version {SCHEMA_VERSION}")
+        if not isinstance(data["plan"], dict):
+            raise FileFormatError(name, "plan", type(data["plan"]).__name__,
+                                  "a plan (a JSON object)")
         data = data["plan"]
     if not isinstance(data, dict):
         raise FileFormatError(name, "", type(data).__name__, "a plan (a JSON object)")
     try:
-        return PushPlan.from_dict(data)
+        plan = PushPlan.from_dict(data)
     except InputError as exc:
         raise FileFormatError(name, exc.field, exc.value, exc.expected) from None
+    for key in _PLAN_FINITE:
+        value = getattr(plan, key)
+        numbers = (value.x, value.y, value.theta) if isinstance(value, Pose) else \
+            value if isinstance(value, tuple) else (value,)
+        if not all(math.isfinite(v) for v in numbers):
+            raise FileFormatError(name, key, data.get(key), "finite numbers")
+    return plan

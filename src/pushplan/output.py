@@ -28,7 +28,7 @@ def check_output_path(path: str | os.PathLike[str], *, force: bool = False,
     if p.is_dir():
         raise InputError(field, str(p), "a file path, not a folder")
     if p.exists() and not force:
-        raise OutputExistsError(str(p))
+        raise OutputExistsError(str(p), field)
     return p
 
 

@@ -28,7 +28,7 @@ from numpy.typing import ArrayLike
 
 from .corner import Corner
 from .errors import InputError
-from .geometry import FloatArray, Pose, check_finite, check_point, cross2
+from .geometry import FloatArray, Pose, check_coordinates, check_finite, check_point, cross2
 
 __all__ = ["Part", "PartCorner", "MassElement", "polygon_area", "polygon_centroid",
            "point_in_polygon", "effective_offset"]
@@ -77,33 +77,61 @@ def _segment_distance(point: FloatArray, polygon: FloatArray) -> float:
     return float(np.min(np.hypot(d[:, 0], d[:, 1])))
 
 
-def _self_intersection(p: FloatArray) -> tuple[int, int] | None:
-    """The first pair of non-adjacent edges (i, j) that touch or cross, or None."""
+def _self_intersection(p: FloatArray, chunk: int = 1 << 19) -> tuple[int, int] | None:
+    """The first pair of non-adjacent edges (i, j), i < j, that touch or cross, or None.
+
+    Only pairs whose bounding boxes overlap are tested (edges sorted by their smallest x,
+    a sweep), in vectorised blocks of at most ``chunk`` pairs.
+    """
     n = len(p)
     a = p
     b = np.roll(p, -1, axis=0)
-    for i in range(n):
-        j = np.arange(i + 1, n)
-        j = j[(j != i) & ((j + 1) % n != i) & ((i + 1) % n != j)]
-        if j.size == 0:
+    x_lo, x_hi = np.minimum(a[:, 0], b[:, 0]), np.maximum(a[:, 0], b[:, 0])
+    y_lo, y_hi = np.minimum(a[:, 1], b[:, 1]), np.maximum(a[:, 1], b[:, 1])
+    order = np.argsort(x_lo, kind="stable")
+    # For the edge at sorted position s, the candidates are the sorted positions s+1 .. end-1.
+    end = np.searchsorted(x_lo[order], x_hi[order], side="right")
+    counts = np.maximum(end - np.arange(n) - 1, 0)
+    total = np.cumsum(counts)
+    best: tuple[int, int] | None = None
+    start = 0
+    while start < n:
+        done = int(total[start - 1]) if start else 0
+        stop = max(int(np.searchsorted(total, done + chunk, side="right")), start + 1)
+        stop = min(stop, n)
+        rep = counts[start:stop]
+        s_pos = np.repeat(np.arange(start, stop), rep)
+        first = np.repeat(total[start:stop] - rep, rep)
+        t_pos = s_pos + 1 + (np.arange(s_pos.size) + done - first)
+        start = stop
+        if s_pos.size == 0:
             continue
-        d1 = cross2(b[i] - a[i], a[j] - a[i])
-        d2 = cross2(b[i] - a[i], b[j] - a[i])
-        d3 = cross2(b[j] - a[j], a[i] - a[j])
-        d4 = cross2(b[j] - a[j], b[i] - a[j])
+        i, j = order[s_pos], order[t_pos]
+        i, j = np.minimum(i, j), np.maximum(i, j)
+        keep = ((i + 1) % n != j) & ((j + 1) % n != i)
+        keep &= np.maximum(y_lo[i], y_lo[j]) <= np.minimum(y_hi[i], y_hi[j])
+        i, j = i[keep], j[keep]
+        if i.size == 0:
+            continue
+        ui, uj = b[i] - a[i], b[j] - a[j]
+        d1 = cross2(ui, a[j] - a[i])
+        d2 = cross2(ui, b[j] - a[i])
+        d3 = cross2(uj, a[i] - a[j])
+        d4 = cross2(uj, b[i] - a[j])
         hit = (d1 * d2 <= 0) & (d3 * d4 <= 0)
         # Collinear, separated segments pass the sign test; check their overlap.
         coll = (d1 == 0) & (d2 == 0)
         if np.any(coll):
-            u = b[i] - a[i]
-            uu = float(u @ u)
-            s1 = (a[j] - a[i]) @ u / uu
-            s2 = (b[j] - a[i]) @ u / uu
+            uu = np.sum(ui * ui, axis=1)
+            s1 = np.sum((a[j] - a[i]) * ui, axis=1) / uu
+            s2 = np.sum((b[j] - a[i]) * ui, axis=1) / uu
             overlap = (np.maximum(s1, s2) >= 0) & (np.minimum(s1, s2) <= 1)
             hit = np.where(coll, overlap, hit)
         if np.any(hit):
-            return i, int(j[np.argmax(hit)])
-    return None
+            k = int(np.lexsort((j[hit], i[hit]))[0])
+            pair = (int(i[hit][k]), int(j[hit][k]))
+            best = pair if best is None else min(best, pair)
+    return best
 
 
 def check_outline(outline: Any, *, field: str = "outline",
@@ -122,6 +150,7 @@ def check_outline(outline: Any, *, field: str = "outline",
         raise InputError(field, outline, "a list of [x, y] vertices")
     if not np.all(np.isfinite(p)):
         raise InputError(field, outline, "finite vertex coordinates")
+    check_coordinates(field, p)
     if len(p) >= 2 and np.allclose(p[0], p[-1]) and len(p) > 3:
         p = p[:-1]  # an explicitly closed outline
     if len(p) < 3:
@@ -157,9 +186,10 @@ def check_outline(outline: Any, *, field: str = "outline",
                              "a vertex where the outline does not fold back on itself")
         straight = flat & (dot > 0)
         if np.any(straight):
-            k = int(np.argmax(straight))
-            p = np.delete(p, k, axis=0)
-            del idx[k]
+            # Dropping a straight vertex leaves its neighbours' edge directions unchanged,
+            # so all of them go at once.
+            p = p[~straight]
+            idx = [k for k, s in zip(idx, straight, strict=True) if not s]
             changed = True
     if len(p) < 3:
         raise InputError(field, outline, "a polygon with a non-zero area")
@@ -398,10 +428,27 @@ class Part:
         if rho <= 0:
             raise InputError("areal_density", areal_density, "a density > 0")
         p, idx = check_outline(outline)
+        size = float(np.max(np.ptp(p, axis=0)))
+        discs: list[tuple[FloatArray, float]] = []
         for k, (c, r) in enumerate(holes):
-            check_point(f"holes[{k}].center", c)
+            centre = np.asarray(check_point(f"holes[{k}].center", c))
             if not check_finite(f"holes[{k}].radius", r) > 0:
                 raise InputError(f"holes[{k}].radius", r, "a radius > 0")
+            if not (bool(point_in_polygon(centre, p)) and _segment_distance(centre, p) > r):
+                raise InputError(f"holes[{k}]", [centre.tolist(), r],
+                                 "a hole inside the outline (its whole disc)")
+            for j, (other, ro) in enumerate(discs):
+                if float(np.hypot(*(centre - other))) < r + ro:
+                    raise InputError(f"holes[{k}]", [centre.tolist(), r],
+                                     f"a hole that does not overlap hole {j}")
+            discs.append((centre, float(r)))
+        for k, w in enumerate(weights):
+            pos = np.asarray(w.position)
+            if not (bool(point_in_polygon(pos, p)) and
+                    _segment_distance(pos, p) > max(w.radius, _REL_TOL * size)):
+                raise InputError(f"weights[{k}]", list(w.position),
+                                 "a weight on the part (its position, and its disc, inside "
+                                 "the outline)")
         com, mass = mass_centre(p, rho, holes=holes, weights=tuple(weights))
         if not mass > 0:
             raise InputError("mass", mass, "a positive total mass (holes larger than the part?)")

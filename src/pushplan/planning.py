@@ -42,7 +42,13 @@ from .corner import Corner
 from .errors import InputError
 from .geometry import FloatArray, Pose, check_finite, rotate, unit, wrap_angle
 from .mechanics.guarantee import Guarantee, guaranteed_class, two_contact_positions
-from .mechanics.stage2 import CaptureRegion, capture_region, contact_bound, recommended_spread
+from .mechanics.stage2 import (
+    CaptureRegion,
+    capture_region,
+    check_friction,
+    contact_bound,
+    recommended_spread,
+)
 from .mechanics.stage3 import (
     Stage3Result,
     com_path,
@@ -562,18 +568,21 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
     >>> plan.status.value
     'ok'
     """
-    if not isinstance(pose, Pose):
-        try:
-            px, py, pt = pose
-        except (TypeError, ValueError):
-            raise InputError("pose", pose, "three numbers (x, y, θ)") from None
-        pose = Pose(check_finite("pose.x", px), check_finite("pose.y", py),
-                    check_finite("pose.theta", pt))
+    try:
+        px, py, pt = (pose.x, pose.y, pose.theta) if isinstance(pose, Pose) else pose
+    except (TypeError, ValueError):
+        raise InputError("pose", pose, "three numbers (x, y, θ)") from None
+    pose = Pose(check_finite("pose.x", px), check_finite("pose.y", py),
+                check_finite("pose.theta", pt))
     unc = check_uncertainty(uncertainty)
-    mu = check_finite("mu_contact", mu_contact)
-    if mu < 0:
-        raise InputError("mu_contact", mu_contact, "a friction coefficient >= 0")
+    mu = check_friction("mu_contact", mu_contact)
     omega = None if target is None else check_finite("target", target)
+    # Plan about the part's nominal position and move the result back at the end: the plan
+    # then does not depend on where the world's origin lies, and far from it no precision
+    # is lost on the part's own scale (translation invariance, tests/property).
+    origin = np.array([pose.x, pose.y])
+    world_pose = pose
+    pose = Pose(0.0, 0.0, pose.theta)
     r = tool.finger_radius
     if corner is not None:
         pcs: tuple[PartCorner, ...] = (part.corner(corner, r, source=True),)
@@ -641,14 +650,23 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
         for pc in pcs if pc.source_index in outside)
     best_c, best_info = results[0] if results else (None, None)
     if best_c is None or best_info is None:
+        every = ", ".join(f"{c.pc.source_index}: {c.status}" for c in cands)
+        if r > 0 and all(c.status == "facet-too-short" for c in cands):
+            raise InputError("finger_radius", r, "fingers small enough to touch both facets "
+                             f"of a corner at rest (every corner: {every})")
         raise InputError("part", part.name, "a part with at least one corner that the tool "
-                         "can hold (every corner: " + ", ".join(
-                             f"{c.pc.source_index}: {c.status}" for c in cands) + ")")
+                         f"can hold (every corner: {every})")
+    fields = best_info.fields
+    for key in ("tool_start", "final_pose"):
+        q = fields[key]
+        fields[key] = Pose(q.x + float(origin[0]), q.y + float(origin[1]), q.theta)
+    for key in ("path_start", "path_end"):
+        fields[key] = (fields[key][0] + float(origin[0]), fields[key][1] + float(origin[1]))
     return PushPlan(
         status=PlanStatus.OK if best_c.status == "ok" else PlanStatus.NO_PLAN,
         part_name=part.name, corner_index=best_c.pc.source_index, alpha=best_c.pc.alpha,
-        ranking=ranking, pose=pose, uncertainty=unc, mu_contact=mu,
-        settle_tolerance=settle_tolerance, **best_info.fields,
+        ranking=ranking, pose=world_pose, uncertainty=unc, mu_contact=mu,
+        settle_tolerance=settle_tolerance, **fields,
     )
 
 

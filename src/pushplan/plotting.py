@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .errors import MissingExtraError
+from .errors import InputError, MissingExtraError
 from .mechanics.stage3 import Stage3Result, com_height, com_path, vertex_position
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -34,7 +34,12 @@ __all__ = [
     "plot_uncertainty_set",
     "plot_push_world",
     "save_plan_figures",
+    "check_figure_path",
+    "plan_figure_paths",
 ]
+
+#: The files :func:`save_plan_figures` writes.
+_PLAN_FIGURES = ("fig4-capture-region.png", "push-world.png", "fig8-stage3.png")
 
 
 def pyplot() -> Any:
@@ -150,12 +155,60 @@ def plot_stage3(r: Stage3Result, better: Stage3Result | None = None) -> Any:
     return fig
 
 
+def check_figure_path(path: str | os.PathLike[str], *, force: bool = False,
+                      field: str = "--plot") -> str:
+    """Check that a figure may be written to ``path`` before anything is drawn or written.
+
+    The suffix must name a format matplotlib writes (none: PNG), the folder must exist and
+    an existing file needs ``force``. Returns the format.
+    """
+    from .output import check_output_path
+
+    fmt = os.path.splitext(str(path))[1].lstrip(".").lower() or "png"
+    pyplot()
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    known = FigureCanvasBase.get_supported_filetypes()
+    if fmt not in known:
+        raise InputError(field, str(path), "a figure file ending in ." + ", .".join(
+            sorted(known)))
+    check_output_path(path, force=force, field=field)
+    return fmt
+
+
+def plan_figure_paths(folder: str | os.PathLike[str], *, force: bool = False,
+                      field: str = "--plot") -> list[str]:
+    """The figure files :func:`save_plan_figures` writes into ``folder``, checked first.
+
+    ``folder`` may be new (it is made when the figures are saved) but its parent must
+    exist; figures already in it need ``force``.
+    """
+    from .output import check_output_path
+
+    out = os.fspath(folder)
+    if os.path.exists(out) and not os.path.isdir(out):
+        raise InputError(field, out, "a folder")
+    parent = os.path.dirname(os.path.abspath(out))
+    if not os.path.isdir(parent):
+        raise InputError(field, out, f"a folder in an existing folder ({parent!r} does not "
+                         "exist)")
+    names = [os.path.join(out, n) for n in _PLAN_FIGURES]
+    if os.path.isdir(out):
+        for n in names:
+            check_output_path(n, force=force, field=field)
+    return names
+
+
 def save_figure(fig: Any, path: str | os.PathLike[str], *, force: bool = False,
                 field: str = "--plot", dpi: int = 120) -> None:
     """Save a Figure atomically; the format follows the file's suffix (default PNG)."""
     from .output import write_with
 
-    fmt = os.path.splitext(str(path))[1].lstrip(".").lower() or "png"
+    try:
+        fmt = check_figure_path(path, force=force, field=field)
+    except BaseException:
+        pyplot().close(fig)
+        raise
 
     def _w(tmp: Any) -> None:
         fig.savefig(tmp, format=fmt, dpi=dpi)
@@ -359,14 +412,9 @@ def save_plan_figures(plan: PushPlan, part: Part, tool: Tool,
     ``fig8-stage3.png``.
     """
     from .mechanics.stage3 import analyze_stage3
-    from .output import check_output_path
 
-    out = os.fspath(folder)
-    os.makedirs(out, exist_ok=True)
-    names = [os.path.join(out, n) for n in ("fig4-capture-region.png", "push-world.png",
-                                            "fig8-stage3.png")]
-    for n in names:
-        check_output_path(n, force=force, field="--plot")
+    names = plan_figure_paths(folder, force=force)
+    os.makedirs(os.fspath(folder), exist_ok=True)
     plt = pyplot()
     pc, reg = _plan_geometry(plan, part, tool)
     fig, ax = plt.subplots(figsize=(6, 4.5))

@@ -117,8 +117,9 @@ def check_tool(finger_n: Any, finger_m: Any, rotation: Any = 0.0, finger_radius:
                ) -> tuple[tuple[float, float], tuple[float, float], float, float]:
     """Validate tool parameters or raise :class:`InputError` naming the field.
 
-    Coincident fingers (M = N) are allowed here: stage 3 reports them with the status
-    ``degenerate-tool`` (Balorda & Bajd 1994, §II-B: the single-point push).
+    Coincident point fingers (M = N) are allowed here: stage 3 reports them with the status
+    ``degenerate-tool`` (Balorda & Bajd 1994, §II-B: the single-point push). Round fingers
+    must not overlap (r <= |M − N| / 2).
     """
     n = check_point("finger_n", finger_n)
     m = check_point("finger_m", finger_m)
@@ -126,4 +127,9 @@ def check_tool(finger_n: Any, finger_m: Any, rotation: Any = 0.0, finger_radius:
     r = check_finite("finger_radius", finger_radius)
     if r < 0:
         raise InputError("finger_radius", finger_radius, "a radius >= 0")
+    half = 0.5 * math.hypot(m[0] - n[0], m[1] - n[1])
+    if r > half:
+        raise InputError("finger_radius", finger_radius,
+                         f"a radius of at most half the finger distance ({half:g}): round "
+                         "fingers may not overlap")
     return n, m, g, r

@@ -10,6 +10,7 @@ from ..corner import Corner
 from ..errors import InputError
 from ..mechanics.stage3 import Stage3Result, analyze_stage3, push_direction
 from ..mechanics.symmetry import ToolRotationResult, best_tool_rotation
+from ..output import check_output_path
 from ..tool import Tool
 from ._common import add_output_options, emit, fmt, parse_number, parse_pair
 
@@ -108,10 +109,12 @@ def run_analyze(args: argparse.Namespace) -> int:
     corner, tool = corner_and_tool(args)
     gamma = math.radians(parse_number("--gamma-deg", args.gamma_deg))
     target = math.radians(parse_number("--target-deg", args.target_deg))
+    if args.output:
+        check_output_path(args.output, force=args.force, field="--output")
     if args.plot:
-        from ..output import check_output_path
+        from ..plotting import check_figure_path
 
-        check_output_path(args.plot, force=args.force, field="--plot")
+        check_figure_path(args.plot, force=args.force, field="--plot")
     r = analyze_stage3(corner, tool.rotated(gamma), method=args.method)
     data = stage3_json(r, target)
     falls = f" (rotates to the {r.falls_at.value} end and falls out)" if r.falls_at else ""

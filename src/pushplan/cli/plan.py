@@ -5,10 +5,11 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from pathlib import Path
 from typing import Any
 
-from ..errors import InputError
+from ..errors import FileFormatError, InputError
+from ..mechanics.stage2 import check_friction
+from ..output import check_output_path
 from ..planning import PushPlan, plan_push, plan_to_json
 from ._common import emit, fmt, parse_number, parse_numbers
 
@@ -93,9 +94,7 @@ def run(args: argparse.Namespace) -> int:
     tool = load_tool(args.tool)
     mu = tool.mu_contact if tool.mu_contact is not None else 0.0
     if args.mu_contact is not None:
-        mu = parse_number("--mu-contact", args.mu_contact)
-        if mu < 0:
-            raise InputError("--mu-contact", args.mu_contact, "a friction coefficient >= 0")
+        mu = check_friction("--mu-contact", parse_number("--mu-contact", args.mu_contact))
     target = None
     if args.target_deg is not None:
         target = math.radians(parse_number("--target-deg", args.target_deg))
@@ -109,12 +108,21 @@ def run(args: argparse.Namespace) -> int:
             spec.part.corner(corner, source=True)
         except InputError as exc:
             raise InputError("--corner", args.corner, exc.expected) from None
+    # Every output is checked before anything is computed or written.
+    if args.output:
+        check_output_path(args.output, force=args.force, field="--output")
     if args.plot:
-        plot_dir = Path(args.plot)
-        if plot_dir.exists() and not plot_dir.is_dir():
-            raise InputError("--plot", args.plot, "a folder")
-    plan = plan_push(spec.part, tool.tool, (x, y, math.radians(th)),
-                     (ex, ey, math.radians(et)), mu_contact=mu, target=target, corner=corner)
+        from ..plotting import plan_figure_paths
+
+        plan_figure_paths(args.plot, force=args.force)
+    try:
+        plan = plan_push(spec.part, tool.tool, (x, y, math.radians(th)),
+                         (ex, ey, math.radians(et)), mu_contact=mu, target=target,
+                         corner=corner)
+    except InputError as exc:
+        if exc.field != "finger_radius":
+            raise
+        raise FileFormatError(args.tool, "finger_radius_mm", exc.value, exc.expected) from None
     emit(args, plan_to_json(plan), _table(plan))
     if args.plot:
         from ..plotting import save_plan_figures

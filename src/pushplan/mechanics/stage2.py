@@ -40,6 +40,8 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..part import Part, PartCorner
 
 __all__ = [
+    "MU_CONTACT_MAX",
+    "check_friction",
     "CaptureRegion",
     "capture_region",
     "contact_bound",
@@ -49,6 +51,20 @@ __all__ = [
 ]
 
 _INF = math.inf
+
+#: The largest finger friction μ_c accepted. Coulomb coefficients of real finger materials
+#: lie far below (the paper's example: 0.3); above 10 the friction angle arctan μ_c exceeds
+#: 84° and eqs. (2)–(7) no longer change (the cone has swallowed every pushing direction),
+#: so a larger value is a slip, most likely a friction angle given in degrees.
+MU_CONTACT_MAX = 10.0
+
+
+def check_friction(name: str, value: Any) -> float:
+    """μ_c as a float in [0, MU_CONTACT_MAX], or :class:`InputError` naming ``name``."""
+    mu = check_finite(name, value)
+    if not 0.0 <= mu <= MU_CONTACT_MAX:
+        raise InputError(name, value, f"a friction coefficient from 0 to {MU_CONTACT_MAX:g}")
+    return mu
 
 
 def contact_bound(theta: ArrayLike, alpha: float, com: ArrayLike, mu_contact: float,
@@ -260,9 +276,7 @@ def capture_region(corner: Corner | PartCorner, tool: Tool, mu_contact: float = 
     >>> bool(reg.contains(0.0, math.radians(45)))
     True
     """
-    mu = check_finite("mu_contact", mu_contact)
-    if mu < 0:
-        raise InputError("mu_contact", mu_contact, "a friction coefficient >= 0")
+    mu = check_friction("mu_contact", mu_contact)
     n, m = tool.n, tool.m
     fn = (float(n[0]), float(n[1]))
     fm = (float(m[0]), float(m[1]))
