@@ -415,6 +415,8 @@ def load_tool(path: PathLike) -> ToolSpec:
     except InputError as exc:
         table = {"finger_n": "finger_n_mm", "finger_m": "finger_m_mm", "spread": "spread_mm",
                  "finger_radius": "finger_radius_mm"}
+        if data.spread_mm is not None:  # the fingers were made from spread_mm
+            table.update(finger_n="spread_mm", finger_m="spread_mm")
         raise FileFormatError(name, _rename(exc.field, table), exc.value, exc.expected) from None
     return ToolSpec(tool, data.name, data.mu_contact)
 
