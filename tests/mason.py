@@ -78,3 +78,24 @@ def valid_start(cx, theta, alpha, com, finger_n, finger_m, mu, *, lengths=(np.in
         ok &= ~wrong & (~contact | (sense_ok & slide_ok))
         touched |= contact
     return ok & touched
+
+
+def plan_obeys_mason(plan, part, mu: float, *, shrink: float = 1.0, k: int = 3000,
+                     seed: int = 3) -> np.ndarray:
+    """Sample a plan's world uncertainty box (times ``shrink``), map each pose to the tool's
+    start frame with plain trigonometry, and check it with :func:`valid_start` (finite facets,
+    point fingers). Returns the boolean verdict per sample."""
+    pc = part.corner(plan.corner_index, source=True)
+    ex, ey, et = (shrink * u for u in plan.uncertainty)
+    rng = np.random.default_rng(seed)
+    x = plan.pose.x + rng.uniform(-ex, ex, k)
+    y = plan.pose.y + rng.uniform(-ey, ey, k)
+    th = plan.pose.theta + rng.uniform(-et, et, k)
+    vx, vy = pc.vertex
+    v = np.stack([x + np.cos(th) * vx - np.sin(th) * vy, y + np.sin(th) * vx + np.cos(th) * vy],
+                 axis=1)
+    u = np.array([math.sin(plan.psi), -math.cos(plan.psi)])
+    cx = (v - np.asarray(plan.path_start)) @ u
+    vt = th + pc.frame.theta - plan.psi + math.pi / 2
+    return valid_start(cx, vt, pc.alpha, pc.com_p, plan.finger_n, plan.finger_m, mu,
+                       lengths=(pc.length_m, pc.length_n))

@@ -15,7 +15,7 @@ from pushplan.planning import PlanStatus, PushPlan, plan_push
 from pushplan.reference import TABLE_I, TABLE_I_FINGER_M, TABLE_I_FINGER_N
 from pushplan.tool import Tool
 from tests.conftest import EXAMPLES
-from tests.mason import valid_start
+from tests.mason import plan_obeys_mason
 
 TOOL = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M)
 PARTS = sorted((EXAMPLES / "parts").glob("*.yaml"))
@@ -117,21 +117,7 @@ def test_whole_uncertainty_set_obeys_mason_rule():
     unc = (2.0, 1.5, math.radians(6.0))
     plan = plan_push(spec.part, TOOL, pose, unc, mu_contact=0.3, target=math.radians(10))
     assert plan.ok
-    pc = spec.part.corner(plan.corner_index, source=True)
-    rng = np.random.default_rng(3)
-    k = 3000
-    x = pose[0] + rng.uniform(-unc[0], unc[0], k)
-    y = pose[1] + rng.uniform(-unc[1], unc[1], k)
-    th = pose[2] + rng.uniform(-unc[2], unc[2], k)
-    v = np.stack([x, y], 1) + np.einsum("kij,j->ki", np.stack(
-        [np.stack([np.cos(th), -np.sin(th)], -1), np.stack([np.sin(th), np.cos(th)], -1)], 1),
-        np.asarray(pc.vertex))
-    u = np.array([math.sin(plan.psi), -math.cos(plan.psi)])
-    cx = (v - plan.path_start) @ u
-    vt = th + pc.frame.theta - plan.psi + math.pi / 2
-    ok = valid_start(cx, vt, pc.alpha, pc.com_p, plan.finger_n, plan.finger_m, 0.3,
-                     lengths=(pc.length_m, pc.length_n))
-    assert np.all(ok)
+    assert np.all(plan_obeys_mason(plan, spec.part, 0.3))
 
 
 def test_no_plan_reports_the_tolerated_uncertainty():
