@@ -1,8 +1,8 @@
 """JSON round trips for pushplan's frozen result dataclasses.
 
 Every stored result has a ``schema_version``; :func:`to_dict` turns a dataclass into plain
-JSON types (enums by value, tuples as lists, NaN as ``null``) and :func:`from_dict` rebuilds
-it from the dataclass's type hints.
+JSON types (enums by value, tuples as lists, NaN as ``null``, ±inf as the strings ``"inf"``
+and ``"-inf"``) and :func:`from_dict` rebuilds it from the dataclass's type hints.
 """
 
 from __future__ import annotations
@@ -35,7 +35,8 @@ def _plain(value: Any) -> Any:
     if hasattr(value, "tolist"):  # numpy scalars and arrays
         return _plain(value.tolist())
     if isinstance(value, float) and not math.isfinite(value):
-        return None
+        # JSON has neither: NaN ("no value") becomes null, ±inf the strings "inf"/"-inf".
+        return None if math.isnan(value) else ("inf" if value > 0 else "-inf")
     return value
 
 
@@ -96,6 +97,8 @@ def _build(tp: Any, value: Any, where: str) -> Any:
     if tp is float:
         if value is None:
             return math.nan
+        if value in ("inf", "-inf"):
+            return float(value)
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise InputError(where, value, "a number")
         return float(value)

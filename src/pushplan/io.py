@@ -35,7 +35,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from ._serialize import SCHEMA_VERSION
+from ._serialize import SCHEMA_VERSION, _plain
 from .errors import FileFormatError, InputError, MissingExtraError
 from .geometry import Pose, rotate
 from .mechanics.stage2 import MU_CONTACT_MAX
@@ -450,7 +450,7 @@ def save_tool(spec: ToolSpec, path: PathLike, *, force: bool = False) -> Path:
 
 def save_plan(plan: PushPlan, path: PathLike, *, force: bool = False) -> Path:
     """Write a plan as JSON: the command line's keys (mm, degrees) and the full plan."""
-    text = json.dumps(plan_to_json(plan), indent=2, allow_nan=False) + "\n"
+    text = json.dumps(_plain(plan_to_json(plan)), indent=2, allow_nan=False) + "\n"
     return write_atomic(path, text, force=force)
 
 

@@ -392,6 +392,14 @@ class _Candidate:
     region: CaptureRegion | None = None
 
 
+def _near_range(theta: ArrayLike, region: CaptureRegion) -> FloatArray:
+    """Orientations ϑ in G, taken modulo 2π to the turn nearest eq. (7)'s range: a pose at
+    θ = 170° and ω = −170° needs a turn of 20°, not 340°."""
+    lo, hi = region.theta_range
+    mid = 0.5 * (lo + hi)
+    return np.asarray(wrap_angle(np.asarray(theta, dtype=float) - mid) + mid)
+
+
 def _placement(region: CaptureRegion, vertex_b: FloatArray, phi: float, pose: Pose,
                unc: tuple[float, float, float], psis: FloatArray, k: int = 120,
                ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
@@ -421,7 +429,7 @@ def _placement(region: CaptureRegion, vertex_b: FloatArray, phi: float, pose: Po
     ux, uy = np.sin(psis), -np.cos(psis)  # x_G in W
     rv = rotate(vertex_b, theta)  # (P, K, 2, 2)
     c = ux[:, None, None] * (rv[..., 0] + pose.x) + uy[:, None, None] * (rv[..., 1] + pose.y)
-    vt = theta + phi - psis[:, None, None] + np.pi / 2
+    vt = _near_range(theta + phi - psis[:, None, None] + np.pi / 2, region)
     left, right = region.bounds(vt)
     left = np.where(np.isnan(left), np.inf, left)
     right = np.where(np.isnan(right), -np.inf, right)
@@ -452,7 +460,7 @@ def _placement(region: CaptureRegion, vertex_b: FloatArray, phi: float, pose: Po
     with np.errstate(invalid="ignore"):
         margin = np.minimum(shift - gl[rows, one], gr[rows, one] - shift) - w
     margin = np.where(np.isfinite(margin), margin, -np.inf)
-    th0 = pose.theta + phi - psis + np.pi / 2
+    th0 = _near_range(pose.theta + phi - psis + np.pi / 2, region)
     margin_theta = np.minimum(th0 - et - lo, hi - th0 - et)
     return scale, shift, margin, margin_theta
 
@@ -709,7 +717,7 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
     outline_g = np.stack([rel @ u, rel @ v], axis=-1)
     ev = rotate(np.asarray(pc.effective_vertex), samples[:, 2]) + samples[:, :2] - g
     cx = ev @ u
-    th = samples[:, 2] + pc.frame.theta - (psi - math.pi / 2)
+    th = _near_range(samples[:, 2] + pc.frame.theta - (psi - math.pi / 2), reg)
     # Approach: the first edge each finger meets must be its own facet (or none).
     fx = np.array([n[0] - r, n[0], n[0] + r, m[0] - r, m[0], m[0] + r])
     edge, yhit = _first_hits(outline_g, fx)
@@ -737,7 +745,14 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
     interval = (float(min(np.min(entry), s3.theta_f)), float(max(np.max(entry), s3.theta_f)))
     gres = guaranteed_class(pc.corner, n, m, interval)
     # Push distance: approach + stage 2 + stage 3 (docs/planning.md).
-    approach = float(np.max(np.minimum(gap_m, gap_n)))
+    # A start from which neither finger meets the part (possible only when not even the
+    # nominal pose fits, scale 0) bounds no distance: said, and left out of the maximum.
+    reach = np.minimum(gap_m, gap_n)
+    meets = np.isfinite(reach)
+    if not np.all(meets):
+        warnings.append(f"in {100 * (1 - float(np.mean(meets))):.0f}% of the sampled start "
+                        "poses neither finger meets the part")
+    approach = float(np.max(reach[meets])) if np.any(meets) else 0.0
     lam_b = np.where(m_first,
                      contact_bound(th, pc.alpha, pc.corner.com, mu, "M", lever_offset=r),
                      contact_bound(th, pc.alpha, pc.corner.com, mu, "N", lever_offset=r))
@@ -762,7 +777,7 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
                            for a0, b0 in gres.leaves)
         warnings.append(f"not in the guaranteed class (Fig. 11): the CoM leaves the contact "
                         f"normals' inner half-planes at ϑ = {leaves}")
-    th0 = pose.theta + pc.frame.theta - psi + math.pi / 2
+    th0 = float(_near_range(pose.theta + pc.frame.theta - psi + math.pi / 2, reg))
     c0 = float((rotate(np.asarray(pc.effective_vertex), pose.theta)
                 + np.array([pose.x, pose.y]) - g) @ u)
     tolerated = (unc[0] * c.scale, unc[1] * c.scale, unc[2] * c.scale)
