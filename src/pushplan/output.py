@@ -34,15 +34,28 @@ def check_output_path(path: str | os.PathLike[str], *, force: bool = False,
 
 def write_with(path: str | os.PathLike[str], writer: Callable[[Path], None], *,
                force: bool = False, field: str = "output") -> Path:
-    """Call ``writer(tmp_path)`` and rename the temporary file to ``path`` atomically."""
+    """Call ``writer(tmp_path)`` and rename the temporary file to ``path`` atomically.
+
+    If the writer fails (or is interrupted) the temporary file is removed and ``path`` is
+    left as it was; an operating-system error (disk full, read-only) becomes
+    :class:`InputError` naming ``field``.
+    """
     p = check_output_path(path, force=force, field=field)
     parent = p.parent if str(p.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=p.suffix or ".tmp", dir=parent)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=p.suffix or ".tmp", dir=parent)
+    except OSError as exc:
+        raise InputError(field, str(p), f"a path that can be written ({exc.strerror})") \
+            from None
     os.close(fd)
     tmp_path = Path(tmp)
     try:
         writer(tmp_path)
         os.replace(tmp_path, p)
+    except OSError as exc:  # disk full, a read-only file system, ...: one line, no trace
+        tmp_path.unlink(missing_ok=True)
+        raise InputError(field, str(p), "a path that can be written "
+                         f"({exc.strerror or exc})") from None
     except BaseException:
         tmp_path.unlink(missing_ok=True)
         raise
