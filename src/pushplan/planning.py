@@ -42,7 +42,13 @@ from .corner import Corner
 from .errors import InputError
 from .geometry import FloatArray, Pose, check_finite, rotate, unit, wrap_angle
 from .mechanics.guarantee import Guarantee, guaranteed_class, two_contact_positions
-from .mechanics.stage2 import CaptureRegion, capture_region, contact_bound, recommended_spread
+from .mechanics.stage2 import (
+    CaptureRegion,
+    capture_region,
+    check_friction,
+    contact_bound,
+    recommended_spread,
+)
 from .mechanics.stage3 import (
     Stage3Result,
     com_path,
@@ -386,6 +392,14 @@ class _Candidate:
     region: CaptureRegion | None = None
 
 
+def _near_range(theta: ArrayLike, region: CaptureRegion) -> FloatArray:
+    """Orientations ϑ in G, taken modulo 2π to the turn nearest eq. (7)'s range: a pose at
+    θ = 170° and ω = −170° needs a turn of 20°, not 340°."""
+    lo, hi = region.theta_range
+    mid = 0.5 * (lo + hi)
+    return np.asarray(wrap_angle(np.asarray(theta, dtype=float) - mid) + mid)
+
+
 def _placement(region: CaptureRegion, vertex_b: FloatArray, phi: float, pose: Pose,
                unc: tuple[float, float, float], psis: FloatArray, k: int = 120,
                ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
@@ -415,7 +429,7 @@ def _placement(region: CaptureRegion, vertex_b: FloatArray, phi: float, pose: Po
     ux, uy = np.sin(psis), -np.cos(psis)  # x_G in W
     rv = rotate(vertex_b, theta)  # (P, K, 2, 2)
     c = ux[:, None, None] * (rv[..., 0] + pose.x) + uy[:, None, None] * (rv[..., 1] + pose.y)
-    vt = theta + phi - psis[:, None, None] + np.pi / 2
+    vt = _near_range(theta + phi - psis[:, None, None] + np.pi / 2, region)
     left, right = region.bounds(vt)
     left = np.where(np.isnan(left), np.inf, left)
     right = np.where(np.isnan(right), -np.inf, right)
@@ -446,7 +460,7 @@ def _placement(region: CaptureRegion, vertex_b: FloatArray, phi: float, pose: Po
     with np.errstate(invalid="ignore"):
         margin = np.minimum(shift - gl[rows, one], gr[rows, one] - shift) - w
     margin = np.where(np.isfinite(margin), margin, -np.inf)
-    th0 = pose.theta + phi - psis + np.pi / 2
+    th0 = _near_range(pose.theta + phi - psis + np.pi / 2, region)
     margin_theta = np.minimum(th0 - et - lo, hi - th0 - et)
     return scale, shift, margin, margin_theta
 
@@ -562,18 +576,21 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
     >>> plan.status.value
     'ok'
     """
-    if not isinstance(pose, Pose):
-        try:
-            px, py, pt = pose
-        except (TypeError, ValueError):
-            raise InputError("pose", pose, "three numbers (x, y, θ)") from None
-        pose = Pose(check_finite("pose.x", px), check_finite("pose.y", py),
-                    check_finite("pose.theta", pt))
+    try:
+        px, py, pt = (pose.x, pose.y, pose.theta) if isinstance(pose, Pose) else pose
+    except (TypeError, ValueError):
+        raise InputError("pose", pose, "three numbers (x, y, θ)") from None
+    pose = Pose(check_finite("pose.x", px), check_finite("pose.y", py),
+                check_finite("pose.theta", pt))
     unc = check_uncertainty(uncertainty)
-    mu = check_finite("mu_contact", mu_contact)
-    if mu < 0:
-        raise InputError("mu_contact", mu_contact, "a friction coefficient >= 0")
+    mu = check_friction("mu_contact", mu_contact)
     omega = None if target is None else check_finite("target", target)
+    # Plan about the part's nominal position and move the result back at the end: the plan
+    # then does not depend on where the world's origin lies, and far from it no precision
+    # is lost on the part's own scale (translation invariance, tests/property).
+    origin = np.array([pose.x, pose.y])
+    world_pose = pose
+    pose = Pose(0.0, 0.0, pose.theta)
     r = tool.finger_radius
     if corner is not None:
         pcs: tuple[PartCorner, ...] = (part.corner(corner, r, source=True),)
@@ -641,14 +658,23 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
         for pc in pcs if pc.source_index in outside)
     best_c, best_info = results[0] if results else (None, None)
     if best_c is None or best_info is None:
+        every = ", ".join(f"{c.pc.source_index}: {c.status}" for c in cands)
+        if r > 0 and all(c.status == "facet-too-short" for c in cands):
+            raise InputError("finger_radius", r, "fingers small enough to touch both facets "
+                             f"of a corner at rest (every corner: {every})")
         raise InputError("part", part.name, "a part with at least one corner that the tool "
-                         "can hold (every corner: " + ", ".join(
-                             f"{c.pc.source_index}: {c.status}" for c in cands) + ")")
+                         f"can hold (every corner: {every})")
+    fields = best_info.fields
+    for key in ("tool_start", "final_pose"):
+        q = fields[key]
+        fields[key] = Pose(q.x + float(origin[0]), q.y + float(origin[1]), q.theta)
+    for key in ("path_start", "path_end"):
+        fields[key] = (fields[key][0] + float(origin[0]), fields[key][1] + float(origin[1]))
     return PushPlan(
         status=PlanStatus.OK if best_c.status == "ok" else PlanStatus.NO_PLAN,
         part_name=part.name, corner_index=best_c.pc.source_index, alpha=best_c.pc.alpha,
-        ranking=ranking, pose=pose, uncertainty=unc, mu_contact=mu,
-        settle_tolerance=settle_tolerance, **best_info.fields,
+        ranking=ranking, pose=world_pose, uncertainty=unc, mu_contact=mu,
+        settle_tolerance=settle_tolerance, **fields,
     )
 
 
@@ -691,7 +717,7 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
     outline_g = np.stack([rel @ u, rel @ v], axis=-1)
     ev = rotate(np.asarray(pc.effective_vertex), samples[:, 2]) + samples[:, :2] - g
     cx = ev @ u
-    th = samples[:, 2] + pc.frame.theta - (psi - math.pi / 2)
+    th = _near_range(samples[:, 2] + pc.frame.theta - (psi - math.pi / 2), reg)
     # Approach: the first edge each finger meets must be its own facet (or none).
     fx = np.array([n[0] - r, n[0], n[0] + r, m[0] - r, m[0], m[0] + r])
     edge, yhit = _first_hits(outline_g, fx)
@@ -719,7 +745,14 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
     interval = (float(min(np.min(entry), s3.theta_f)), float(max(np.max(entry), s3.theta_f)))
     gres = guaranteed_class(pc.corner, n, m, interval)
     # Push distance: approach + stage 2 + stage 3 (docs/planning.md).
-    approach = float(np.max(np.minimum(gap_m, gap_n)))
+    # A start from which neither finger meets the part (possible only when not even the
+    # nominal pose fits, scale 0) bounds no distance: said, and left out of the maximum.
+    reach = np.minimum(gap_m, gap_n)
+    meets = np.isfinite(reach)
+    if not np.all(meets):
+        warnings.append(f"in {100 * (1 - float(np.mean(meets))):.0f}% of the sampled start "
+                        "poses neither finger meets the part")
+    approach = float(np.max(reach[meets])) if np.any(meets) else 0.0
     lam_b = np.where(m_first,
                      contact_bound(th, pc.alpha, pc.corner.com, mu, "M", lever_offset=r),
                      contact_bound(th, pc.alpha, pc.corner.com, mu, "N", lever_offset=r))
@@ -744,7 +777,7 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
                            for a0, b0 in gres.leaves)
         warnings.append(f"not in the guaranteed class (Fig. 11): the CoM leaves the contact "
                         f"normals' inner half-planes at ϑ = {leaves}")
-    th0 = pose.theta + pc.frame.theta - psi + math.pi / 2
+    th0 = float(_near_range(pose.theta + pc.frame.theta - psi + math.pi / 2, reg))
     c0 = float((rotate(np.asarray(pc.effective_vertex), pose.theta)
                 + np.array([pose.x, pose.y]) - g) @ u)
     tolerated = (unc[0] * c.scale, unc[1] * c.scale, unc[2] * c.scale)
