@@ -36,6 +36,16 @@ def register(sub: Any) -> None:
                    help="push only vertex K (0-based, as in the part file)")
     p.add_argument("--plot", metavar="DIR",
                    help="draw Fig. 4, the world-frame push and Fig. 8 into DIR")
+    p.add_argument("--path", metavar="FILE.json|FILE.csv",
+                   help="write the robot's path (waypoints in the world, the grasp) to FILE")
+    p.add_argument("--speed-mm-s", metavar="V", default="10",
+                   help="push speed for the path's times, mm/s (default 10)")
+    p.add_argument("--clearance-mm", metavar="C", default="10",
+                   help="the path's approach, retreat and pre-grasp clearance, mm (default 10)")
+    p.add_argument("--wiggle-amplitude-mm", metavar="A",
+                   help="wiggle the fingers vertically during the push (with "
+                        "--wiggle-frequency-hz): the path's height profile")
+    p.add_argument("--wiggle-frequency-hz", metavar="F", help="wiggle frequency, Hz")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("-o", "--output", metavar="FILE", help="write the output to FILE")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
@@ -78,6 +88,45 @@ def _table(plan: PushPlan) -> str:
     return out
 
 
+def _path_options(args: argparse.Namespace) -> dict[str, Any] | None:
+    """The --path options checked before planning (None without --path)."""
+    wig = (args.wiggle_amplitude_mm, args.wiggle_frequency_hz)
+    if args.path is None:
+        if any(w is not None for w in wig):
+            given = "--wiggle-amplitude-mm" if wig[0] is not None else "--wiggle-frequency-hz"
+            raise InputError(given, wig[0] if wig[0] is not None else wig[1],
+                             "--path FILE as well (the wiggle profile is part of the "
+                             "robot's path)")
+        return None
+    from ..output import check_output_path
+    from ..path import PATH_FORMATS
+    from ..sim.scene import Wiggle
+
+    if Path(args.path).suffix.lower() not in PATH_FORMATS:
+        raise InputError("--path", args.path, "a file name ending in .json or .csv")
+    check_output_path(args.path, force=args.force, field="--path")
+    speed = parse_number("--speed-mm-s", args.speed_mm_s)
+    if speed <= 0:
+        raise InputError("--speed-mm-s", args.speed_mm_s, "a speed > 0")
+    clearance = parse_number("--clearance-mm", args.clearance_mm)
+    if clearance <= 0:
+        raise InputError("--clearance-mm", args.clearance_mm, "a clearance > 0")
+    wiggle = None
+    if any(w is not None for w in wig):
+        if wig[0] is None or wig[1] is None:
+            missing = "--wiggle-amplitude-mm" if wig[0] is None else "--wiggle-frequency-hz"
+            raise InputError(missing, "nothing", "a value: the wiggle needs both "
+                             "--wiggle-amplitude-mm and --wiggle-frequency-hz")
+        amp = parse_number("--wiggle-amplitude-mm", wig[0])
+        freq = parse_number("--wiggle-frequency-hz", wig[1])
+        if amp <= 0:
+            raise InputError("--wiggle-amplitude-mm", wig[0], "an amplitude > 0")
+        if freq <= 0:
+            raise InputError("--wiggle-frequency-hz", wig[1], "a frequency > 0")
+        wiggle = Wiggle(amp, freq)
+    return {"speed": speed, "clearance": clearance, "wiggle": wiggle}
+
+
 def run(args: argparse.Namespace) -> int:
     from ..io import load_part_spec, load_tool
 
@@ -113,9 +162,17 @@ def run(args: argparse.Namespace) -> int:
         plot_dir = Path(args.plot)
         if plot_dir.exists() and not plot_dir.is_dir():
             raise InputError("--plot", args.plot, "a folder")
+    path_options = _path_options(args)
     plan = plan_push(spec.part, tool.tool, (x, y, math.radians(th)),
                      (ex, ey, math.radians(et)), mu_contact=mu, target=target, corner=corner)
     emit(args, plan_to_json(plan), _table(plan))
+    if path_options is not None:
+        from ..path import robot_path, write_path
+
+        robot = robot_path(plan, spec.part, **path_options)
+        write_path(robot, args.path, force=args.force)
+        if not args.json:
+            sys.stderr.write(f"path: {args.path}\n")
     if args.plot:
         from ..plotting import save_plan_figures
 

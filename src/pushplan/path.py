@@ -1,0 +1,688 @@
+"""The robot's path for a planned push: waypoints in the world frame, and the grasp after it.
+
+A :class:`~pushplan.planning.PushPlan` says where the tool frame G starts, in which direction
+ψ it moves and how far. A robot program wants more: where to go first without touching
+anything, where the first finger meets the part, where the push ends, how to back off, and,
+as the paper's conclusion suggests (Balorda & Bajd 1994, §IV: "the object can be grasped by
+reorienting the gripper and closing the fingers"), where to close the fingers on the part at
+its predicted final pose. :func:`robot_path` computes all of that; :func:`write_path` writes
+it as JSON or CSV (mm, degrees, seconds).
+
+Waypoints, in order (``docs/tutorial.md``):
+
+``approach``
+    The tool at ``clearance`` of travel before the earliest contact that any pose of the
+    uncertainty set allows (round fingers swept along the push against the outline).
+``first-contact``
+    At the nominal pose, where the first finger touches the outline (computed geometrically:
+    each finger's disc swept along ψ until it meets the outline; stage 2 begins).
+``end-of-push``
+    The end of the planned push: both fingers on the corner's two facets at the predicted
+    final pose.
+``retreat``
+    ``clearance`` back along the push (pushing contacts open when the tool backs off).
+``pre-grasp`` and ``grasp``
+    The fingers open on the grasp line, ``clearance`` outside the outline, then closed on it.
+
+The tool pose of each waypoint is the pose of the tool's own frame (the frame the tool file
+gives the fingers in, at γ = 0) in the world: during the push it is G turned by γ, so the
+fingers are ``tool.apply(finger_at_gamma_0)``; at the grasp it is turned so that the line
+N → M lies along the grasp line, with the fingers' midpoint at the grasp centre.
+
+How the grasp is chosen: the grasp line passes through the centre of mass (no torque when the
+part is lifted), and the fingers close along it from outside until their discs touch the
+outline. Among the lines through the CoM normal to an edge of the outline and 180 more
+directions, the chosen one needs the least finger friction (tan of the largest angle between
+the grasp line and a contact normal): among those that need no more than the plan's μ_c it is
+the narrowest, else the one that needs the least friction. Parallel facets give grasps that
+need no friction.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ._serialize import SCHEMA_VERSION, _plain, to_dict
+from .errors import InputError
+from .geometry import FloatArray, Pose, check_finite, rotate, unit
+from .sim.scene import Wiggle
+
+if TYPE_CHECKING:  # pragma: no cover
+    import os
+
+    from .part import Part
+    from .planning import PushPlan
+
+__all__ = ["SweepHit", "sweep_contact", "segment_distance", "Waypoint", "Grasp", "RobotPath",
+           "robot_path", "choose_grasp", "path_to_json", "path_to_csv", "write_path",
+           "PATH_FORMATS"]
+
+#: The file formats :func:`write_path` writes, by suffix.
+PATH_FORMATS = (".json", ".csv")
+#: Wiggle samples per period in the time profile, and at most this many samples in all.
+_SAMPLES_PER_PERIOD = 16
+_MAX_SAMPLES = 20000
+
+
+class SweepHit(NamedTuple):
+    """Where discs moving in a straight line first touch a polygon (arrays over the discs).
+
+    Attributes
+    ----------
+    travel : ndarray, shape (k,)
+        Distance moved until contact (inf: never).
+    edge : ndarray of int, shape (k,)
+        The touched edge (from vertex ``edge`` to ``edge + 1``), −1 for a vertex contact or
+        none.
+    vertex : ndarray of int, shape (k,)
+        The touched vertex, −1 for an edge contact or none.
+    point : ndarray, shape (k, 2)
+        The contact point on the outline.
+    normal : ndarray, shape (k, 2)
+        The outline's outward unit normal at the contact (towards the disc's centre).
+    """
+
+    travel: FloatArray
+    edge: np.ndarray
+    vertex: np.ndarray
+    point: FloatArray
+    normal: FloatArray
+
+
+def sweep_contact(polygon: ArrayLike, centres: ArrayLike, radius: float,
+                  direction: ArrayLike) -> SweepHit:
+    """Move discs of ``radius`` along ``direction`` and find where each first meets a polygon.
+
+    A disc touches a straight edge when its centre reaches the edge moved outwards by the
+    radius, and a vertex when its centre comes within the radius of it; the first of these
+    along the motion is the contact. Discs that already overlap the outline are not
+    detected (start them outside). Leading dimensions broadcast (many placed outlines, or
+    many directions, in one call).
+
+    Parameters
+    ----------
+    polygon : array_like, shape (..., n, 2)
+        A simple polygon, counter-clockwise (as :attr:`pushplan.part.Part.vertices`).
+    centres : array_like, shape (..., k, 2) or (2,)
+        The discs' centres at the start.
+    radius : float
+        The discs' radius (0: points).
+    direction : array_like, shape (..., 2)
+        The direction of motion (any length > 0).
+
+    Returns
+    -------
+    SweepHit
+        Arrays of shape (..., k) (points and normals (..., k, 2)).
+
+    Examples
+    --------
+    >>> hit = sweep_contact([(0, 0), (10, 0), (10, 10), (0, 10)], [(5, -5)], 1.0, (0, 1))
+    >>> float(hit.travel[0]), int(hit.edge[0])
+    (4.0, 0)
+    """
+    p0 = np.asarray(polygon, dtype=float)
+    c0 = np.asarray(centres, dtype=float)
+    if c0.ndim == 1:
+        c0 = c0[None, :]
+    d = np.asarray(direction, dtype=float)
+    u0 = d / np.hypot(d[..., 0], d[..., 1])[..., None]
+    lead = np.broadcast_shapes(p0.shape[:-2], c0.shape[:-2], u0.shape[:-1])
+    p = np.broadcast_to(p0, lead + p0.shape[-2:])
+    c = np.broadcast_to(c0, lead + c0.shape[-2:])
+    u = np.broadcast_to(u0, lead + (2,))
+    xr = np.stack([u[..., 1], -u[..., 0]], axis=-1)  # to the right of the motion
+
+    def along(q: FloatArray, axis: FloatArray) -> FloatArray:
+        return np.asarray(np.einsum("...ji,...i->...j", q, axis))
+
+    px, py = along(p, xr), along(p, u)  # (..., n)
+    cx, cy = along(c, xr), along(c, u)  # (..., k)
+    r = float(radius)
+    size = float(np.max(np.ptp(p0.reshape(-1, 2), axis=0)))
+    tol = 1e-9 * max(size, 1.0)
+    # Vertices: the centre's line passes within r of the vertex.
+    dx = px[..., None, :] - cx[..., :, None]  # (..., k, n)
+    h2 = r * r - dx * dx
+    tv = np.where(h2 >= 0.0, py[..., None, :] - np.sqrt(np.maximum(h2, 0.0))
+                  - cy[..., :, None], np.inf)
+    # Edges: the outer side of each edge, moved out by r, met while moving against its normal.
+    nxt = np.roll(p, -1, axis=-2)
+    e = nxt - p
+    length = np.hypot(e[..., 0], e[..., 1])
+    n_out = np.stack([e[..., 1], -e[..., 0]], axis=-1) / length[..., None]
+    facing = np.einsum("...ni,...i->...n", n_out, u) < 0.0
+    ao, bo = p + r * n_out, nxt + r * n_out
+    aox, aoy, box, boy = along(ao, xr), along(ao, u), along(bo, xr), along(bo, u)
+    span = box - aox
+    ok_edge = facing & (span != 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = (cx[..., :, None] - aox[..., None, :]) / np.where(ok_edge, span, 1.0)[..., None, :]
+        te = np.where(ok_edge[..., None, :] & (s >= 0.0) & (s <= 1.0),
+                      aoy[..., None, :] + s * (boy - aoy)[..., None, :] - cy[..., :, None],
+                      np.inf)
+    tv = np.where(tv >= -tol, tv, np.inf)
+    te = np.where(te >= -tol, te, np.inf)
+    iv = np.argmin(tv, axis=-1)
+    ie = np.argmin(te, axis=-1)
+    bv = np.take_along_axis(tv, iv[..., None], axis=-1)[..., 0]
+    be = np.take_along_axis(te, ie[..., None], axis=-1)[..., 0]
+    use_edge = be <= bv
+    travel = np.maximum(np.where(use_edge, be, bv), 0.0)
+    hit = np.isfinite(travel)
+    edge = np.where(hit & use_edge, ie, -1)
+    vertex = np.where(hit & ~use_edge, iv, -1)
+    at = c + np.where(hit, travel, 0.0)[..., None] * u[..., None, :]
+
+    def pick(q: FloatArray, idx: np.ndarray) -> FloatArray:
+        full = np.broadcast_to(idx[..., None], idx.shape + (2,))
+        return np.asarray(np.take_along_axis(q, full, axis=-2))
+
+    rad = at - pick(p, iv)
+    nr = np.hypot(rad[..., 0], rad[..., 1])[..., None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        vn = np.where(nr > 0, rad / np.where(nr > 0, nr, 1.0), -u[..., None, :])
+    normal = np.where(use_edge[..., None], pick(n_out, ie), vn)
+    point = np.where(hit[..., None], at - r * normal, np.nan)
+    normal = np.where(hit[..., None], normal, np.nan)
+    return SweepHit(travel, edge, vertex, point, normal)
+
+
+def segment_distance(points: ArrayLike, polygon: ArrayLike) -> FloatArray:
+    """The distance from each point, shape (..., 2), to the nearest edge of a polygon."""
+    q = np.asarray(points, dtype=float)[..., None, :]
+    a = np.asarray(polygon, dtype=float)
+    ab = np.roll(a, -1, axis=0) - a
+    t = np.clip(np.sum((q - a) * ab, axis=-1) / np.sum(ab * ab, axis=-1), 0.0, 1.0)
+    d = a + t[..., None] * ab - q
+    return np.asarray(np.min(np.hypot(d[..., 0], d[..., 1]), axis=-1))
+
+
+@dataclass(frozen=True)
+class Waypoint:
+    """One point of the robot's path, in the world frame.
+
+    Attributes
+    ----------
+    name : str
+        ``approach``, ``first-contact``, ``end-of-push``, ``retreat``, ``pre-grasp`` or
+        ``grasp``.
+    travel : float
+        The tool's travel along the push from the plan's start (NaN off the push line).
+    time : float
+        Seconds from the approach at the push speed (NaN for the grasp).
+    z : float
+        The fingers' height from the wiggle profile at that time (0 without wiggling).
+    tool : Pose
+        The tool's own frame (its fingers at γ = 0) in the world.
+    finger_n, finger_m : (x, y)
+        The finger centres in the world.
+    """
+
+    name: str
+    travel: float
+    time: float
+    z: float
+    tool: Pose
+    finger_n: tuple[float, float]
+    finger_m: tuple[float, float]
+
+    @property
+    def opening(self) -> float:
+        """The distance between the finger centres."""
+        return math.dist(self.finger_n, self.finger_m)
+
+
+@dataclass(frozen=True)
+class Grasp:
+    """The fingers closed on the part at its predicted final pose (world frame).
+
+    Attributes
+    ----------
+    axis : float
+        World angle of the grasp line, from N's side to M's.
+    centre : (x, y)
+        The centre of mass at the final pose; the grasp line passes through it.
+    contact_n, contact_m : (x, y)
+        Where the fingers touch the outline.
+    finger_n, finger_m : (x, y)
+        The finger centres when closed.
+    width : float
+        The distance between the two contact points.
+    friction_needed : float
+        tan of the largest angle between the grasp line and a contact normal: the finger
+        friction the grasp needs to hold (0 for parallel facets).
+    edges : (int, int)
+        The touched edges of the outline as given (source index of each edge's first
+        vertex, the edge running to the next vertex counter-clockwise), −1 for a vertex.
+    """
+
+    axis: float
+    centre: tuple[float, float]
+    contact_n: tuple[float, float]
+    contact_m: tuple[float, float]
+    finger_n: tuple[float, float]
+    finger_m: tuple[float, float]
+    width: float
+    friction_needed: float
+    edges: tuple[int, int]
+
+
+@dataclass(frozen=True)
+class RobotPath:
+    """The robot's path for one plan (world frame, the part's length unit, radians).
+
+    Attributes
+    ----------
+    part_name : str
+    corner_index : int
+    m_facet, n_facet : (int, int)
+        The pushed corner's facets as the outline's source vertex indices (the corner, then
+        the facet's far end).
+    push_direction : float
+        ψ, the world angle of the push.
+    gamma : float
+        The tool rotation γ.
+    finger_radius : float
+    speed : float
+        The push speed (length per second).
+    wiggle : Wiggle or None
+    clearance : float
+    earliest_contact : float
+        The travel from the plan's start at which the first contact is possible for some pose
+        of the uncertainty set.
+    first_finger : str
+        ``N`` or ``M``: the finger that touches first at the nominal pose.
+    first_contact : (x, y)
+        Its contact point on the outline (world).
+    first_edge : (int, int)
+        The touched edge as source vertex indices (−1, −1 for a vertex contact).
+    start_pose, final_pose : Pose
+        The part's nominal start pose and predicted final pose (body frame B in W).
+    waypoints : tuple of Waypoint
+    profile : tuple of (t, travel, z)
+        With wiggling: the time profile of the push from the approach to its end.
+    grasp : Grasp
+    warnings : tuple of str
+    """
+
+    part_name: str
+    corner_index: int
+    m_facet: tuple[int, int]
+    n_facet: tuple[int, int]
+    push_direction: float
+    gamma: float
+    finger_radius: float
+    speed: float
+    wiggle: Wiggle | None
+    clearance: float
+    earliest_contact: float
+    first_finger: str
+    first_contact: tuple[float, float]
+    first_edge: tuple[int, int]
+    start_pose: Pose
+    final_pose: Pose
+    waypoints: tuple[Waypoint, ...]
+    profile: tuple[tuple[float, float, float], ...]
+    grasp: Grasp
+    warnings: tuple[str, ...]
+    schema_version: int = SCHEMA_VERSION
+
+    def waypoint(self, name: str) -> Waypoint:
+        """The waypoint called ``name``."""
+        for w in self.waypoints:
+            if w.name == name:
+                return w
+        raise KeyError(name)
+
+    def to_dict(self) -> dict[str, Any]:
+        return to_dict(self)
+
+
+def _pt(a: ArrayLike) -> tuple[float, float]:
+    v = np.asarray(a, dtype=float)
+    return (float(v[0]), float(v[1]))
+
+
+def choose_grasp(outline: ArrayLike, com: ArrayLike, finger_radius: float, *,
+                 clearance: float = 10.0, source_index: tuple[int, ...] | None = None,
+                 directions: int = 180) -> tuple[Grasp, tuple[float, float], tuple[float, float]]:
+    """The grasp on a placed outline (see the module's docstring for the rule).
+
+    Parameters
+    ----------
+    outline : array_like, shape (n, 2)
+        The part's outline where it lies, counter-clockwise.
+    com : array_like, shape (2,)
+        The centre of mass there.
+    finger_radius : float
+    clearance : float
+        How far outside the outline the open fingers come down (the pre-grasp).
+    source_index : tuple of int, optional
+        The vertices' indices as given (for :attr:`Grasp.edges`).
+    directions : int
+        Grasp directions tried besides the edge normals.
+
+    Returns
+    -------
+    grasp : Grasp
+    open_n, open_m : (x, y)
+        The finger centres at the pre-grasp.
+
+    Examples
+    --------
+    >>> g, _, _ = choose_grasp([(0, 0), (100, 0), (100, 80), (0, 80)], (40, 30), 0.0)
+    >>> round(math.degrees(g.axis)), round(g.width), g.friction_needed
+    (90, 80, 0.0)
+    """
+    p = np.asarray(outline, dtype=float)
+    t = np.asarray(com, dtype=float)
+    r = float(finger_radius)
+    src = source_index or tuple(range(len(p)))
+    e = np.roll(p, -1, axis=0) - p
+    normals = np.arctan2(-e[:, 0], e[:, 1])  # outward normal angles of a CCW outline
+    phi = np.concatenate([normals % math.pi,
+                          np.linspace(0.0, math.pi, directions, endpoint=False)])
+    d = unit(phi)  # (C, 2)
+    size = float(np.max(np.ptp(p, axis=0)))
+    tol = 1e-9 * max(size, 1.0)
+    # The line T + s d crosses edge j at s; the nearest crossing on each side is where the
+    # line leaves the part.
+    den = d[:, None, 0] * e[None, :, 1] - d[:, None, 1] * e[None, :, 0]  # (C, n)
+    rel = p - t
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = (rel[:, 0] * e[:, 1] - rel[:, 1] * e[:, 0])[None, :] / den
+        w = (rel[None, :, 0] * d[:, None, 1] - rel[None, :, 1] * d[:, None, 0]) / den
+    crossing = (den != 0.0) & (w >= 0.0) & (w <= 1.0)
+    exits = (np.where(crossing & (s > 0), s, np.inf).min(axis=1),
+             np.where(crossing & (s < 0), s, -np.inf).max(axis=1))
+    offsets = np.linspace(0.0, max(40.0 * r, 1e-3 * size), 321)
+    valid = np.isfinite(exits[0]) & np.isfinite(exits[1])
+    sides = []
+    for sign, s_exit in zip((1.0, -1.0), exits, strict=True):
+        out = sign * d  # (C, 2)
+        s_e = np.where(valid, s_exit, 0.0)
+        # The first free disc position beyond the exit, then close the finger from there.
+        cs = (t + s_e[:, None] * d)[:, None, :] + offsets[None, :, None] * out[:, None, :]
+        free = segment_distance(cs, p) > r + tol  # (C, K)
+        ok = valid & np.any(free, axis=1)
+        start = cs[np.arange(len(phi)), np.argmax(free, axis=1)]
+        hit = sweep_contact(p, start[:, None, :], r, -out)
+        travel = hit.travel[:, 0]
+        ok &= np.isfinite(travel)
+        centre = start - np.where(ok, travel, 0.0)[:, None] * out
+        open_c = centre + clearance * out
+        back = sweep_contact(p, open_c[:, None, :], r, -out).travel[:, 0]
+        ok &= (segment_distance(open_c, p) > r + tol) & (back >= clearance - 1e-6 * size)
+        cosang = np.clip(np.sum(hit.normal[:, 0] * out, axis=1), -1.0, 1.0)
+        sides.append((ok, centre, open_c, hit.point[:, 0], np.arccos(np.where(ok, cosang, 1.0)),
+                      hit.edge[:, 0], hit.vertex[:, 0]))
+    (ok_m, cm, om, pm, am, em, vm), (ok_n, cn, on, pn, an, en, vn) = sides
+    usable = ok_m & ok_n
+    if not np.any(usable):
+        raise InputError("part", "outline", "an outline the fingers can close on through "
+                         "the centre of mass")
+    need = np.tan(np.minimum(np.maximum(am, an), math.radians(89.9)))
+    width = np.hypot(*(pm - pn).T)
+    # Facet contacts before vertex contacts, then the least friction (to 0.001), then the
+    # narrowest.
+    vertices = (vm >= 0).astype(float) + (vn >= 0)
+    idx = np.flatnonzero(usable)
+    k = int(idx[np.lexsort((width[idx], np.round(need[idx], 3), vertices[idx]))[0]])
+    g = Grasp(axis=float(phi[k]), centre=_pt(t), contact_n=_pt(pn[k]), contact_m=_pt(pm[k]),
+              finger_n=_pt(cn[k]), finger_m=_pt(cm[k]), width=float(width[k]),
+              friction_needed=float(need[k]),
+              edges=(src[en[k]] if en[k] >= 0 else -1, src[em[k]] if em[k] >= 0 else -1))
+    return g, _pt(on[k]), _pt(om[k])
+
+
+def robot_path(plan: PushPlan, part: Part, *, speed: float = 10.0,
+               wiggle: Wiggle | None = None, clearance: float = 10.0,
+               samples: int = 61) -> RobotPath:
+    """The robot's path for ``plan`` of ``part`` (see the module's docstring).
+
+    Parameters
+    ----------
+    plan : PushPlan
+    part : Part
+        The part the plan is for.
+    speed : float
+        Push speed (length per second), > 0.
+    wiggle : Wiggle or None
+        Vertical finger oscillation during the push (§II-C, Fig. 12).
+    clearance : float
+        Travel left before the earliest possible contact at the approach; also the retreat and
+        the pre-grasp's distance from the outline. > 0.
+    samples : int
+        Orientations of the uncertainty set sampled for the earliest contact.
+
+    Returns
+    -------
+    RobotPath
+
+    Examples
+    --------
+    >>> from pushplan.part import Part
+    >>> from pushplan.planning import plan_push
+    >>> from pushplan.tool import Tool
+    >>> part = Part([(0, 0), (100, 0), (100, 80), (0, 80)], (39.6, 30.2))
+    >>> plan = plan_push(part, Tool((-28.5, -2.5), (29.4, -2.5)), (200, 100, 0.2),
+    ...                  (2, 2, 0.1), target=0.0)
+    >>> path = robot_path(plan, part)
+    >>> [w.name for w in path.waypoints]
+    ['approach', 'first-contact', 'end-of-push', 'retreat', 'pre-grasp', 'grasp']
+    """
+    from .planning import _box_samples
+
+    v_speed = check_finite("speed", speed)
+    if v_speed <= 0:
+        raise InputError("speed", speed, "a push speed > 0")
+    gap = check_finite("clearance", clearance)
+    if gap <= 0:
+        raise InputError("clearance", clearance, "a clearance > 0")
+    distance = plan.push_distance
+    if not math.isfinite(distance):
+        raise InputError("plan.push_distance", distance, "a finite push distance")
+    r = plan.finger_radius
+    psi = plan.psi
+    v = unit(psi)  # y_G in W
+    g0 = np.asarray(plan.path_start, dtype=float)
+    gamma = plan.gamma
+    base_n = rotate(plan.finger_n, -gamma)
+    base_m = rotate(plan.finger_m, -gamma)
+    outline = part.vertices
+    src = part.source_index
+    nv = len(outline)
+    pc = part.corner(plan.corner_index, r, source=True)
+    m_facet = (src[pc.index], src[pc.m_neighbour])
+    n_facet = (src[pc.index], src[pc.n_neighbour])
+
+    def fingers(travel: float) -> FloatArray:
+        return plan.fingers_world(travel)
+
+    # The earliest possible contact over the uncertainty set.
+    poses = _box_samples(plan.pose, plan.uncertainty, num=samples)
+    f0 = fingers(0.0)
+    worlds = rotate(outline[None, :, :], poses[:, None, 2]) + poses[:, None, :2]
+    earliest = float(np.min(sweep_contact(worlds, f0, r, v).travel))
+    if not math.isfinite(earliest):
+        raise InputError("plan", plan.part_name, "a plan whose fingers meet the part")
+    # The first contact at the nominal pose.
+    nominal = plan.pose.apply(outline)
+    hit = sweep_contact(nominal, f0, r, v)
+    k = int(np.argmin(hit.travel))
+    first_finger = "NM"[k]
+    s_first = float(hit.travel[k])
+    edge = int(hit.edge[k])
+    first_edge = (src[edge], src[(edge + 1) % nv]) if edge >= 0 else (-1, -1)
+    warnings: list[str] = []
+    own = m_facet if first_finger == "M" else n_facet
+    if set(first_edge) != set(own):
+        warnings.append(f"at the nominal pose finger {first_finger} first meets the outline "
+                        f"at {'edge ' + str(first_edge) if edge >= 0 else 'a vertex'}, not "
+                        f"its facet {own}")
+    s_approach = earliest - gap
+    stops = [("approach", s_approach), ("first-contact", s_first), ("end-of-push", distance),
+             ("retreat", distance - gap)]
+    # Times: at the push speed from the approach; the retreat follows the end.
+    times = [(s - s_approach) / v_speed for _, s in stops[:3]]
+    times.append(times[2] + gap / v_speed)
+
+    def height(t: float) -> float:
+        if wiggle is None:
+            return 0.0
+        return float(wiggle.amplitude * math.sin(2 * math.pi * wiggle.frequency * t))
+
+    def push_pose(travel: float) -> Pose:
+        g = g0 + travel * v
+        return Pose(float(g[0]), float(g[1]), psi - math.pi / 2 + gamma)
+
+    wps: list[Waypoint] = []
+    for (name, s), t in zip(stops, times, strict=True):
+        f = fingers(s)
+        wps.append(Waypoint(name, float(s), float(t), height(t), push_pose(s), _pt(f[0]),
+                            _pt(f[1])))
+    # The grasp at the predicted final pose.
+    final_outline = plan.final_pose.apply(outline)
+    com = plan.final_pose.apply(np.asarray(part.com))
+    grasp, open_n, open_m = choose_grasp(final_outline, com, r, clearance=gap, source_index=src)
+    if grasp.friction_needed > plan.mu_contact + 1e-9:
+        warnings.append(f"the grasp needs finger friction {grasp.friction_needed:.2f}, more "
+                        f"than μ_c = {plan.mu_contact:g}")
+    base_axis = math.atan2(float(base_m[1] - base_n[1]), float(base_m[0] - base_n[0]))
+    mid0 = 0.5 * (base_n + base_m)
+    for name, fn, fm in (("pre-grasp", open_n, open_m),
+                         ("grasp", grasp.finger_n, grasp.finger_m)):
+        th = grasp.axis - base_axis
+        mid = 0.5 * (np.asarray(fn) + np.asarray(fm))
+        org = mid - rotate(mid0, th)
+        wps.append(Waypoint(name, math.nan, math.nan, 0.0,
+                            Pose(float(org[0]), float(org[1]), th), _pt(fn), _pt(fm)))
+    profile: list[tuple[float, float, float]] = []
+    if wiggle is not None:
+        duration = times[2]
+        count = int(min(_MAX_SAMPLES, max(2, math.ceil(duration * wiggle.frequency
+                                                       * _SAMPLES_PER_PERIOD) + 1)))
+        for t in np.linspace(0.0, duration, count):
+            profile.append((float(t), float(s_approach + v_speed * t), height(float(t))))
+    return RobotPath(
+        part_name=plan.part_name, corner_index=plan.corner_index, m_facet=m_facet,
+        n_facet=n_facet, push_direction=psi, gamma=gamma, finger_radius=r, speed=v_speed,
+        wiggle=wiggle, clearance=gap, earliest_contact=earliest, first_finger=first_finger,
+        first_contact=_pt(hit.point[k]), first_edge=first_edge, start_pose=plan.pose,
+        final_pose=plan.final_pose, waypoints=tuple(wps), profile=tuple(profile),
+        grasp=grasp, warnings=tuple(warnings))
+
+
+def _pose_json(p: Pose) -> dict[str, float]:
+    return {"x_mm": p.x, "y_mm": p.y, "theta_deg": math.degrees(p.theta)}
+
+
+def _nan_none(x: float) -> float | None:
+    return x if math.isfinite(x) else None
+
+
+def path_to_json(path: RobotPath) -> dict[str, Any]:
+    """The path in files' units (mm, degrees, seconds), with ``schema_version``."""
+    deg = math.degrees
+    g = path.grasp
+    w = path.wiggle
+    out: dict[str, Any] = _plain({
+        "schema_version": path.schema_version,
+        "frame": "world; tool poses are the tool file's frame (fingers at gamma = 0)",
+        "part": path.part_name,
+        "corner_index": path.corner_index,
+        "m_facet": list(path.m_facet),
+        "n_facet": list(path.n_facet),
+        "start_pose": _pose_json(path.start_pose),
+        "final_pose": _pose_json(path.final_pose),
+        "push_direction_deg": deg(path.push_direction),
+        "gamma_deg": deg(path.gamma),
+        "finger_radius_mm": path.finger_radius,
+        "speed_mm_s": path.speed,
+        "wiggle": None if w is None else {
+            "amplitude_mm": w.amplitude, "frequency_hz": w.frequency,
+            "peak_vertical_speed_mm_s": 2 * math.pi * w.amplitude * w.frequency},
+        "clearance_mm": path.clearance,
+        "earliest_contact_travel_mm": path.earliest_contact,
+        "first_contact": {"finger": path.first_finger, "point_mm": list(path.first_contact),
+                          "edge": list(path.first_edge)},
+        "waypoints": [{
+            "name": p.name, "t_s": _nan_none(p.time), "travel_mm": _nan_none(p.travel),
+            "z_mm": p.z, "tool": _pose_json(p.tool), "finger_n_mm": list(p.finger_n),
+            "finger_m_mm": list(p.finger_m), "opening_mm": p.opening} for p in path.waypoints],
+        "profile": [{"t_s": t, "travel_mm": s, "z_mm": z} for t, s, z in path.profile],
+        "grasp": {
+            "axis_deg": deg(g.axis), "centre_mm": list(g.centre),
+            "contact_n_mm": list(g.contact_n), "contact_m_mm": list(g.contact_m),
+            "finger_n_mm": list(g.finger_n), "finger_m_mm": list(g.finger_m),
+            "width_mm": g.width, "friction_needed": g.friction_needed,
+            "edges": list(g.edges),
+            "rule": "grasp line through the centre of mass; least friction needed, then "
+                    "narrowest"},
+        "warnings": list(path.warnings),
+    })
+    return out
+
+
+#: The CSV columns, in order.
+CSV_COLUMNS = ("kind", "name", "t_s", "travel_mm", "z_mm", "tool_x_mm", "tool_y_mm",
+               "tool_theta_deg", "finger_n_x_mm", "finger_n_y_mm", "finger_m_x_mm",
+               "finger_m_y_mm", "opening_mm")
+
+
+def path_to_csv(path: RobotPath) -> str:
+    """The path as CSV with a header (:data:`CSV_COLUMNS`): the waypoints, then the profile.
+
+    Profile rows (``kind`` = ``profile``) give the tool's pose and height at each sample of
+    the wiggle profile; empty cells are values that do not apply (the grasp's time).
+    """
+    buf = io.StringIO()
+    out = csv.writer(buf, lineterminator="\n")
+    out.writerow(CSV_COLUMNS)
+
+    def num(x: float) -> str:
+        return "" if not math.isfinite(x) else repr(float(x))
+
+    def row(kind: str, w: Waypoint) -> list[str]:
+        return [kind, w.name, num(w.time), num(w.travel), num(w.z), num(w.tool.x),
+                num(w.tool.y), num(math.degrees(w.tool.theta)), num(w.finger_n[0]),
+                num(w.finger_n[1]), num(w.finger_m[0]), num(w.finger_m[1]), num(w.opening)]
+
+    for w in path.waypoints:
+        out.writerow(row("waypoint", w))
+    if path.profile:
+        a = path.waypoint("approach")
+        v = unit(path.push_direction)
+        for i, (t, s, z) in enumerate(path.profile):
+            shift = (s - a.travel) * v
+            tool = Pose(a.tool.x + float(shift[0]), a.tool.y + float(shift[1]), a.tool.theta)
+            w = Waypoint(f"sample-{i}", s, t, z, tool,
+                         _pt(np.asarray(a.finger_n) + shift), _pt(np.asarray(a.finger_m) + shift))
+            out.writerow(row("profile", w))
+    return buf.getvalue()
+
+
+def write_path(path: RobotPath, file: str | os.PathLike[str], *, force: bool = False,
+               field: str = "--path") -> None:
+    """Write ``path`` as JSON or CSV (by the file's suffix), atomically."""
+    from pathlib import Path
+
+    from .output import write_atomic
+
+    suffix = Path(file).suffix.lower()
+    if suffix not in PATH_FORMATS:
+        raise InputError(field, str(file), "a file name ending in .json or .csv")
+    if suffix == ".json":
+        text = json.dumps(path_to_json(path), indent=2, allow_nan=False) + "\n"
+    else:
+        text = path_to_csv(path)
+    write_atomic(file, text, force=force, field=field)
