@@ -33,7 +33,9 @@ __all__ = [
     "plot_capture_region",
     "plot_uncertainty_set",
     "plot_push_world",
+    "plot_rest_pose",
     "save_plan_figures",
+    "figure_png",
 ]
 
 
@@ -143,8 +145,8 @@ def plot_stage3(r: Stage3Result, better: Stage3Result | None = None) -> Any:
     if better is not None:
         plot_com_path(better, a1, color="C2", label=f"γ = {math.degrees(better.gamma):.1f}°")
         plot_com_height(better, a2, color="C2")
-        a1.set_title("Figs. 9–10: CoM paths, failing tool and a better one")
-        a2.set_title("ᴳT_y(ϑ): no minimum (Fig. 9) and with a better γ (Fig. 10)")
+        a1.set_title("Figs. 9–10: CoM paths, failing tool and a better one", fontsize=10)
+        a2.set_title("ᴳT_y(ϑ): no minimum (Fig. 9), a better γ (Fig. 10)", fontsize=10)
         a2.legend(fontsize=8)
     fig.tight_layout()
     return fig
@@ -181,6 +183,61 @@ def save_stage3_figure(r: Stage3Result, path: str | os.PathLike[str], *,
         if res.stage3.stable:
             better = res.stage3
     save_figure(plot_stage3(r, better), path, force=force)
+
+
+def figure_png(fig: Any, *, dpi: int = 100) -> bytes:
+    """A Figure as PNG bytes (the Figure is closed)."""
+    import io
+
+    buf = io.BytesIO()
+    try:
+        fig.savefig(buf, format="png", dpi=dpi)
+    finally:
+        pyplot().close(fig)
+    return buf.getvalue()
+
+
+def plot_rest_pose(r: Stage3Result, outline: Any, icr: Any, ax: Axes | None = None, *,
+                   color: str = "C0") -> Axes:
+    """Fig. 7: the part at ϑ_f between the fingers, the contact normals, the ICR and the
+    line along the push through it, on which the CoM lies (eq. 9 with r = 0).
+
+    Parameters
+    ----------
+    r : Stage3Result
+        A stable result (fingers after γ).
+    outline : array_like, shape (n, 2)
+        The part's outline in G at rest.
+    icr : (x, y)
+        The instantaneous centre of rotation in G.
+    """
+    from .geometry import unit
+
+    ax = _axes(ax)
+    poly = np.asarray(outline, dtype=float)
+    closed = np.vstack([poly, poly[:1]])
+    ax.fill(closed[:, 0], closed[:, 1], color=color, alpha=0.2)
+    ax.plot(closed[:, 0], closed[:, 1], color=color, lw=1.2)
+    fn, fm = np.asarray(r.finger_n), np.asarray(r.finger_m)
+    q = np.asarray(icr, dtype=float)
+    for f, nrm, name in ((fm, unit(r.theta_f + math.pi / 2), "M"),
+                         (fn, unit(r.theta_f + r.alpha - math.pi / 2), "N")):
+        far = f + nrm * float(np.dot(q - f, nrm)) * 1.15
+        ax.plot([f[0], far[0]], [f[1], far[1]], "--", color="0.35", lw=1)
+        ax.plot(*f, "ko", ms=6)
+        ax.annotate(name, _xy(f), textcoords="offset points", xytext=(4, -12))
+    ys = [float(min(fn[1], fm[1], q[1])) - 10, float(max(q[1], np.max(poly[:, 1])))]
+    ax.plot([q[0], q[0]], ys, ":", color="C3", lw=1.2, label="push line through the ICR")
+    ax.plot(*q, "s", color="C3", ms=6, label="ICR")
+    ax.plot(*r.com, "*", color="C2", ms=12, label="CoM")
+    ax.annotate("", xy=(float(q[0]) + 12, ys[0] + 25), xytext=(float(q[0]) + 12, ys[0]),
+                arrowprops={"arrowstyle": "->", "color": "k"})
+    ax.text(float(q[0]) + 14, ys[0] + 5, "push", fontsize=8)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x_G [mm]")
+    ax.set_ylabel("y_G [mm]")
+    ax.legend(fontsize=7, loc="upper right")
+    return ax
 
 
 def plot_conventions(ax: Axes | None = None, *, alpha: float = math.radians(100),

@@ -12,11 +12,11 @@ import sys
 from collections.abc import Sequence
 
 from ..errors import PushplanError
-from . import analyze, plan, reproduce
+from . import analyze, figures, plan, reproduce
 
 __all__ = ["main"]
 
-_MODULES = (analyze, reproduce, plan)
+_MODULES = (analyze, reproduce, plan, figures)
 
 
 class _Parser(argparse.ArgumentParser):

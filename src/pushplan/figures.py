@@ -1,0 +1,315 @@
+"""The paper's figures, recomputed from the shipped example parts (``pushplan figures``).
+
+Each ``figure_*`` function computes the numbers behind one figure of Balorda & Bajd (1994)
+and returns a :class:`PaperFigure`: the numbers (mm and degrees, ready for JSON) and a
+``draw`` callable that plots them through :mod:`pushplan.plotting`. :func:`write_figures`
+writes every figure as a PNG with its numbers in a JSON file beside it.
+
+The figures pushplan computes, and from what (``docs/figures.md``):
+
+========  ============================================================================
+Fig. 4    the stage-2 capture region of Table I's middle row (α = 90°), μ_c = 0 and 0.3
+Fig. 7    the final orientation of two different parts: the CoM on the push line
+          through the ICR
+Fig. 8    ᴳT(ϑ) and ᴳT_y(ϑ) of Table I's middle row at its γ of eq. (16)
+Figs. 9–10  a corner with no minimum at γ = 0, and the same corner at its γ of eq. (16)
+========  ============================================================================
+
+Figs. 1–3 and 5–6 are sketches of the method (no numbers), drawn in ``docs/``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ._serialize import SCHEMA_VERSION, _plain
+from .errors import InputError
+from .geometry import rotate
+
+__all__ = ["PaperFigure", "default_examples", "figure_4", "figure_7", "figure_8",
+           "figures_9_10", "paper_figures", "write_figures", "FIGURE_PARTS"]
+
+#: The example parts (file names under ``examples/parts``) each figure is drawn from.
+FIGURE_PARTS = {
+    "4": ("paper-alpha90-row5.yaml",),
+    "7": ("paper-alpha90-row5.yaml", "paper-alpha60-row2.yaml"),
+    "8": ("paper-alpha90-row5.yaml",),
+    "9-10": ("paper-alpha90-row6.yaml",),
+}
+#: The tool file (under ``examples/tools``) of every figure: Table I's tool.
+FIGURE_TOOL = "paper-tool.yaml"
+#: Fig. 4's finger friction for the solid region (the paper's choice; dashed: μ_c = 0).
+FIG4_MU = 0.3
+
+
+@dataclass(frozen=True)
+class PaperFigure:
+    """One of the paper's figures as pushplan computes it.
+
+    Attributes
+    ----------
+    number : str
+        The paper's figure number (``"4"``, ``"9-10"``, ...).
+    name : str
+        The file stem (``fig04-capture-region``).
+    caption : str
+    data : dict
+        The numbers behind the figure, mm and degrees.
+    draw : callable
+        Returns a matplotlib Figure of ``data`` (the ``plot`` extra).
+    """
+
+    number: str
+    name: str
+    caption: str
+    data: dict[str, Any]
+    draw: Callable[[], Any] = field(compare=False, repr=False)
+
+    def to_json(self) -> dict[str, Any]:
+        """The figure's numbers as written beside its PNG."""
+        out: dict[str, Any] = _plain({"schema_version": SCHEMA_VERSION, "figure": self.number,
+                                      "caption": self.caption, "data": self.data})
+        return out
+
+
+def default_examples() -> Path | None:
+    """The ``examples`` folder of a pushplan source tree (beside ``src``), or of the cwd."""
+    here = Path(__file__).resolve().parent
+    for cand in (here.parents[1] / "examples", Path.cwd() / "examples"):
+        if (cand / "parts").is_dir() and (cand / "tools").is_dir():
+            return cand
+    return None
+
+
+def _examples(examples: str | os.PathLike[str] | None) -> Path:
+    ex = Path(examples) if examples is not None else default_examples()
+    if ex is None or not (ex / "parts").is_dir() or not (ex / "tools").is_dir():
+        raise InputError("--examples", str(examples) if examples else None,
+                         "a folder with parts/ and tools/ (pushplan's examples folder)")
+    return ex
+
+
+def _load(ex: Path, part_file: str) -> tuple[Any, Any]:
+    from .io import load_part_spec, load_tool
+
+    spec = load_part_spec(ex / "parts" / part_file)
+    tool = load_tool(ex / "tools" / FIGURE_TOOL)
+    return spec, tool
+
+
+def _corner_of(spec: Any, r: float) -> Any:
+    index = spec.corner if spec.corner is not None else spec.part.corners(r)[0].source_index
+    return spec.part.corner(index, r, source=True)
+
+
+def _figure_corner(ex: Path, part_file: str) -> tuple[Any, Any, Any, Any]:
+    """A figure's part, tool, pushed corner and the γ of eq. (16) for it."""
+    from .mechanics.symmetry import best_tool_rotation
+
+    spec, tool = _load(ex, part_file)
+    pc = _corner_of(spec, tool.tool.finger_radius)
+    return spec, tool, pc, best_tool_rotation(pc.corner, tool.tool)
+
+
+def _deg(x: Any) -> Any:
+    return np.degrees(np.asarray(x, dtype=float)).tolist()
+
+
+def _stage3_data(res: Any, num: int = 181) -> dict[str, Any]:
+    """The samples of Fig. 8 (a) and (b) for one stage-3 result."""
+    from .mechanics.stage3 import com_height, com_path
+
+    lo, hi = res.domain
+    th = np.linspace(lo, hi, num)
+    ty = com_height(th, res.alpha, res.com_part, res.finger_n, res.finger_m)
+    path = com_path(th, res.alpha, res.com_part, res.finger_n, res.finger_m)
+    return {
+        "status": res.status.value, "gamma_deg": math.degrees(res.gamma),
+        "alpha_deg": math.degrees(res.alpha), "com_part_mm": list(res.com_part),
+        "finger_n_mm": list(res.finger_n), "finger_m_mm": list(res.finger_m),
+        "domain_deg": _deg(res.domain),
+        "theta_f_deg": math.degrees(res.theta_f) if res.stable else None,
+        "com_at_rest_mm": list(res.com) if res.stable else None,
+        "symmetry_d_mm": res.symmetry, "depth_mm": res.depth if res.stable else None,
+        "falls_at": res.falls_at.value if res.falls_at is not None else None,
+        "theta_deg": _deg(th), "com_height_mm": ty.tolist(),
+        "com_path_mm": path.tolist(),
+    }
+
+
+def figure_4(examples: str | os.PathLike[str] | None = None) -> PaperFigure:
+    """Fig. 4: the capture region (eqs. 2–7) of Table I's middle row, μ_c = 0 and 0.3.
+
+    As in the paper's discussion the facets are taken as infinite; the tool is Table I's at
+    the γ of eq. (16).
+    """
+    from .mechanics.stage2 import capture_region
+
+    ex = _examples(examples)
+    part_file = FIGURE_PARTS["4"][0]
+    _, tool, pc, rot = _figure_corner(ex, part_file)
+    tl = tool.tool.rotated(rot.gamma)
+    regions = [capture_region(pc, tl, mu, finite_facets=False) for mu in (FIG4_MU, 0.0)]
+    sets = []
+    for reg in regions:
+        lo, hi = reg.theta_range
+        th = np.linspace(lo, hi, 93)[1:-1]
+        left, right = reg.bounds(th)
+        sets.append({"mu_contact": reg.mu_contact, "theta_range_deg": _deg((lo, hi)),
+                     "theta_deg": _deg(th), "left_mm": left.tolist(), "right_mm": right.tolist(),
+                     "max_width_mm": reg.max_width()})
+    data = {"part": part_file, "tool": FIGURE_TOOL, "corner_index": pc.source_index,
+            "alpha_deg": math.degrees(pc.alpha), "com_part_mm": list(pc.corner.com),
+            "gamma_deg": math.degrees(rot.gamma), "finger_n_mm": list(regions[0].finger_n),
+            "finger_m_mm": list(regions[0].finger_m), "facets": "infinite", "regions": sets}
+
+    def draw() -> Any:
+        from .plotting import plot_capture_region, pyplot
+
+        fig, ax = pyplot().subplots(figsize=(6, 4.5))
+        plot_capture_region(regions[0], ax)
+        ax.set_title(f"Fig. 4: capture region, α = {math.degrees(pc.alpha):.0f}°, "
+                     f"γ = {math.degrees(rot.gamma):.1f}° (solid μ_c = {FIG4_MU:g}, "
+                     "dashed μ_c = 0)", fontsize=9)
+        fig.tight_layout()
+        return fig
+
+    return PaperFigure("4", "fig04-capture-region",
+                       "The limits in lateral and orientation positioning error: the capture "
+                       "region of stage 2 in the (C_x, ϑ) plane (eqs. 2–7).", data, draw)
+
+
+def _rest_data(part_file: str, ex: Path) -> tuple[dict[str, Any], Any, Any]:
+    """One part at its final orientation between the fingers, in the tool frame G."""
+    from .mechanics.stage3 import analyze_stage3
+    from .planning import _icr
+
+    spec, tool, pc, rot = _figure_corner(ex, part_file)
+    res = analyze_stage3(pc.corner, tool.tool.rotated(rot.gamma))
+    th = res.theta_f
+    outline_p = pc.to_part_frame(spec.part.vertices)
+    outline_g = rotate(outline_p, th) + np.asarray(res.vertex)
+    icr = _icr(np.asarray(th), res.alpha, np.asarray(res.finger_n), np.asarray(res.finger_m))
+    d = {"part": part_file, "corner_index": pc.source_index,
+         "alpha_deg": math.degrees(res.alpha), "com_part_mm": list(res.com_part),
+         "gamma_deg": math.degrees(res.gamma), "finger_n_mm": list(res.finger_n),
+         "finger_m_mm": list(res.finger_m), "theta_f_deg": math.degrees(th),
+         "vertex_mm": list(res.vertex), "com_mm": list(res.com), "icr_mm": icr.tolist(),
+         "outline_mm": outline_g.tolist()}
+    return d, res, outline_g
+
+
+def figure_7(examples: str | os.PathLike[str] | None = None) -> PaperFigure:
+    """Fig. 7: the final orientation of two different parts (eq. 9: r = 0).
+
+    At rest the CoM lies on the line along the push through the ICR, the intersection of the
+    two contact normals (§II).
+    """
+    ex = _examples(examples)
+    items = [_rest_data(p, ex) for p in FIGURE_PARTS["7"]]
+    data = {"tool": FIGURE_TOOL, "parts": [d for d, _, _ in items]}
+
+    def draw() -> Any:
+        from .plotting import plot_rest_pose, pyplot
+
+        fig, axes = pyplot().subplots(1, len(items), figsize=(5 * len(items), 4.6))
+        for ax, (d, res, outline) in zip(np.atleast_1d(axes), items, strict=True):
+            plot_rest_pose(res, outline, d["icr_mm"], ax)
+            ax.set_title(f"{d['part'].removesuffix('.yaml')}: α = {d['alpha_deg']:.0f}°, "
+                         f"ϑ_f = {d['theta_f_deg']:.1f}°", fontsize=9)
+        fig.suptitle("Fig. 7: the final orientation, CoM on the push line through the ICR",
+                     fontsize=10)
+        fig.tight_layout()
+        return fig
+
+    return PaperFigure("7", "fig07-final-orientation",
+                       "The final orientation for two different objects: the centre of mass "
+                       "on the line along the push through the ICR.", data, draw)
+
+
+def figure_8(examples: str | os.PathLike[str] | None = None) -> PaperFigure:
+    """Fig. 8: ᴳT(ϑ) (eq. 12) and ᴳT_y(ϑ) (eq. 13) of Table I's middle row at its γ."""
+    ex = _examples(examples)
+    part_file = FIGURE_PARTS["8"][0]
+    _, _, pc, rot = _figure_corner(ex, part_file)
+    res = rot.stage3
+    data = {"part": part_file, "tool": FIGURE_TOOL, "corner_index": pc.source_index,
+            **_stage3_data(res)}
+
+    def draw() -> Any:
+        from .plotting import plot_stage3
+
+        return plot_stage3(res)
+
+    return PaperFigure("8", "fig08-stage3",
+                       "The plot of the tip of (a) ᴳT(ϑ), (b) ᴳT_y(ϑ), with the minimum ϑ_f "
+                       "(eqs. 12–15).", data, draw)
+
+
+def figures_9_10(examples: str | os.PathLike[str] | None = None) -> PaperFigure:
+    """Figs. 9–10: no minimum at γ = 0 (task failure), and a stable rest at the γ of eq. 16."""
+    from .mechanics.stage3 import analyze_stage3
+
+    ex = _examples(examples)
+    part_file = FIGURE_PARTS["9-10"][0]
+    _, tool, pc, rot = _figure_corner(ex, part_file)
+    fail = analyze_stage3(pc.corner, tool.tool.rotated(0.0))
+    better = rot.stage3
+    data = {"part": part_file, "tool": FIGURE_TOOL, "corner_index": pc.source_index,
+            "fig9": _stage3_data(fail), "fig10": _stage3_data(better)}
+
+    def draw() -> Any:
+        from .plotting import plot_stage3
+
+        return plot_stage3(fail, better)
+
+    return PaperFigure("9-10", "fig09-10-failure-and-better-tool",
+                       "The case leading to a task failure (γ = 0: ᴳT_y has no minimum) and "
+                       "the improved stability of a proper tool configuration (γ of eq. 16).",
+                       data, draw)
+
+
+#: Every figure function, in the paper's order.
+FIGURES: tuple[Callable[..., PaperFigure], ...] = (figure_4, figure_7, figure_8, figures_9_10)
+
+
+def paper_figures(examples: str | os.PathLike[str] | None = None) -> list[PaperFigure]:
+    """Every figure pushplan computes, in the paper's order."""
+    return [f(examples) for f in FIGURES]
+
+
+def write_figures(out: str | os.PathLike[str], *, force: bool = False,
+                  examples: str | os.PathLike[str] | None = None,
+                  figures: list[PaperFigure] | None = None) -> list[Path]:
+    """Draw every figure into the folder ``out``: ``NAME.png`` and ``NAME.json`` each.
+
+    Refuses to overwrite existing files unless ``force``; creates ``out`` if needed.
+    Returns the paths written.
+    """
+    from .output import check_output_path, write_atomic
+    from .plotting import save_figure
+
+    folder = Path(out)
+    if folder.exists() and not folder.is_dir():
+        raise InputError("--out", str(out), "a folder")
+    figs = figures if figures is not None else paper_figures(examples)
+    folder.mkdir(parents=True, exist_ok=True)
+    targets = [(f, folder / f"{f.name}.png", folder / f"{f.name}.json") for f in figs]
+    for _, png, js in targets:
+        check_output_path(png, force=force, field="--out")
+        check_output_path(js, force=force, field="--out")
+    written: list[Path] = []
+    for f, png, js in targets:
+        save_figure(f.draw(), png, force=force, field="--out")
+        write_atomic(js, json.dumps(f.to_json(), indent=1, allow_nan=False) + "\n",
+                     force=force, field="--out")
+        written += [png, js]
+    return written

@@ -1,0 +1,175 @@
+"""``pushplan figures``: the numbers behind each figure against independent computations.
+
+The pixels are not compared; each figure's JSON is, with values recomputed here from the
+paper's equations written out again, plain line intersections, or brute force
+(``tests/_independent.py``).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from pushplan import final_orientation
+from pushplan.cli import main
+from tests._independent import brute_force_minimum, independent_com_height
+
+NAMES = {
+    "4": "fig04-capture-region",
+    "7": "fig07-final-orientation",
+    "8": "fig08-stage3",
+    "9-10": "fig09-10-failure-and-better-tool",
+}
+
+
+@pytest.fixture(scope="module")
+def figures(tmp_path_factory):
+    out = tmp_path_factory.mktemp("figures")
+    assert main(["figures", "--out", str(out)]) == 0
+    data = {}
+    for number, name in NAMES.items():
+        png = out / f"{name}.png"
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
+        doc = json.loads((out / f"{name}.json").read_text())
+        assert doc["schema_version"] == 1 and doc["figure"] == number and doc["caption"]
+        data[number] = doc["data"]
+    return out, data
+
+
+def _domain(alpha, n, m):
+    """eqs. (14)-(15) written out again."""
+    beta = math.atan2(m[1] - n[1], m[0] - n[0])
+    return (max(beta, math.pi / 2 - alpha, 0.0),
+            min(math.pi - alpha + beta, math.pi - alpha, math.pi / 2))
+
+
+def test_fig4_boundary_satisfies_eq6(figures):
+    """Every boundary sample of Fig. 4 from eqs. (2)-(6) and the limits stated after eq. (7)."""
+    _, data = figures
+    d = data["4"]
+    alpha = math.radians(d["alpha_deg"])
+    eta, xi = d["com_part_mm"]
+    nx, mx = d["finger_n_mm"][0], d["finger_m_mm"][0]
+    mus = set()
+    for reg in d["regions"]:
+        mu = reg["mu_contact"]
+        mus.add(mu)
+        cone = math.atan(mu)
+        lo, hi = (math.radians(x) for x in reg["theta_range_deg"])
+        assert lo == pytest.approx(-cone) and hi == pytest.approx(math.pi - alpha + cone)  # (7)
+        for th_deg, left, right in zip(reg["theta_deg"], reg["left_mm"], reg["right_mm"],
+                                       strict=True):
+            th = math.radians(th_deg)
+            assert lo < th < hi
+            delta_m = th if -cone < th < cone else cone  # eq. (2)
+            lam_m = eta - xi * math.tan(delta_m)  # eq. (3)
+            tilt = math.pi - th - alpha
+            delta_n = tilt if -cone < tilt < cone else cone  # eq. (4)
+            along = eta * math.cos(alpha) + xi * math.sin(alpha)  # T·(α)
+            height = eta * math.cos(alpha - math.pi / 2) + xi * math.sin(alpha - math.pi / 2)
+            lam_n = along - height * math.tan(delta_n)  # eq. (5)
+            # A contact point lies on the facet, beyond the vertex: λ >= 0.
+            lam_m, lam_n = max(lam_m, 0.0), max(lam_n, 0.0)
+            c_mx = mx - lam_m * math.cos(th)  # eq. (6)
+            c_nx = nx - lam_n * math.cos(th + alpha)
+            # After eq. (7): an unreachable facet's finger must miss: the limit is its x.
+            if th >= math.pi / 2:
+                c_mx = mx
+            if th <= math.pi / 2 - alpha:
+                c_nx = nx
+            assert right == pytest.approx(c_mx, abs=1e-9)
+            assert left == pytest.approx(c_nx, abs=1e-9)
+    assert mus == {0.0, 0.3}  # the paper's dashed and solid regions
+
+
+def test_fig7_com_on_the_push_line_through_the_icr(figures):
+    """At ϑ_f the CoM lies on the vertical through the ICR (eq. 9, r = 0): the ICR from plain
+    line intersections of the two contact normals."""
+    _, data = figures
+    parts = data["7"]["parts"]
+    assert len(parts) == 2 and parts[0]["alpha_deg"] != parts[1]["alpha_deg"]
+    for p in parts:
+        th = math.radians(p["theta_f_deg"])
+        a = math.radians(p["alpha_deg"])
+        n, m = np.array(p["finger_n_mm"]), np.array(p["finger_m_mm"])
+        um = np.array([math.cos(th), math.sin(th)])  # M facet direction
+        un = np.array([math.cos(th + a), math.sin(th + a)])  # N facet direction
+        # The vertex: C + s um = M and C + t un = N.
+        s, t = np.linalg.solve(np.column_stack([um, -un]), m - n)
+        c = m - s * um
+        assert np.allclose(c, n - t * un)
+        # The normals through M and N: M + u nm = N + w nn.
+        nm, nn = np.array([-um[1], um[0]]), np.array([-un[1], un[0]])
+        u, w = np.linalg.solve(np.column_stack([nm, -nn]), n - m)
+        icr = m + u * nm
+        eta, xi = p["com_part_mm"]
+        com = c + eta * um + xi * np.array([-um[1], um[0]])
+        assert com[0] == pytest.approx(icr[0], abs=1e-6)
+        assert np.allclose(p["icr_mm"], icr, atol=1e-9)
+        assert np.allclose(p["com_mm"], com, atol=1e-9)
+        assert np.allclose(p["vertex_mm"], c, atol=1e-9)
+        # The outline drawn is the part placed there: the vertex C is one of its vertices.
+        outline = np.array(p["outline_mm"])
+        assert np.min(np.hypot(*(outline - c).T)) < 1e-9
+
+
+def test_fig8_minimum_is_final_orientation(figures):
+    _, data = figures
+    d = data["8"]
+    alpha = math.radians(d["alpha_deg"])
+    com = np.array(d["com_part_mm"])
+    n, m = np.array(d["finger_n_mm"]), np.array(d["finger_m_mm"])
+    th_f = math.radians(d["theta_f_deg"])
+    assert th_f == pytest.approx(float(final_orientation(alpha, com, n, m)), abs=1e-12)
+    lo, hi = _domain(alpha, n, m)
+    assert np.allclose(np.radians(d["domain_deg"]), (lo, hi))
+    x, fx = brute_force_minimum(alpha, com, n, m, lo, hi)
+    assert th_f == pytest.approx(x, abs=1e-6)
+    # The drawn curve is eq. (13), recomputed by intersecting the facet lines.
+    th = np.radians(d["theta_deg"])
+    assert np.allclose(d["com_height_mm"], independent_com_height(th, alpha, com, n, m),
+                       atol=1e-9)
+    assert np.allclose(np.array(d["com_path_mm"])[:, 1], d["com_height_mm"])
+    assert d["com_at_rest_mm"][1] == pytest.approx(fx, abs=1e-9)
+    ends = independent_com_height(np.array([lo, hi]), alpha, com, n, m)
+    assert d["symmetry_d_mm"] == pytest.approx(abs(ends[1] - ends[0]), abs=1e-9)
+    assert d["symmetry_d_mm"] < 1e-6  # eq. (16)'s γ balances the two ends (as in Fig. 8)
+
+
+def test_figs9_10_failure_and_the_better_tool(figures):
+    _, data = figures
+    f9, f10 = data["9-10"]["fig9"], data["9-10"]["fig10"]
+    for d in (f9, f10):
+        alpha = math.radians(d["alpha_deg"])
+        com = np.array(d["com_part_mm"])
+        n, m = np.array(d["finger_n_mm"]), np.array(d["finger_m_mm"])
+        lo, hi = _domain(alpha, n, m)
+        th = np.linspace(lo, hi, 20001)
+        ty = independent_com_height(th, alpha, com, n, m)
+        d["_interior"] = 0 < int(np.argmin(ty)) < len(th) - 1
+        d["_d"] = abs(ty[-1] - ty[0])
+        d["_brute"] = brute_force_minimum(alpha, com, n, m, lo, hi)[0]
+        assert np.allclose(d["com_height_mm"],
+                           independent_com_height(np.radians(d["theta_deg"]), alpha, com, n, m),
+                           atol=1e-9)
+    # Fig. 9: γ = 0, ᴳT_y has no minimum inside the domain: the part falls to the lower end.
+    assert f9["gamma_deg"] == 0.0 and f9["status"] == "no-minimum" and not f9["_interior"]
+    assert f9["falls_at"] == ("low" if f9["com_height_mm"][0] < f9["com_height_mm"][-1]
+                              else "high")
+    # Fig. 10: the better γ has a stable interior minimum, found by brute force too.
+    assert f10["status"] == "stable" and f10["_interior"]
+    assert math.radians(f10["theta_f_deg"]) == pytest.approx(f10["_brute"], abs=1e-6)
+    assert f10["_d"] < 1e-6 < f9["_d"]
+
+
+def test_figures_refuses_to_overwrite(figures, capsys):
+    out, _ = figures
+    assert main(["figures", "--out", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err
+    (out / "x").write_text("")
+    assert main(["figures", "--out", str(out / "x")]) == 2
+    assert main(["figures", "--out", str(out / "new"), "--examples", str(out)]) == 2
+    assert "--examples" in capsys.readouterr().err
