@@ -41,6 +41,10 @@ def write_with(path: str | os.PathLike[str], writer: Callable[[Path], None], *,
     os.close(fd)
     tmp_path = Path(tmp)
     try:
+        # mkstemp makes the file private (0600); give it the mode a plain open() would.
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(tmp_path, 0o666 & ~mask)
         writer(tmp_path)
         os.replace(tmp_path, p)
     except BaseException:

@@ -30,6 +30,7 @@ inside the capture region; ``status`` is ``ok`` when s >= 1.
 from __future__ import annotations
 
 import enum
+import html
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -227,6 +228,22 @@ class PushPlan:
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> PushPlan:
         return from_dict(cls, data)
+
+    def plot(self, part: Part | None = None, ax: Any = None) -> Any:
+        """Draw the push in the world (needs the ``plot`` extra); returns the Axes.
+
+        With ``part`` its outline is drawn at the start and final poses, else its frame.
+        """
+        from .plotting import plot_push_world
+
+        return plot_push_world(self, part, ax)
+
+    def _repr_html_(self) -> str:
+        """The plan's numbers as an HTML table, for Jupyter."""
+        from .report import plan_table_html
+
+        warn = "".join(f"<p>warning: {html.escape(w)}</p>" for w in self.warnings)
+        return plan_table_html(self) + warn
 
 
 # --------------------------------------------------------------------------- tool rotation

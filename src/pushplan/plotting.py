@@ -35,7 +35,11 @@ __all__ = [
     "plot_push_world",
     "plot_rest_pose",
     "save_plan_figures",
+    "plan_figures",
+    "plot_part",
+    "plot_tool",
     "figure_png",
+    "repr_png",
 ]
 
 
@@ -195,6 +199,18 @@ def figure_png(fig: Any, *, dpi: int = 100) -> bytes:
     finally:
         pyplot().close(fig)
     return buf.getvalue()
+
+
+def repr_png(draw: Any) -> bytes | None:
+    """PNG bytes of what ``draw()`` plots (a Figure or an Axes), for Jupyter's
+    ``_repr_png_``; None when matplotlib is not installed (Jupyter then shows the text)."""
+    try:
+        pyplot()
+    except MissingExtraError:
+        return None
+    out = draw()
+    fig = out.figure if hasattr(out, "figure") and not hasattr(out, "savefig") else out
+    return figure_png(fig)
 
 
 def plot_rest_pose(r: Stage3Result, outline: Any, icr: Any, ax: Axes | None = None, *,
@@ -363,24 +379,40 @@ def plot_uncertainty_set(plan: PushPlan, part: Part, ax: Axes | None = None, *,
     return ax
 
 
-def plot_push_world(plan: PushPlan, part: Part, ax: Axes | None = None) -> Axes:
-    """The part and the tool at the start and at the end of the push, in the world frame."""
+def plot_push_world(plan: PushPlan, part: Part | None = None, ax: Axes | None = None) -> Axes:
+    """The part and the tool at the start and at the end of the push, in the world frame.
+
+    Without ``part`` (a plan does not hold the outline) the part's body frame B is drawn at
+    its start and final poses instead of its outline.
+    """
     from .geometry import Pose
 
     ax = _axes(ax)
-    outline = part.vertices
-    closed = np.vstack([outline, outline[:1]])
-    ex, ey, et = plan.uncertainty
-    for dth in (-et, et):
-        p = Pose(plan.pose.x, plan.pose.y, plan.pose.theta + dth).apply(closed)
-        ax.plot(p[:, 0], p[:, 1], color="0.75", lw=0.8)
-    start = plan.pose.apply(closed)
-    end = plan.final_pose.apply(closed)
-    ax.fill(start[:, 0], start[:, 1], color="C0", alpha=0.25, label="part at the start")
-    ax.fill(end[:, 0], end[:, 1], color="C2", alpha=0.35, label="part at the end")
-    for pose, col in ((plan.pose, "C0"), (plan.final_pose, "C2")):
-        t = pose.apply(np.asarray(part.com))
-        ax.plot(t[0], t[1], "*", color=col, ms=9)
+    if part is not None:
+        outline = part.vertices
+        closed = np.vstack([outline, outline[:1]])
+        ex, ey, et = plan.uncertainty
+        for dth in (-et, et):
+            p = Pose(plan.pose.x, plan.pose.y, plan.pose.theta + dth).apply(closed)
+            ax.plot(p[:, 0], p[:, 1], color="0.75", lw=0.8)
+        start = plan.pose.apply(closed)
+        end = plan.final_pose.apply(closed)
+        ax.fill(start[:, 0], start[:, 1], color="C0", alpha=0.25, label="part at the start")
+        ax.fill(end[:, 0], end[:, 1], color="C2", alpha=0.35, label="part at the end")
+        for pose, col in ((plan.pose, "C0"), (plan.final_pose, "C2")):
+            t = pose.apply(np.asarray(part.com))
+            ax.plot(t[0], t[1], "*", color=col, ms=9)
+    else:
+        size = max(20.0, 0.1 * plan.push_distance if math.isfinite(plan.push_distance)
+                   else 20.0)
+        for pose, col, label in ((plan.pose, "C0", "part frame B at the start"),
+                                 (plan.final_pose, "C2", "part frame B at the end")):
+            o = np.array([pose.x, pose.y])
+            for ang in (pose.theta, pose.theta + math.pi / 2):
+                tip = o + size * np.array([math.cos(ang), math.sin(ang)])
+                ax.annotate("", xy=_xy(tip), xytext=_xy(o),
+                            arrowprops={"arrowstyle": "->", "color": col, "lw": 1.5})
+            ax.plot(*o, "o", color=col, ms=4, label=label)
     r = max(plan.finger_radius, 1.0)
     for travelled, col in ((0.0, "C0"), (plan.push_distance, "C2")):
         if not math.isfinite(travelled):
@@ -408,6 +440,81 @@ def _circle(centre: tuple[float, float], radius: float, color: str) -> Any:
     return Circle(centre, radius, color=color)
 
 
+def plot_part(part: Part, ax: Axes | None = None, *, pushed: int | None = None) -> Axes:
+    """The part in its body frame B: the outline with its vertex numbers (as in the file),
+    the centre of mass, and the pushed corner if given."""
+    ax = _axes(ax)
+    v = part.vertices
+    closed = np.vstack([v, v[:1]])
+    ax.fill(closed[:, 0], closed[:, 1], color="C0", alpha=0.2)
+    ax.plot(closed[:, 0], closed[:, 1], color="C0", lw=1.2)
+    centre = v.mean(axis=0)
+    for k, p in enumerate(v):
+        out = p - centre
+        out = out / max(float(np.hypot(*out)), 1e-12)
+        ax.annotate(str(part.source_index[k]), _xy(p), textcoords="offset points",
+                    xytext=(float(8 * out[0]) - 3, float(8 * out[1]) - 3), fontsize=8)
+    if pushed is not None:
+        c = v[part.source_index.index(pushed)]
+        ax.plot(*c, "o", color="C3", ms=8, mfc="none", mew=2, label=f"pushed corner {pushed}")
+    ax.plot(*part.com, "*", color="C2", ms=11, label="centre of mass")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x_B [mm]")
+    ax.set_ylabel("y_B [mm]")
+    ax.set_title(f"part {part.name}", fontsize=10)
+    ax.legend(fontsize=7, loc="best")
+    return ax
+
+
+def plot_tool(tool: Tool, ax: Axes | None = None, *, gamma: float | None = None) -> Axes:
+    """The tool in its frame G: the fingers at γ = 0 and, if given, after the rotation γ."""
+    ax = _axes(ax)
+    r = max(tool.finger_radius, 0.8)
+    base = tool.rotated(0.0)
+    sets = [(base, "0.6", "γ = 0")]
+    if gamma is not None:
+        sets.append((tool.rotated(gamma), "C0", f"γ = {math.degrees(gamma):.1f}°"))
+    for t, col, label in sets:
+        for k, (f, name) in enumerate(((t.n, "N"), (t.m, "M"))):
+            ax.add_patch(_circle(_xy(f), r, col))
+            ax.annotate(name, _xy(f), textcoords="offset points", xytext=(5, 5), color=col)
+            if k == 0:
+                ax.plot([], [], "o", color=col, label=label)
+    span = max(abs(float(base.m[0] - base.n[0])), 10.0)
+    ax.annotate("", xy=(0.0, 0.4 * span), xytext=(0.0, 0.0),
+                arrowprops={"arrowstyle": "->", "color": "k"})
+    ax.text(2.0, 0.3 * span, "y_G (push)", fontsize=8)
+    ax.plot(0, 0, "k+", ms=8)
+    ax.set_xlim(-0.8 * span, 0.8 * span)
+    ax.set_ylim(-0.4 * span, 0.5 * span)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x_G [mm]")
+    ax.set_ylabel("y_G [mm]")
+    ax.set_title("tool: fingers N (left), M (right)", fontsize=10)
+    ax.legend(fontsize=7, loc="lower right")
+    return ax
+
+
+def plan_figures(plan: PushPlan, part: Part, tool: Tool) -> dict[str, Any]:
+    """The plan's figures as matplotlib Figures, by file stem: ``fig4-capture-region`` (Fig. 4
+    with the uncertainty set), ``push-world`` (the push in the world) and ``fig8-stage3``."""
+    from .mechanics.stage3 import analyze_stage3
+
+    plt = pyplot()
+    pc, reg = _plan_geometry(plan, part, tool)
+    figs: dict[str, Any] = {}
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    plot_capture_region(reg, ax)
+    plot_uncertainty_set(plan, part, ax)
+    figs["fig4-capture-region"] = fig
+    fig, ax = plt.subplots(figsize=(7, 6))
+    plot_push_world(plan, part, ax)
+    figs["push-world"] = fig
+    r = analyze_stage3(pc.corner, tool.rotated(plan.gamma))
+    figs["fig8-stage3"] = plot_stage3(r)
+    return figs
+
+
 def save_plan_figures(plan: PushPlan, part: Part, tool: Tool,
                       folder: str | os.PathLike[str], *, force: bool = False) -> list[str]:
     """Draw Fig. 4 with the uncertainty set, the world-frame push and Fig. 8 into ``folder``.
@@ -415,24 +522,15 @@ def save_plan_figures(plan: PushPlan, part: Part, tool: Tool,
     Returns the paths written: ``fig4-capture-region.png``, ``push-world.png`` and
     ``fig8-stage3.png``.
     """
-    from .mechanics.stage3 import analyze_stage3
     from .output import check_output_path
 
     out = os.fspath(folder)
     os.makedirs(out, exist_ok=True)
-    names = [os.path.join(out, n) for n in ("fig4-capture-region.png", "push-world.png",
-                                            "fig8-stage3.png")]
+    stems = ("fig4-capture-region", "push-world", "fig8-stage3")
+    names = [os.path.join(out, f"{n}.png") for n in stems]
     for n in names:
         check_output_path(n, force=force, field="--plot")
-    plt = pyplot()
-    pc, reg = _plan_geometry(plan, part, tool)
-    fig, ax = plt.subplots(figsize=(6, 4.5))
-    plot_capture_region(reg, ax)
-    plot_uncertainty_set(plan, part, ax)
-    save_figure(fig, names[0], force=force)
-    fig, ax = plt.subplots(figsize=(7, 6))
-    plot_push_world(plan, part, ax)
-    save_figure(fig, names[1], force=force)
-    r = analyze_stage3(pc.corner, tool.rotated(plan.gamma))
-    save_figure(plot_stage3(r), names[2], force=force)
+    figs = plan_figures(plan, part, tool)
+    for stem, name in zip(stems, names, strict=True):
+        save_figure(figs[stem], name, force=force)
     return names

@@ -12,11 +12,11 @@ import sys
 from collections.abc import Sequence
 
 from ..errors import PushplanError
-from . import analyze, figures, plan, reproduce
+from . import analyze, figures, plan, report, reproduce
 
 __all__ = ["main"]
 
-_MODULES = (analyze, reproduce, plan, figures)
+_MODULES = (analyze, reproduce, plan, figures, report)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -12,15 +12,11 @@ from ..errors import InputError
 from ..planning import PushPlan, plan_push, plan_to_json
 from ._common import emit, fmt, parse_number, parse_numbers
 
-__all__ = ["register", "run"]
+__all__ = ["register", "run", "add_plan_arguments", "plan_from_args"]
 
 
-def register(sub: Any) -> None:
-    p = sub.add_parser(
-        "plan", help="plan a push for a part file under pose uncertainty",
-        description="Choose the corner, the tool rotation γ (eq. 16), the push direction ψ and "
-                    "the tool's start so that the whole pose uncertainty lies inside the "
-                    "stage-2 capture region (eqs. 2-7, Fig. 4). mm and degrees.")
+def add_plan_arguments(p: argparse.ArgumentParser) -> None:
+    """The part, tool, pose, uncertainty and plan options (shared with ``pushplan report``)."""
     p.add_argument("part", metavar="PART", help="part file (YAML or JSON)")
     p.add_argument("--tool", required=True, metavar="TOOL", help="tool file (YAML or JSON)")
     p.add_argument("--pose", required=True, metavar="X,Y,THETA_DEG",
@@ -34,6 +30,15 @@ def register(sub: Any) -> None:
                         "degrees (default: the planner chooses ψ)")
     p.add_argument("--corner", metavar="K",
                    help="push only vertex K (0-based, as in the part file)")
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "plan", help="plan a push for a part file under pose uncertainty",
+        description="Choose the corner, the tool rotation γ (eq. 16), the push direction ψ and "
+                    "the tool's start so that the whole pose uncertainty lies inside the "
+                    "stage-2 capture region (eqs. 2-7, Fig. 4). mm and degrees.")
+    add_plan_arguments(p)
     p.add_argument("--plot", metavar="DIR",
                    help="draw Fig. 4, the world-frame push and Fig. 8 into DIR")
     p.add_argument("--path", metavar="FILE.json|FILE.csv",
@@ -127,7 +132,13 @@ def _path_options(args: argparse.Namespace) -> dict[str, Any] | None:
     return {"speed": speed, "clearance": clearance, "wiggle": wiggle}
 
 
-def run(args: argparse.Namespace) -> int:
+def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any, Any, PushPlan]:
+    """Read the part and tool files and plan the push the options describe.
+
+    ``check()`` runs after the inputs are validated and before the (longer) planning, to
+    refuse bad output options early. Returns the part file's spec, the tool file's spec and
+    the plan.
+    """
     from ..io import load_part_spec, load_tool
 
     x, y, th = parse_numbers("--pose", args.pose, 3, "x,y,theta_deg")
@@ -158,13 +169,25 @@ def run(args: argparse.Namespace) -> int:
             spec.part.corner(corner, source=True)
         except InputError as exc:
             raise InputError("--corner", args.corner, exc.expected) from None
-    if args.plot:
-        plot_dir = Path(args.plot)
-        if plot_dir.exists() and not plot_dir.is_dir():
-            raise InputError("--plot", args.plot, "a folder")
-    path_options = _path_options(args)
+    if check is not None:
+        check()
     plan = plan_push(spec.part, tool.tool, (x, y, math.radians(th)),
                      (ex, ey, math.radians(et)), mu_contact=mu, target=target, corner=corner)
+    return spec, tool, plan
+
+
+def run(args: argparse.Namespace) -> int:
+    path_options: dict[str, Any] | None = None
+
+    def check() -> None:
+        nonlocal path_options
+        if args.plot:
+            plot_dir = Path(args.plot)
+            if plot_dir.exists() and not plot_dir.is_dir():
+                raise InputError("--plot", args.plot, "a folder")
+        path_options = _path_options(args)
+
+    spec, tool, plan = plan_from_args(args, check=check)
     emit(args, plan_to_json(plan), _table(plan))
     if path_options is not None:
         from ..path import robot_path, write_path

@@ -230,6 +230,18 @@ class CaptureRegion:
         left, right = self.bounds(np.linspace(lo, hi, num)[1:-1])
         return float(max(0.0, np.max(right - left)))
 
+    def plot(self, ax: Any = None, *, frictionless: bool = True) -> Any:
+        """Draw Fig. 4 for this region (needs the ``plot`` extra); returns the Axes."""
+        from ..plotting import plot_capture_region
+
+        return plot_capture_region(self, ax, frictionless=frictionless)
+
+    def _repr_png_(self) -> bytes | None:
+        """Fig. 4 for Jupyter (None without the ``plot`` extra)."""
+        from ..plotting import repr_png
+
+        return repr_png(lambda: self.plot())
+
     def frictionless(self) -> CaptureRegion:
         """The same region for μ_c = 0 (Fig. 4, dashed)."""
         return CaptureRegion(self.alpha, self.com, self.finger_n, self.finger_m, 0.0,

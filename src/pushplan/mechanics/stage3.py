@@ -543,6 +543,12 @@ class Stage3Result:
 
         return plot_com_height(self, ax=ax)
 
+    def _repr_png_(self) -> bytes | None:
+        """Fig. 8 (a) and (b) for Jupyter (None without the ``plot`` extra)."""
+        from ..plotting import plot_stage3, repr_png
+
+        return repr_png(lambda: plot_stage3(self))
+
 
 def _brent_minimum(k: FloatArray, lo: float, hi: float) -> float:
     from scipy.optimize import minimize_scalar

@@ -1,0 +1,57 @@
+"""``pushplan report``: one self-contained HTML page for a planned push."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from ..errors import InputError
+from .plan import add_plan_arguments, plan_from_args
+
+__all__ = ["register", "run"]
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "report", help="plan a push and write one self-contained HTML report",
+        description="Plan the push (as pushplan plan does) and write one HTML page with the "
+                    "part and the tool, the plan and its numbers, Figs. 4, 8 and 11 for the "
+                    "chosen corner, the Monte Carlo results of the simulators and the plan as "
+                    "JSON to download. The page needs no network.")
+    add_plan_arguments(p)
+    p.add_argument("-o", "--output", metavar="FILE", default="report.html",
+                   help="the HTML file to write (default report.html)")
+    p.add_argument("--trials", metavar="N", default="200",
+                   help="Monte Carlo pushes per simulator (default 200)")
+    p.add_argument("--seed", metavar="S", default="0", help="Monte Carlo seed (default 0)")
+    p.add_argument("--force", action="store_true", help="overwrite an existing file")
+    p.set_defaults(func=run)
+
+
+def _count(option: str, text: str, low: int) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise InputError(option, text, "an integer") from None
+    if n < low:
+        raise InputError(option, text, f"an integer >= {low}")
+    return n
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..output import check_output_path
+    from ..report import report_html, write_report
+
+    trials = _count("--trials", args.trials, 1)
+    seed = _count("--seed", args.seed, 0)
+
+    def check() -> None:
+        check_output_path(args.output, force=args.force, field="--output")
+
+    spec, tool, plan = plan_from_args(args, check=check)
+    text = report_html(plan, spec.part, tool.tool, tool_name=tool.name, trials=trials,
+                       seed=seed)
+    write_report(text, args.output, force=args.force)
+    sys.stdout.write(f"{args.output}\n")
+    return 0

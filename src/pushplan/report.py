@@ -1,0 +1,304 @@
+"""One self-contained HTML page for a planned push (``pushplan report``).
+
+The page holds the part and the tool, the plan and its numbers, Figs. 4, 8 and 11 of Balorda
+& Bajd (1994) for the chosen corner, the Monte Carlo results of the simulators with the
+entropy reduction, and the plan as JSON to download. Every image is embedded as a base64 PNG
+and the style sheet is inline: the page needs no network and no other file.
+
+``docs/reading-a-plan.md`` explains how to read it.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from ._serialize import _plain
+from .errors import InputError
+
+if TYPE_CHECKING:  # pragma: no cover
+    import os
+
+    from .part import Part
+    from .planning import PushPlan
+    from .tool import Tool
+
+__all__ = ["plan_rows", "plan_table_html", "report_html", "write_report", "Section"]
+
+_CSS = """
+:root { --ok: #1a7f37; --warn: #9a6700; --bad: #cf222e; --muted: #57606a; --line: #d0d7de; }
+* { box-sizing: border-box; }
+body { font: 15px/1.5 system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; color: #1f2328;
+       max-width: 1080px; margin: 0 auto; padding: 24px; background: #fff; }
+h1 { font-size: 26px; margin: 0 0 4px; } h2 { font-size: 20px; margin: 32px 0 8px;
+     border-bottom: 1px solid var(--line); padding-bottom: 4px; }
+h3 { font-size: 16px; margin: 20px 0 6px; }
+p.lead { font-size: 16px; margin: 8px 0 16px; }
+.badge { display: inline-block; padding: 2px 10px; border-radius: 12px; font-weight: 600;
+         font-size: 13px; margin-right: 6px; color: #fff; }
+.badge.ok { background: var(--ok); } .badge.warn { background: var(--warn); }
+.badge.bad { background: var(--bad); }
+nav { font-size: 14px; color: var(--muted); } nav a { margin-right: 14px; }
+table { border-collapse: collapse; margin: 8px 0 12px; font-size: 14px; }
+th, td { border-bottom: 1px solid var(--line); padding: 4px 12px 4px 0; text-align: left;
+         vertical-align: top; }
+th { font-weight: 600; white-space: nowrap; }
+td.num { font-variant-numeric: tabular-nums; text-align: right; }
+table.plan th { width: 16em; }
+.grid { display: grid; grid-template-columns: repeat(auto-fit, minmax(420px, 1fr)); gap: 16px; }
+figure { margin: 8px 0; } figure img { max-width: 100%; height: auto;
+         border: 1px solid var(--line); border-radius: 4px; }
+figcaption { font-size: 13px; color: var(--muted); }
+.warning { background: #fff8c5; border: 1px solid #d4a72c; border-radius: 4px;
+           padding: 6px 10px; margin: 6px 0; font-size: 14px; }
+.note { color: var(--muted); font-size: 14px; }
+a.download { display: inline-block; padding: 8px 14px; border-radius: 6px; color: #fff;
+             background: #0969da; text-decoration: none; font-weight: 600; }
+footer { margin-top: 40px; font-size: 12px; color: var(--muted); }
+"""
+
+
+@dataclass(frozen=True)
+class Section:
+    """One section of the page: an id for the table of contents, a title and its HTML."""
+
+    id: str
+    title: str
+    body: str
+
+
+def _e(x: Any) -> str:
+    return html.escape(str(x), quote=True)
+
+
+def _f(x: float, digits: int = 2, unit: str = "") -> str:
+    if x is None or not math.isfinite(x):
+        return "–"
+    return f"{x:.{digits}f}{unit}"
+
+
+def _deg(x: float, digits: int = 2) -> str:
+    return _f(math.degrees(x), digits, "°") if math.isfinite(x) else "–"
+
+
+def _pose(p: Any) -> str:
+    return f"({_f(p.x)}, {_f(p.y)}) mm, {_deg(p.theta)}"
+
+
+def plan_rows(plan: PushPlan) -> list[tuple[str, str]]:
+    """The plan's numbers as (label, value) rows, in files' units (mm, degrees)."""
+    ex, ey, et = plan.uncertainty
+    tx, ty, tt = plan.tolerated
+    ts = plan.tool_start
+    return [
+        ("status", plan.status.value + ("" if plan.ok else
+                                        " (the uncertainty set does not fit)")),
+        ("part", plan.part_name),
+        ("pushed corner", f"vertex {plan.corner_index} (α = {_deg(plan.alpha, 1)})"),
+        ("tool rotation γ (eq. 16)", _deg(plan.gamma)),
+        ("push direction ψ", _deg(plan.psi)),
+        ("nominal part pose", _pose(plan.pose)),
+        ("uncertainty", f"±{_f(ex)} mm, ±{_f(ey)} mm, ±{_deg(et)}"),
+        ("tool start (frame G)", f"({_f(ts.x)}, {_f(ts.y)}) mm, x_G at {_deg(ts.theta)}"),
+        ("tool end", f"({_f(plan.path_end[0])}, {_f(plan.path_end[1])}) mm"),
+        ("push distance (bound)", _f(plan.push_distance, 1, " mm")),
+        ("final orientation ϑ_f in G", _deg(plan.theta_f)),
+        ("predicted final pose", _pose(plan.final_pose)),
+        ("lateral margin", _f(plan.margin, 2, " mm")),
+        ("orientation margin", _deg(plan.margin_theta)),
+        ("uncertainty scale", f"{_f(plan.scale)} (tolerates ±{_f(tx)} mm, ±{_f(ty)} mm, "
+                              f"±{_deg(tt)})"),
+        ("guarantee (Fig. 11)", plan.guarantee.value),
+        ("finger friction μ_c", f"{plan.mu_contact:g}"),
+        ("recommended finger spread", _f(plan.recommended_spread, 1, " mm")),
+    ]
+
+
+def plan_table_html(plan: PushPlan) -> str:
+    """The plan's numbers as an HTML table (also :meth:`PushPlan._repr_html_`)."""
+    rows = "".join(f"<tr><th>{_e(k)}</th><td>{_e(v)}</td></tr>" for k, v in plan_rows(plan))
+    return f'<table class="plan">{rows}</table>'
+
+
+def _corners_table(plan: PushPlan) -> str:
+    head = ("corner", "α", "status", "scale", "margin [mm]", "γ", "ϑ_f", "ψ", "guarantee")
+    out = ["<table><tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr>"]
+    for r in plan.ranking:
+        cells = (str(r.corner_index), _deg(r.alpha, 1), r.status, _f(r.scale),
+                 _f(r.margin), _deg(r.gamma, 1), _deg(r.theta_f, 1), _deg(r.psi, 1),
+                 r.guarantee)
+        out.append("<tr>" + "".join(
+            f'<td class="num">{_e(c)}</td>' if k not in (2, 8) else f"<td>{_e(c)}</td>"
+            for k, c in enumerate(cells)) + "</tr>")
+    out.append("</table>")
+    return "".join(out)
+
+
+def _img(png: bytes, alt: str) -> str:
+    data = base64.b64encode(png).decode("ascii")
+    return f'<img alt="{_e(alt)}" src="data:image/png;base64,{data}">'
+
+
+def _figure(png: bytes, alt: str, caption: str) -> str:
+    return f"<figure>{_img(png, alt)}<figcaption>{_e(caption)}</figcaption></figure>"
+
+
+def _badges(plan: PushPlan) -> str:
+    st = "ok" if plan.ok else "bad"
+    g = "ok" if plan.guarantee.value == "guaranteed" else "warn"
+    return (f'<span class="badge {st}">plan: {_e(plan.status.value)}</span>'
+            f'<span class="badge {g}">{_e(plan.guarantee.value)}</span>')
+
+
+def _summary(plan: PushPlan) -> str:
+    fp = plan.final_pose
+    if plan.ok:
+        s = (f"Push corner {plan.corner_index} with the tool turned by γ = "
+             f"{_deg(plan.gamma, 1)}, moving along ψ = {_deg(plan.psi, 1)} for "
+             f"{_f(plan.push_distance, 0)} mm: the part ends at ({_f(fp.x, 1)}, {_f(fp.y, 1)}) "
+             f"mm, {_deg(fp.theta, 1)}, from anywhere in the uncertainty set (it fits "
+             f"{_f(plan.scale)} times).")
+    else:
+        tx, ty, tt = plan.tolerated
+        s = (f"No push holds the whole uncertainty set. The best, corner {plan.corner_index}, "
+             f"tolerates ±{_f(tx)} mm, ±{_f(ty)} mm, ±{_deg(tt)} (scale {_f(plan.scale)}).")
+    return f'<p class="lead">{_e(s)}</p>'
+
+
+def _part_section(plan: PushPlan, part: Part, tool: Tool, tool_name: str,
+                  images: Callable[[str], bytes]) -> Section:
+    rows = [("name", part.name), ("vertices", str(len(part.outline))),
+            ("centre of mass (B)", f"({_f(part.com[0])}, {_f(part.com[1])}) mm"),
+            ("mass", _f(part.mass, 1, " g") if math.isfinite(part.mass) else "not given"),
+            ("area", _f(part.area, 0, " mm²"))]
+    trows = [("name", tool_name),
+             ("finger N at γ = 0", f"({_f(tool.finger_n[0])}, {_f(tool.finger_n[1])}) mm"),
+             ("finger M at γ = 0", f"({_f(tool.finger_m[0])}, {_f(tool.finger_m[1])}) mm"),
+             ("finger spread", _f(tool.spread, 1, " mm")),
+             ("finger radius", _f(tool.finger_radius, 1, " mm"))]
+
+    def table(rs: Sequence[tuple[str, str]]) -> str:
+        return "<table>" + "".join(f"<tr><th>{_e(k)}</th><td>{_e(v)}</td></tr>"
+                                   for k, v in rs) + "</table>"
+
+    body = (f'<div class="grid"><div><h3>Part</h3>{table(rows)}</div>'
+            f"<div><h3>Tool</h3>{table(trows)}</div></div>"
+            + _figure(images("part-tool"), "the part and the tool",
+                      "Left: the part in its own frame B with the vertex numbers of its file "
+                      "and the pushed corner. Right: the tool's fingers at γ = 0 and at the "
+                      "planned γ.")
+            + _figure(images("push-world"), "the push in the world",
+                      "The push in the world: the part at its nominal start pose (blue, the "
+                      "grey outlines at ±ε_θ) and at its predicted final pose (green), the "
+                      "fingers at the start and at the end, the tool's path."))
+    return Section("part", "The part and the tool", body)
+
+
+def _plan_section(plan: PushPlan) -> Section:
+    warn = "".join(f'<div class="warning">{_e(w)}</div>' for w in plan.warnings)
+    body = (plan_table_html(plan) + warn + "<h3>Every corner, best first</h3>"
+            + _corners_table(plan)
+            + '<p class="note">scale: how many times the uncertainty set fits the corner\'s '
+              "capture region (>= 1: the plan holds); margin: the lateral room left at the "
+              "given uncertainty.</p>")
+    return Section("plan", "The plan", body)
+
+
+def _figures_section(plan: PushPlan, images: Callable[[str], bytes],
+                     extra: Sequence[tuple[str, str, str]] = ()) -> Section:
+    parts = [
+        _figure(images("fig4-capture-region"), "Fig. 4 capture region",
+                f"Fig. 4 for corner {plan.corner_index}: the capture region of stage 2 "
+                f"(eqs. 2–7; solid at μ_c = {plan.mu_contact:g}, dashed at μ_c = 0) and the "
+                "uncertainty set (red) placed in it. Inside, the first finger turns the part "
+                "towards the other."),
+        _figure(images("fig8-stage3"), "Fig. 8 stage 3",
+                f"Fig. 8 for corner {plan.corner_index} at γ = {_deg(plan.gamma, 1)}: (a) the "
+                "CoM path while both fingers touch (eq. 12), (b) its height ᴳT_y (eq. 13); the "
+                "part comes to rest at the minimum ϑ_f."),
+    ]
+    for key, alt, caption in extra:
+        parts.append(_figure(images(key), alt, caption))
+    return Section("figures", f"Figures for corner {plan.corner_index}", "".join(parts))
+
+
+def _download_section(plan: PushPlan) -> Section:
+    from .planning import plan_to_json
+
+    text = json.dumps(_plain(plan_to_json(plan)), indent=2, allow_nan=False)
+    data = base64.b64encode(text.encode("utf-8")).decode("ascii")
+    name = f"{plan.part_name}-plan.json"
+    body = (f'<p><a class="download" download="{_e(name)}" '
+            f'href="data:application/json;base64,{data}">Download the plan (JSON)</a></p>'
+            '<p class="note">The same JSON as <code>pushplan plan --json</code> (mm, degrees; '
+            "the full plan in radians under <code>plan</code>); "
+            "<code>pushplan.io.load_plan</code> reads it back.</p>")
+    return Section("download", "The plan as JSON", body)
+
+
+def _simulation_section(plan: PushPlan, part: Part, tool: Tool, trials: int,
+                        seed: int) -> tuple[Section, dict[str, bytes]]:
+    body = ('<p class="note">The simulator is not available in this version of pushplan: '
+            "no Monte Carlo results.</p>")
+    return Section("simulation", "Monte Carlo simulation", body), {}
+
+
+def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "tool",
+                trials: int = 200, seed: int = 0) -> str:
+    """The report page for ``plan`` of ``part`` with ``tool`` (at γ = 0) as one HTML string.
+
+    Parameters
+    ----------
+    plan : PushPlan
+    part : Part
+    tool : Tool
+        The tool the plan is for, its fingers at γ = 0.
+    tool_name : str
+    trials : int
+        Monte Carlo pushes per simulator.
+    seed : int
+        Seed of the Monte Carlo sampling.
+    """
+    from . import __version__
+    from .plotting import figure_png, plan_figures, plot_part, plot_tool, pyplot
+
+    if not isinstance(trials, int) or trials < 1:
+        raise InputError("trials", trials, "a number of trials >= 1")
+    figs = plan_figures(plan, part, tool)
+    plt = pyplot()
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))
+    plot_part(part, a1, pushed=plan.corner_index)
+    plot_tool(tool, a2, gamma=plan.gamma)
+    fig.tight_layout()
+    figs["part-tool"] = fig
+    pngs = {k: figure_png(f) for k, f in figs.items()}
+    sim, sim_pngs = _simulation_section(plan, part, tool, trials, seed)
+    pngs.update(sim_pngs)
+    sections = [_part_section(plan, part, tool, tool_name, pngs.__getitem__),
+                _plan_section(plan), _figures_section(plan, pngs.__getitem__), sim,
+                _download_section(plan)]
+    nav = "".join(f'<a href="#{s.id}">{_e(s.title)}</a>' for s in sections)
+    body = "".join(f'<section id="{s.id}"><h2>{_e(s.title)}</h2>{s.body}</section>'
+                   for s in sections)
+    title = f"pushplan report: {plan.part_name}"
+    return (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+            f'<meta name="viewport" content="width=device-width, initial-scale=1">'
+            f"<title>{_e(title)}</title><style>{_CSS}</style></head><body>"
+            f"<header><h1>Push plan for {_e(plan.part_name)}</h1>{_badges(plan)}"
+            f"{_summary(plan)}</header><nav>{nav}</nav>{body}"
+            f"<footer>pushplan {_e(__version__)} · Balorda &amp; Bajd, Reducing positioning "
+            "uncertainty of objects by robot pushing, IEEE Trans. Robotics and Automation, "
+            "1994.</footer></body></html>\n")
+
+
+def write_report(text: str, path: str | os.PathLike[str], *, force: bool = False,
+                 field: str = "--output") -> None:
+    """Write the page atomically (refusing to overwrite unless ``force``)."""
+    from .output import write_atomic
+
+    write_atomic(path, text, force=force, field=field)

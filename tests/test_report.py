@@ -1,0 +1,126 @@
+"""``pushplan report``: one page per example part, opened in headless Chromium.
+
+Each page must render without a console error, load every image (naturalWidth > 0), ask
+for nothing but itself and its data: URIs, and carry the plan as JSON to download.
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+from html.parser import HTMLParser
+from pathlib import Path
+
+import pytest
+
+from pushplan.cli import main
+from tests._cdp import Chromium
+from tests.conftest import EXAMPLES
+
+PARTS = sorted((EXAMPLES / "parts").glob("*.yaml"))
+TOOL = EXAMPLES / "tools" / "paper-tool.yaml"
+ROUND = EXAMPLES / "tools" / "round-fingers.json"
+
+
+@pytest.fixture(scope="module")
+def browser():
+    b = Chromium()
+    yield b
+    b.close()
+
+
+class _Refs(HTMLParser):
+    """Every URL the page refers to, and its scripts."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.urls: list[tuple[str, str, str]] = []
+        self.scripts = 0
+        self.headings: list[str] = []
+        self._h = False
+
+    def handle_starttag(self, tag, attrs):
+        for k, v in attrs:
+            if k in ("src", "href") and v is not None:
+                self.urls.append((tag, k, v))
+        if tag == "script":
+            self.scripts += 1
+        self._h = tag == "h2"
+
+    def handle_data(self, data):
+        if self._h:
+            self.headings.append(data)
+            self._h = False
+
+
+def _report(tmp_path: Path, part: Path, tool: Path = TOOL, extra=()) -> Path:
+    out = tmp_path / f"{part.stem}.html"
+    assert main(["report", str(part), "--tool", str(tool), "--pose", "100,50,0",
+                 "--uncertainty", "1,1,2", "--trials", "8", "-o", str(out), *extra]) == 0
+    return out
+
+
+@pytest.mark.browser
+@pytest.mark.parametrize("part", PARTS, ids=[p.stem for p in PARTS])
+def test_report_renders_in_chromium(tmp_path, browser, part):
+    out = _report(tmp_path, part)
+    text = out.read_text(encoding="utf-8")
+    refs = _Refs()
+    refs.feed(text)
+    # Self-contained: no script, no style sheet or image from elsewhere, links only inside
+    # the page or data: URIs.
+    assert refs.scripts == 0
+    for tag, attr, url in refs.urls:
+        assert url.startswith(("data:", "#")), (tag, attr, url[:60])
+    assert {"The part and the tool", "The plan", "Monte Carlo simulation",
+            "The plan as JSON"} <= set(refs.headings)
+    assert any(h.startswith("Figures for corner") for h in refs.headings)
+    browser.load(out.resolve().as_uri())
+    images = browser.evaluate(
+        "[...document.images].map(i => [i.complete, i.naturalWidth, i.naturalHeight, i.alt])")
+    assert len(images) >= 4  # part and tool, push, Fig. 4, Fig. 8
+    for complete, width, height, alt in images:
+        assert complete and width > 0 and height > 0, alt
+    assert browser.errors() == []
+    assert all(u.startswith(("file:", "data:")) for u in browser.requests())
+    # The plan to download: a data: URI holding the plan's JSON.
+    href = browser.evaluate("document.querySelector('a[download]').href")
+    assert href.startswith("data:application/json;base64,")
+    plan = json.loads(base64.b64decode(href.split(",", 1)[1]))
+    assert plan["schema_version"] == 1 and plan["part"] == part.stem
+    cell = browser.evaluate(
+        "[...document.querySelectorAll('table.plan tr')]"
+        ".find(r => r.cells[0].textContent == 'pushed corner').cells[1].textContent")
+    assert cell.startswith(f"vertex {plan['corner_index']} ")
+    width = browser.evaluate("document.documentElement.scrollWidth")
+    assert width <= 1100  # no horizontal scrolling at the window's width
+
+
+@pytest.mark.browser
+def test_report_with_round_fingers_and_no_plan(tmp_path, browser):
+    """A part whose uncertainty does not fit still gets its page, saying so."""
+    out = tmp_path / "r.html"
+    assert main(["report", str(EXAMPLES / "parts" / "l-bracket.yaml"), "--tool", str(ROUND),
+                 "--pose", "0,0,0", "--uncertainty", "20,20,40", "--trials", "4",
+                 "-o", str(out)]) == 0
+    browser.load(out.resolve().as_uri())
+    assert browser.errors() == []
+    badge = browser.evaluate("document.querySelector('.badge').textContent")
+    assert badge == "plan: no-plan"
+    assert "tolerates" in browser.evaluate("document.querySelector('p.lead').textContent")
+
+
+def test_report_refuses_to_overwrite_and_bad_options(tmp_path, capsys):
+    out = tmp_path / "r.html"
+    out.write_text("mine")
+    part = EXAMPLES / "parts" / "paper-alpha90-row5.yaml"
+    base = ["report", str(part), "--tool", str(TOOL), "--pose", "0,0,0", "--uncertainty",
+            "1,1,2"]
+    assert main([*base, "-o", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err and out.read_text() == "mine"
+    for bad, field in ((["--trials", "0"], "--trials"), (["--trials", "x"], "--trials"),
+                       (["--seed", "-1"], "--seed"), (["--mu-contact", "-1"], "--mu-contact")):
+        assert main([*base, "-o", str(tmp_path / "n.html"), *bad]) == 2
+        err = capsys.readouterr().err
+        assert field in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "n.html").exists()
