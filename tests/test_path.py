@@ -238,8 +238,11 @@ def test_csv_matches_json_and_wiggle_profile(tmp_path):
     t = np.array([float(r["t_s"]) for r in prof])
     z = np.array([float(r["z_mm"]) for r in prof])
     s = np.array([float(r["travel_mm"]) for r in prof])
-    assert np.allclose(z, 0.5 * np.sin(2 * math.pi * 4 * t), atol=1e-9)
-    assert np.allclose(np.diff(s) / np.diff(t), 20.0)
+    # (the CSV holds 6 decimals)
+    assert np.allclose(z, 0.5 * np.sin(2 * math.pi * 4 * t), atol=1e-5)
+    assert np.allclose(np.diff(s) / np.diff(t), 20.0, rtol=1e-3)
+    pj = np.array([[p["t_s"], p["travel_mm"], p["z_mm"]] for p in data["profile"]])
+    assert np.allclose(pj[:, 2], 0.5 * np.sin(2 * math.pi * 4 * pj[:, 0]), atol=1e-12)
     assert np.max(np.diff(t)) <= 1 / 4 / 16 + 1e-9
     end = next(w for w in data["waypoints"] if w["name"] == "end-of-push")
     assert t[-1] == pytest.approx(end["t_s"]) and s[-1] == pytest.approx(end["travel_mm"])

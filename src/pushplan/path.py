@@ -649,8 +649,8 @@ def path_to_csv(path: RobotPath) -> str:
     out = csv.writer(buf, lineterminator="\n")
     out.writerow(CSV_COLUMNS)
 
-    def num(x: float) -> str:
-        return "" if not math.isfinite(x) else repr(float(x))
+    def num(x: float) -> str:  # to a micrometre (mm files) and a millionth of a second
+        return "" if not math.isfinite(x) else f"{x:.6f}"
 
     def row(kind: str, w: Waypoint) -> list[str]:
         return [kind, w.name, num(w.time), num(w.travel), num(w.z), num(w.tool.x),
