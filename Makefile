@@ -25,6 +25,11 @@ demo: $(STAMP)
 		-o out/plan.json
 	$(BIN)/pushplan plan examples/parts/l-bracket.yaml --tool examples/tools/paper-tool.yaml \
 		--pose 200,100,10 --uncertainty 1,1,3 | tee out/plan-l-bracket.txt
+	$(BIN)/pushplan plan examples/parts/trapezoid-plate.yaml --tool examples/tools/round-fingers.json \
+		--pose 250,120,15 --uncertainty 2,2,5 --target-deg 0 --path out/path.json --force > /dev/null
+	$(BIN)/pushplan report examples/parts/trapezoid-plate.yaml --tool examples/tools/round-fingers.json \
+		--pose 250,120,15 --uncertainty 2,2,5 --target-deg 0 -o out/report.html --force
+	$(BIN)/pushplan figures --out out/figures --force > /dev/null
 	@echo "demo outputs written under out/"
 
 lint: $(STAMP)
