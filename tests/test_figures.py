@@ -22,6 +22,7 @@ NAMES = {
     "7": "fig07-final-orientation",
     "8": "fig08-stage3",
     "9-10": "fig09-10-failure-and-better-tool",
+    "12": "fig12-wiggle-friction",
 }
 
 
@@ -173,3 +174,29 @@ def test_figures_refuses_to_overwrite(figures, capsys):
     assert main(["figures", "--out", str(out / "x")]) == 2
     assert main(["figures", "--out", str(out / "new"), "--examples", str(out)]) == 2
     assert "--examples" in capsys.readouterr().err
+
+
+def test_fig12_in_plane_friction_share(figures):
+    """Coulomb friction against the relative velocity (v_t, V cos φ): its in-plane share is
+    v_t/|v|, and over a period it averages (2/π) K(−(V/v_t)²) (complete elliptic integral)."""
+    from scipy.special import ellipk
+
+    _, data = figures
+    d = data["12"]
+    phase = np.radians(d["phase_deg"])
+    assert phase[0] == 0.0 and phase[-1] == pytest.approx(2 * math.pi)
+    ratios = [c["ratio"] for c in d["curves"]]
+    assert ratios[0] == 0.0 and len(ratios) >= 3
+    for c in d["curves"]:
+        k = c["ratio"]
+        vt, vz = 1.0, k * np.cos(phase)
+        assert np.allclose(c["share"], vt / np.hypot(vt, vz), atol=1e-12)
+        assert c["mean"] == pytest.approx(2 / math.pi * ellipk(-k * k), rel=1e-6)
+    means = [c["mean"] for c in d["curves"]]
+    assert means[0] == pytest.approx(1.0) and all(np.diff(means) < 0)
+    ins = d["instant"]
+    v, f = np.array(ins["velocity"]), np.array(ins["friction"])
+    # The friction opposes the relative velocity and has the magnitude μ_c (F_n = 1).
+    assert np.hypot(*f) == pytest.approx(ins["mu_contact"])
+    assert np.dot(f, v) == pytest.approx(-ins["mu_contact"] * np.hypot(*v))
+    assert ins["in_plane_share"] == pytest.approx(abs(f[0]) / ins["mu_contact"])

@@ -13,6 +13,7 @@ Fig. 7    the final orientation of two different parts: the CoM on the push line
           through the ICR
 Fig. 8    ᴳT(ϑ) and ᴳT_y(ϑ) of Table I's middle row at its γ of eq. (16)
 Figs. 9–10  a corner with no minimum at γ = 0, and the same corner at its γ of eq. (16)
+Fig. 12   the friction at a contact wiggled vertically: its in-plane share over a period
 ========  ============================================================================
 
 Figs. 1–3 and 5–6 are sketches of the method (no numbers), drawn in ``docs/``.
@@ -35,7 +36,8 @@ from .errors import InputError
 from .geometry import rotate
 
 __all__ = ["PaperFigure", "default_examples", "figure_4", "figure_7", "figure_8",
-           "figures_9_10", "paper_figures", "write_figures", "FIGURE_PARTS"]
+           "figures_9_10", "figure_12", "wiggle_friction", "paper_figures", "write_figures",
+           "FIGURE_PARTS"]
 
 #: The example parts (file names under ``examples/parts``) each figure is drawn from.
 FIGURE_PARTS = {
@@ -277,8 +279,69 @@ def figures_9_10(examples: str | os.PathLike[str] | None = None) -> PaperFigure:
                        data, draw)
 
 
+def wiggle_friction(ratio: Any, phase: Any) -> Any:
+    """The in-plane share of the Coulomb friction at a contact wiggled vertically (Fig. 12).
+
+    The friction force opposes the contact's relative velocity (v_t, v_z): its in-plane
+    sliding velocity v_t (from the part's rotation, r × ϑ̇) and the finger's vertical velocity
+    v_z = V cos(phase) of the wiggle z = A sin(ωt), V = Aω. Its magnitude is μ_c F_n, so the
+    share left in the plane, against the sliding, is
+
+        f_t / (μ_c F_n) = 1 / sqrt(1 + (V/v_t)² cos² phase),
+
+    with ``ratio`` = V/v_t. Over a period it averages (2/π) K(−ratio²) (K the complete
+    elliptic integral of the first kind), about (2/π) ln(4 ratio)/ratio for a fast wiggle:
+    the friction left in the plane falls as the wiggle speeds up, and at rest (v_t → 0) none
+    is left (§II-C). Broadcasts.
+
+    Examples
+    --------
+    >>> float(wiggle_friction(0.0, 1.0)), float(wiggle_friction(3.0, 0.0))
+    (1.0, 0.31622776601683794)
+    """
+    k = np.asarray(ratio, dtype=float)
+    c = np.cos(np.asarray(phase, dtype=float))
+    return 1.0 / np.sqrt(1.0 + (k * c) ** 2)
+
+
+#: The ratios V/v_t of peak wiggle speed to in-plane sliding speed drawn in Fig. 12.
+FIG12_RATIOS = (0.0, 1.0, 3.0, 10.0)
+
+
+def figure_12(examples: str | os.PathLike[str] | None = None) -> PaperFigure:
+    """Fig. 12: the forces at a contact with friction while the fingers wiggle (§II-C).
+
+    (a) the contact's relative velocity, the sum of the finger's vertical velocity and the
+    part's in-plane sliding, and the friction force against it, inside the friction cone,
+    at one instant; (b) the in-plane share of the friction over a wiggle period for several
+    ratios of wiggle speed to sliding speed (:func:`wiggle_friction`), and its mean.
+    """
+    phase = np.linspace(0.0, 2 * math.pi, 241)
+    curves = [{"ratio": k, "share": wiggle_friction(k, phase).tolist(),
+               "mean": float(np.mean(wiggle_friction(k, phase[:-1])))} for k in FIG12_RATIOS]
+    mu = FIG4_MU
+    instant: dict[str, Any] = {"ratio": 3.0, "phase_deg": 30.0, "mu_contact": mu}
+    vt, vz = 1.0, 3.0 * math.cos(math.radians(30.0))
+    speed = math.hypot(vt, vz)
+    instant.update({"velocity": [vt, vz], "friction": [-mu * vt / speed, -mu * vz / speed],
+                    "in_plane_share": float(wiggle_friction(3.0, math.radians(30.0)))})
+    data = {"phase_deg": _deg(phase), "curves": curves, "instant": instant}
+
+    def draw() -> Any:
+        from .plotting import plot_wiggle_friction
+
+        return plot_wiggle_friction(data)
+
+    return PaperFigure("12", "fig12-wiggle-friction",
+                       "The forces at the contact point with friction while the fingers move "
+                       "up and down: the friction opposes the sum of the vertical and the "
+                       "sliding velocity, and its share in the plane falls as the wiggle gets "
+                       "faster.", data, draw)
+
+
 #: Every figure function, in the paper's order.
-FIGURES: tuple[Callable[..., PaperFigure], ...] = (figure_4, figure_7, figure_8, figures_9_10)
+FIGURES: tuple[Callable[..., PaperFigure], ...] = (figure_4, figure_7, figure_8, figures_9_10,
+                                                   figure_12)
 
 
 def paper_figures(examples: str | os.PathLike[str] | None = None) -> list[PaperFigure]:

@@ -34,6 +34,7 @@ __all__ = [
     "plot_uncertainty_set",
     "plot_push_world",
     "plot_rest_pose",
+    "plot_wiggle_friction",
     "save_plan_figures",
     "plan_figures",
     "plot_part",
@@ -211,6 +212,57 @@ def repr_png(draw: Any) -> bytes | None:
     out = draw()
     fig = out.figure if hasattr(out, "figure") and not hasattr(out, "savefig") else out
     return figure_png(fig)
+
+
+def plot_wiggle_friction(data: dict[str, Any]) -> Any:
+    """Fig. 12 from :func:`pushplan.figures.figure_12`'s numbers; returns the Figure.
+
+    (a) at one instant: the contact's velocity (sliding v_t along the facet, the finger's
+    vertical v_z) and the friction force against it; (b) the in-plane share of the friction over a wiggle period.
+    """
+    plt = pyplot()
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))
+    ins = data["instant"]
+    mu = ins["mu_contact"]
+    v = np.asarray(ins["velocity"], dtype=float)
+    f = np.asarray(ins["friction"], dtype=float)
+    kw: dict[str, Any] = {"arrowstyle": "->", "lw": 1.6}
+    a1.plot([-1.2, 1.2], [0, 0], color="0.3", lw=3)
+    a1.text(-1.15, -0.18, "facet (tangent t in the plane)", fontsize=8)
+    a1.annotate("", xy=(1.0, 0.0), xytext=(0, 0), arrowprops={**kw, "color": "C0"})
+    a1.text(0.55, 0.07, "v_t = r × ϑ̇", color="C0", fontsize=9)
+    a1.annotate("", xy=(0.0, float(v[1]) / 3), xytext=(0, 0), arrowprops={**kw, "color": "C1"})
+    a1.text(0.04, float(v[1]) / 3, "v_z (wiggle)", color="C1", fontsize=9)
+    tip = v / float(np.hypot(*v)) * 1.1
+    a1.annotate("", xy=_xy(tip), xytext=(0, 0), arrowprops={**kw, "color": "C2"})
+    a1.text(float(tip[0]) + 0.03, float(tip[1]), "relative velocity", color="C2", fontsize=9)
+    ft = f / mu * 0.9
+    a1.annotate("", xy=_xy(ft), xytext=(0, 0), arrowprops={**kw, "color": "C3"})
+    a1.text(float(ft[0]) - 0.5, float(ft[1]) - 0.12, "friction μ_c F_n", color="C3",
+            fontsize=9)
+    a1.plot([0, float(ft[0])], [float(ft[1]), float(ft[1])], ":", color="C3")
+    a1.text(float(ft[0]) - 0.05, float(ft[1]) + 0.04,
+            f"in the plane: {ins['in_plane_share']:.2f}", color="C3", fontsize=8, ha="right")
+    a1.set_xlim(-1.3, 1.4)
+    a1.set_ylim(-1.1, 1.2)
+    a1.set_aspect("equal")
+    a1.set_xticks([])
+    a1.set_yticks([])
+    a1.set_title(f"(a) at the contact: V/v_t = {ins['ratio']:g}, phase {ins['phase_deg']:g}°",
+                 fontsize=10)
+    ph = np.asarray(data["phase_deg"])
+    for k, c in enumerate(data["curves"]):
+        a2.plot(ph, c["share"], color=f"C{k}",
+                label=f"V/v_t = {c['ratio']:g} (mean {c['mean']:.2f})")
+    a2.set_xlabel("wiggle phase [deg]")
+    a2.set_ylabel("in-plane friction / μ_c F_n")
+    a2.set_ylim(0, 1.35)
+    a2.set_xlim(0, 360)
+    a2.legend(fontsize=8, loc="upper center", ncol=2)
+    a2.set_title("(b) the friction left in the plane over a period", fontsize=10)
+    fig.suptitle("Fig. 12: the forces at a contact with friction, fingers wiggled", fontsize=10)
+    fig.tight_layout()
+    return fig
 
 
 def plot_rest_pose(r: Stage3Result, outline: Any, icr: Any, ax: Axes | None = None, *,
