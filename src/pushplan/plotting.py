@@ -218,7 +218,8 @@ def plot_wiggle_friction(data: dict[str, Any]) -> Any:
     """Fig. 12 from :func:`pushplan.figures.figure_12`'s numbers; returns the Figure.
 
     (a) at one instant: the contact's velocity (sliding v_t along the facet, the finger's
-    vertical v_z) and the friction force against it; (b) the in-plane share of the friction over a wiggle period.
+    vertical v_z) and the friction force against it; (b) the in-plane share of the friction
+    over a wiggle period.
     """
     plt = pyplot()
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))

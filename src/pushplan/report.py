@@ -227,6 +227,40 @@ def _figures_section(plan: PushPlan, images: Callable[[str], bytes],
     return Section("figures", f"Figures for corner {plan.corner_index}", "".join(parts))
 
 
+def _path_section(plan: PushPlan, part: Part) -> Section:
+    """The robot's waypoints (:func:`pushplan.path.robot_path` at its defaults)."""
+    from .path import robot_path
+
+    try:
+        path = robot_path(plan, part)
+    except InputError as exc:
+        return Section("path", "The robot path",
+                       f'<p class="note">No robot path for this plan: {_e(exc)}.</p>')
+    head = ("waypoint", "t [s]", "tool x, y [mm]", "tool θ", "finger N [mm]",
+            "finger M [mm]", "opening [mm]")
+    rows = ["<table><tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr>"]
+    for w in path.waypoints:
+        cells = (w.name, _f(w.time), f"{_f(w.tool.x, 1)}, {_f(w.tool.y, 1)}",
+                 _deg(w.tool.theta, 1), f"{_f(w.finger_n[0], 1)}, {_f(w.finger_n[1], 1)}",
+                 f"{_f(w.finger_m[0], 1)}, {_f(w.finger_m[1], 1)}", _f(w.opening, 1))
+        rows.append("<tr>" + "".join(f"<td>{_e(c)}</td>" if k == 0 else
+                                     f'<td class="num">{_e(c)}</td>'
+                                     for k, c in enumerate(cells)) + "</tr>")
+    rows.append("</table>")
+    g = path.grasp
+    warn = "".join(f'<div class="warning">{_e(w)}</div>' for w in path.warnings)
+    body = ("".join(rows) + warn
+            + f'<p class="note">World frame; the tool pose is that of the tool file\'s frame '
+              f"(fingers at γ = 0). The approach leaves {_f(path.clearance, 0)} mm of travel "
+              f"before the earliest contact any pose of the uncertainty set allows; finger "
+              f"{_e(path.first_finger)} touches first at the nominal pose. Times at "
+              f"{_f(path.speed, 0)} mm/s. The grasp closes on a line through the centre of "
+              f"mass at {_deg(g.axis, 1)}, {_f(g.width, 1)} mm wide, needing finger friction "
+              f"{_f(g.friction_needed)}. <code>pushplan plan ... --path FILE.json|.csv</code> "
+              "writes it for a robot program.</p>")
+    return Section("path", "The robot path", body)
+
+
 def _download_section(plan: PushPlan) -> Section:
     from .planning import plan_to_json
 
@@ -280,8 +314,8 @@ def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "too
     sim, sim_pngs = _simulation_section(plan, part, tool, trials, seed)
     pngs.update(sim_pngs)
     sections = [_part_section(plan, part, tool, tool_name, pngs.__getitem__),
-                _plan_section(plan), _figures_section(plan, pngs.__getitem__), sim,
-                _download_section(plan)]
+                _plan_section(plan), _path_section(plan, part),
+                _figures_section(plan, pngs.__getitem__), sim, _download_section(plan)]
     nav = "".join(f'<a href="#{s.id}">{_e(s.title)}</a>' for s in sections)
     body = "".join(f'<section id="{s.id}"><h2>{_e(s.title)}</h2>{s.body}</section>'
                    for s in sections)
