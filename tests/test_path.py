@@ -278,3 +278,32 @@ def test_path_refuses_to_overwrite(tmp_path, capsys):
     assert "--force" in capsys.readouterr().err and out.read_text() == "mine"
     assert main([*argv, "--force"]) == 0
     assert json.loads(out.read_text())["schema_version"] == 1
+
+
+@pytest.mark.mujoco
+def test_mujoco_push_ends_where_the_path_says(tmp_path):
+    """Physics check: MuJoCo pushes the plan's nominal scene (frictionless fingers, so the
+    rest is unique) and the part ends with its two facets on the path's end-of-push fingers."""
+    from pushplan.io import load_plan
+    from pushplan.sim.mujoco import MujocoSettings, run_push
+    from pushplan.sim.plan_scene import scene_from_plan
+
+    case = ("paper-alpha90-row5.yaml", "paper-tool.yaml", "200,100,10", "2,2,5",
+            ["--target-deg", "0", "--mu-contact", "0"])
+    out, plan_file = _run(tmp_path, case)
+    data = json.loads(out.read_text())
+    plan = load_plan(plan_file)
+    part = load_part(PARTS / case[0])
+    sim = run_push(scene_from_plan(plan, part), MujocoSettings(speed=50.0))
+    assert sim.success
+    pose = {"x_mm": sim.final_pose.x, "y_mm": sim.final_pose.y,
+            "theta_deg": math.degrees(sim.final_pose.theta)}
+    assert pose["theta_deg"] == pytest.approx(data["final_pose"]["theta_deg"], abs=0.1)
+    body, _ = _outline(case[0])
+    final = _place(body, pose)
+    end = next(w for w in data["waypoints"] if w["name"] == "end-of-push")
+    for f, facet in (("n", data["n_facet"]), ("m", data["m_facet"])):
+        a, b = final[facet[0]], final[facet[1]]
+        p = np.array(end[f"finger_{f}_mm"])
+        assert _line_dist(p, a, b) < 0.5  # MuJoCo's soft contacts: a fraction of a mm
+        assert 0.0 <= _seg(p, a, b)[1] <= 1.0

@@ -1,0 +1,57 @@
+"""The push a plan describes, as a :class:`~pushplan.sim.scene.PushScene` for the simulators.
+
+A :class:`~pushplan.planning.PushPlan` holds the tool's start, its fingers after γ, the push
+distance and μ_c; the part brings its outline and centre of mass. Every engine
+(:mod:`pushplan.sim.quasistatic`, :mod:`pushplan.sim.mujoco`) takes the scene as it is.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+from ..errors import InputError
+from .scene import PushScene, SupportPressure, Wiggle
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..part import Part
+    from ..planning import PushPlan
+
+__all__ = ["scene_from_plan"]
+
+
+def scene_from_plan(plan: PushPlan, part: Part, *, mu_support: float = 0.3,
+                    wiggle: Wiggle | None = None, pressure: SupportPressure | None = None,
+                    speed: float = 10.0, push_distance: float | None = None) -> PushScene:
+    """The nominal push of ``plan``: the part at the plan's nominal pose, the tool at its start.
+
+    Parameters
+    ----------
+    plan : PushPlan
+    part : Part
+        The part the plan is for.
+    mu_support : float
+        Support friction μ_s (quasi-static results do not depend on it).
+    wiggle : Wiggle or None
+    pressure : SupportPressure or None
+        None: uniform over the outline.
+    speed : float
+        Tool speed (length per second).
+    push_distance : float, optional
+        The tool's travel; default the plan's bound.
+
+    Returns
+    -------
+    PushScene
+    """
+    distance = plan.push_distance if push_distance is None else push_distance
+    if not math.isfinite(distance) or distance <= 0:
+        raise InputError("push_distance", distance, "a finite push distance > 0")
+    if part.name != plan.part_name:
+        raise InputError("part", part.name, f"the part the plan is for ({plan.part_name!r})")
+    mass = part.mass / 1000.0 if math.isfinite(part.mass) else 0.1  # files: grams
+    return PushScene(
+        outline=part.outline, com=part.com, part_pose=plan.pose, finger_n=plan.finger_n,
+        finger_m=plan.finger_m, tool_start=plan.tool_start, push_distance=distance,
+        finger_radius=plan.finger_radius, mu_support=mu_support, mu_contact=plan.mu_contact,
+        pressure=pressure, wiggle=wiggle, speed=speed, mass=mass)
