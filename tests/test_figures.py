@@ -23,6 +23,8 @@ NAMES = {
     "8": "fig08-stage3",
     "9-10": "fig09-10-failure-and-better-tool",
     "12": "fig12-wiggle-friction",
+    "13": "fig13-simple-push",
+    "14": "fig14-wiggle-push",
 }
 
 
@@ -200,3 +202,27 @@ def test_fig12_in_plane_friction_share(figures):
     assert np.hypot(*f) == pytest.approx(ins["mu_contact"])
     assert np.dot(f, v) == pytest.approx(-ins["mu_contact"] * np.hypot(*v))
     assert ins["in_plane_share"] == pytest.approx(abs(f[0]) / ins["mu_contact"])
+
+
+def test_figs13_14_wiggling_removes_the_spread(figures):
+    """Figs. 13-14 simulated: the paper's starts (the part's x_P at 20°, 44°, 81° and 23°,
+    67°, 87° in the tool frame), ω = 0; with wiggling the final orientations gather at the
+    frictionless rest (ω = 0, §III) and spread far less than without (paper: 9° and 0.6°)."""
+    _, data = figures
+    f13, f14 = data["13"], data["14"]
+    assert f13["runs"][0]["start_theta_deg"] == 20.0 and f14["runs"][2]["start_theta_deg"] == 87.0
+    for d in (f13, f14):
+        psi = d["push_direction_deg"]
+        # ψ = ω + φ − ϑ_f + 90° (φ = 0: the pushed corner's x_P is the part frame's x).
+        assert psi == pytest.approx(0.0 - d["theta_f_deg"] + 90.0)
+        for run in d["runs"]:
+            assert run["success"]
+            # ϑ_0 = θ + φ − ψ + 90°: the start pose has the part at ϑ_0 in the tool frame.
+            assert run["start_pose"]["theta_deg"] - psi + 90.0 == pytest.approx(
+                run["start_theta_deg"], abs=1e-9)
+        finals = [r["final_pose"]["theta_deg"] for r in d["runs"]]
+        assert d["spread_deg"] == pytest.approx(max(finals) - min(finals))
+    assert f13["wiggle"] is None and f14["wiggle"]["amplitude_mm"] > 0
+    assert max(abs(t) for t in f14["final_theta_deg"]) < 1.0
+    assert f14["spread_deg"] < 1.0 < f13["spread_deg"]
+    assert f14["spread_deg"] < f13["spread_deg"] / 5

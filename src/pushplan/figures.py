@@ -14,6 +14,8 @@ Fig. 7    the final orientation of two different parts: the CoM on the push line
 Fig. 8    ᴳT(ϑ) and ᴳT_y(ϑ) of Table I's middle row at its γ of eq. (16)
 Figs. 9–10  a corner with no minimum at γ = 0, and the same corner at its γ of eq. (16)
 Fig. 12   the friction at a contact wiggled vertically: its in-plane share over a period
+Fig. 13   Table I's middle row pushed from three orientations with finger friction
+Fig. 14   the same with the fingers wiggled
 ========  ============================================================================
 
 Figs. 1–3 and 5–6 are sketches of the method (no numbers), drawn in ``docs/``.
@@ -36,8 +38,8 @@ from .errors import InputError
 from .geometry import rotate
 
 __all__ = ["PaperFigure", "default_examples", "figure_4", "figure_7", "figure_8",
-           "figures_9_10", "figure_12", "wiggle_friction", "paper_figures", "write_figures",
-           "FIGURE_PARTS"]
+           "figures_9_10", "figure_12", "figure_13", "figure_14", "wiggle_friction",
+           "paper_figures", "write_figures", "FIGURE_PARTS"]
 
 #: The example parts (file names under ``examples/parts``) each figure is drawn from.
 FIGURE_PARTS = {
@@ -45,6 +47,7 @@ FIGURE_PARTS = {
     "7": ("paper-alpha90-row5.yaml", "paper-alpha60-row2.yaml"),
     "8": ("paper-alpha90-row5.yaml",),
     "9-10": ("paper-alpha90-row6.yaml",),
+    "13-14": ("paper-alpha90-row5.yaml",),
 }
 #: The tool file (under ``examples/tools``) of every figure: Table I's tool.
 FIGURE_TOOL = "paper-tool.yaml"
@@ -339,9 +342,121 @@ def figure_12(examples: str | os.PathLike[str] | None = None) -> PaperFigure:
                        "faster.", data, draw)
 
 
+#: Figs. 13–14: the initial orientations of the part in the tool frame (the paper's), the
+#: push distance (mm), the finger friction, and the wiggle of Fig. 14 (amplitude mm, Hz).
+FIG13_STARTS_DEG = (20.0, 44.0, 81.0)
+FIG14_STARTS_DEG = (23.0, 67.0, 87.0)
+FIG13_DISTANCE = 150.0
+FIG13_MU = 0.3
+FIG14_WIGGLE = (1.0, 5.0)
+
+
+def _start_scene(part: Any, pc: Any, tool: Any, region: Any, theta0: float, tool_start: Any,
+                 *, distance: float, mu: float, wiggle: Any, gap: float = 2.0) -> Any:
+    """The part at ϑ_0 in the tool frame, its vertex mid-way across the capture interval of
+    eq. (6) at ϑ_0, ``gap`` ahead of the foremost finger; the scene in the world."""
+    from .geometry import Pose
+    from .sim.scene import PushScene
+
+    left, right = region.bounds(theta0)
+    cx = 0.5 * (float(left) + float(right))
+    eff = pc.effective_frame
+    back = rotate([-eff.x, -eff.y], -eff.theta)
+    body = Pose(cx, 0.0, theta0).compose(Pose(float(back[0]), float(back[1]), -eff.theta))
+    lowest = float(np.min(body.apply(part.vertices)[:, 1]))
+    top = max(float(tool.n[1]), float(tool.m[1])) + tool.finger_radius + gap
+    body = Pose(body.x, body.y + top - lowest, body.theta)
+    n, m = tool.n, tool.m
+    return PushScene(outline=part.outline, com=part.com, part_pose=tool_start.compose(body),
+                     finger_n=(float(n[0]), float(n[1])), finger_m=(float(m[0]), float(m[1])),
+                     tool_start=tool_start, push_distance=distance,
+                     finger_radius=tool.finger_radius, mu_contact=mu, wiggle=wiggle)
+
+
+def _push_runs(examples: str | os.PathLike[str] | None, starts_deg: tuple[float, ...],
+               wiggle: Any, engine: str) -> tuple[dict[str, Any], list[Any], list[Any], Any]:
+    """Figs. 13–14: Table I's middle row pushed from three orientations, ω = 0 (§III)."""
+    from .geometry import Pose
+    from .mechanics.stage2 import capture_region
+
+    ex = _examples(examples)
+    part_file = FIGURE_PARTS["13-14"][0]
+    spec, tool, pc, rot = _figure_corner(ex, part_file)
+    tl = tool.tool.rotated(rot.gamma)
+    region = capture_region(pc, tl, FIG13_MU)
+    # ψ = ω + φ − ϑ_f + π/2 with ω = 0 (§III): the pushed corner's x_P ends at 0°.
+    psi = pc.frame.theta - rot.stage3.theta_f + math.pi / 2
+    g = Pose(0.0, 0.0, psi - math.pi / 2)
+    scenes = [_start_scene(spec.part, pc, tl, region, math.radians(a), g,
+                           distance=FIG13_DISTANCE, mu=FIG13_MU, wiggle=wiggle)
+              for a in starts_deg]
+    if engine == "mujoco":
+        from .sim.mujoco import MujocoSettings, run_pushes
+
+        outs = run_pushes(scenes, MujocoSettings(speed=50.0), progress=False)
+    else:
+        raise InputError("engine", engine, "'mujoco'")
+    finals = [math.degrees(o.final_pose.theta) for o in outs]
+    data = {"part": part_file, "tool": FIGURE_TOOL, "engine": engine,
+            "corner_index": pc.source_index, "gamma_deg": math.degrees(rot.gamma),
+            "theta_f_deg": math.degrees(rot.stage3.theta_f), "target_deg": 0.0,
+            "push_direction_deg": math.degrees(psi), "push_distance_mm": FIG13_DISTANCE,
+            "mu_contact": FIG13_MU,
+            "wiggle": None if wiggle is None else {"amplitude_mm": wiggle.amplitude,
+                                                   "frequency_hz": wiggle.frequency},
+            "runs": [{"start_theta_deg": a, "start_pose": _pose_deg(sc.part_pose),
+                      "final_pose": _pose_deg(o.final_pose), "success": o.success,
+                      "settle_distance_mm": o.settle_distance}
+                     for a, sc, o in zip(starts_deg, scenes, outs, strict=True)],
+            "final_theta_deg": finals, "spread_deg": max(finals) - min(finals)}
+    return data, scenes, outs, spec.part
+
+
+def _pose_deg(p: Any) -> dict[str, float]:
+    return {"x_mm": p.x, "y_mm": p.y, "theta_deg": math.degrees(p.theta)}
+
+
+def figure_13(examples: str | os.PathLike[str] | None = None, *,
+              engine: str = "mujoco") -> PaperFigure:
+    """Fig. 13: a simple push (no wiggle) of Table I's middle row from the paper's three
+    orientations, 20°, 44° and 81°, with finger friction: the final orientations spread."""
+    data, scenes, outs, part = _push_runs(examples, FIG13_STARTS_DEG, None, engine)
+
+    def draw() -> Any:
+        from .plotting import plot_push_runs
+
+        return plot_push_runs(part, scenes, outs, title="Fig. 13: simple pushing, "
+                              f"μ_c = {FIG13_MU:g}, Δϑ_f = {data['spread_deg']:.1f}°")
+
+    return PaperFigure("13", "fig13-simple-push",
+                       "Simple pushing operation: three initial positions, pushed without "
+                       "wiggling; the finger friction leaves the final orientation uncertain.",
+                       data, draw)
+
+
+def figure_14(examples: str | os.PathLike[str] | None = None, *,
+              engine: str = "mujoco") -> PaperFigure:
+    """Fig. 14: the same push with the fingers wiggled (§II-C), from 23°, 67° and 87°."""
+    from .sim.scene import Wiggle
+
+    data, scenes, outs, part = _push_runs(examples, FIG14_STARTS_DEG, Wiggle(*FIG14_WIGGLE),
+                                          engine)
+
+    def draw() -> Any:
+        from .plotting import plot_push_runs
+
+        return plot_push_runs(part, scenes, outs, title="Fig. 14: pushing with wiggling, "
+                              f"Δϑ_f = {data['spread_deg']:.2f}°")
+
+    return PaperFigure("14", "fig14-wiggle-push",
+                       "Improving positioning accuracy by pushing with wiggling: the same "
+                       "push from three other positions, the fingers moving up and down.",
+                       data, draw)
+
+
 #: Every figure function, in the paper's order.
 FIGURES: tuple[Callable[..., PaperFigure], ...] = (figure_4, figure_7, figure_8, figures_9_10,
-                                                   figure_12)
+                                                   figure_12, figure_13, figure_14)
 
 
 def paper_figures(examples: str | os.PathLike[str] | None = None) -> list[PaperFigure]:
