@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import base64
 import json
+import math
 from html.parser import HTMLParser
 from pathlib import Path
 
@@ -56,7 +57,8 @@ class _Refs(HTMLParser):
 def _report(tmp_path: Path, part: Path, tool: Path = TOOL, extra=()) -> Path:
     out = tmp_path / f"{part.stem}.html"
     assert main(["report", str(part), "--tool", str(tool), "--pose", "100,50,0",
-                 "--uncertainty", "1,1,2", "--trials", "8", "-o", str(out), *extra]) == 0
+                 "--uncertainty", "1,1,2", "--trials", "8", "--mujoco-trials", "2",
+                 "-o", str(out), *extra]) == 0
     return out
 
 
@@ -94,6 +96,14 @@ def test_report_renders_in_chromium(tmp_path, browser, part):
     assert cell.startswith(f"vertex {plan['corner_index']} ")
     width = browser.evaluate("document.documentElement.scrollWidth")
     assert width <= 1100  # no horizontal scrolling at the window's width
+    # The Monte Carlo table: MuJoCo's two pushes, and the part entropy before the push of a
+    # pose uniform on ±1 mm, ±1 mm, ±2° in cells of 0.1 mm, 0.1 mm, 0.1°: log2(20·20·40).
+    mc = browser.evaluate("[...document.querySelectorAll('table.mc tr')].map("
+                          "r => [...r.cells].map(c => c.textContent))")
+    head, rows = mc[0], {r[0]: dict(zip(mc[0], r, strict=True)) for r in mc[1:]}
+    assert "entropy before" in head and "mujoco" in rows
+    assert rows["mujoco"]["pushes"] == "2"
+    assert rows["mujoco"]["entropy before"] == f"{math.log2(20 * 20 * 40):.1f} bits"
 
 
 @pytest.mark.browser
@@ -102,7 +112,7 @@ def test_report_with_round_fingers_and_no_plan(tmp_path, browser):
     out = tmp_path / "r.html"
     assert main(["report", str(EXAMPLES / "parts" / "l-bracket.yaml"), "--tool", str(ROUND),
                  "--pose", "0,0,0", "--uncertainty", "20,20,40", "--trials", "4",
-                 "-o", str(out)]) == 0
+                 "--mujoco-trials", "1", "-o", str(out)]) == 0
     browser.load(out.resolve().as_uri())
     assert browser.errors() == []
     badge = browser.evaluate("document.querySelector('.badge').textContent")
@@ -119,7 +129,8 @@ def test_report_refuses_to_overwrite_and_bad_options(tmp_path, capsys):
     assert main([*base, "-o", str(out)]) == 2
     assert "--force" in capsys.readouterr().err and out.read_text() == "mine"
     for bad, field in ((["--trials", "0"], "--trials"), (["--trials", "x"], "--trials"),
-                       (["--seed", "-1"], "--seed"), (["--mu-contact", "-1"], "--mu-contact")):
+                       (["--seed", "-1"], "--seed"), (["--mu-contact", "-1"], "--mu-contact"),
+                       (["--mujoco-trials", "-2"], "--mujoco-trials")):
         assert main([*base, "-o", str(tmp_path / "n.html"), *bad]) == 2
         err = capsys.readouterr().err
         assert field in err and len(err.strip().splitlines()) == 1

@@ -36,6 +36,7 @@ __all__ = [
     "plot_rest_pose",
     "plot_wiggle_friction",
     "plot_push_runs",
+    "plot_monte_carlo",
     "save_plan_figures",
     "plan_figures",
     "plot_part",
@@ -303,6 +304,39 @@ def plot_push_runs(part: Part, scenes: Any, outcomes: Any, *, title: str = "") -
     ax.set_ylabel("y [mm]")
     ax.set_title(title, fontsize=10)
     ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    return fig
+
+
+def plot_monte_carlo(plan: PushPlan, runs: Any) -> Any:
+    """Monte Carlo pushes of a plan: each push's final orientation against its start, and
+    the final position of the part's frame against the plan's prediction; one colour per
+    engine (``runs``: :class:`pushplan.report.EngineRuns`). Returns the Figure.
+    """
+    plt = pyplot()
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    for k, r in enumerate(runs):
+        ok = np.asarray(r.success, dtype=bool)
+        st, fi = np.asarray(r.starts), np.asarray(r.finals)
+        col = f"C{k}"
+        a1.plot(np.degrees(st[ok, 2]), np.degrees(fi[ok, 2]), "o", color=col, ms=4,
+                label=f"{r.engine} ({ok.sum()}/{ok.size} succeeded)")
+        if (~ok).any():
+            a1.plot(np.degrees(st[~ok, 2]), np.degrees(fi[~ok, 2]), "x", color=col, ms=6)
+        a2.plot(fi[ok, 0] - plan.final_pose.x, fi[ok, 1] - plan.final_pose.y, "o", color=col,
+                ms=4, label=r.engine)
+    a1.axhline(math.degrees(plan.final_pose.theta), color="0.4", ls="--", lw=1,
+               label="predicted")
+    a1.set_xlabel("start orientation θ [deg]")
+    a1.set_ylabel("final orientation θ [deg]")
+    a1.set_title("(a) final against start orientation", fontsize=10)
+    a1.legend(fontsize=8)
+    a2.axhline(0, color="0.7", lw=0.8)
+    a2.axvline(0, color="0.7", lw=0.8)
+    a2.set_xlabel("final x − predicted [mm]")
+    a2.set_ylabel("final y − predicted [mm]")
+    a2.set_title("(b) final position of the part frame", fontsize=10)
+    a2.legend(fontsize=8)
     fig.tight_layout()
     return fig
 

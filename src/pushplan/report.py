@@ -28,7 +28,8 @@ if TYPE_CHECKING:  # pragma: no cover
     from .planning import PushPlan
     from .tool import Tool
 
-__all__ = ["plan_rows", "plan_table_html", "report_html", "write_report", "Section"]
+__all__ = ["plan_rows", "plan_table_html", "report_html", "write_report", "Section",
+           "EngineRuns", "mujoco_runs"]
 
 _CSS = """
 :root { --ok: #1a7f37; --warn: #9a6700; --bad: #cf222e; --muted: #57606a; --line: #d0d7de; }
@@ -59,6 +60,7 @@ figcaption { font-size: 13px; color: var(--muted); }
 .note { color: var(--muted); font-size: 14px; }
 a.download { display: inline-block; padding: 8px 14px; border-radius: 6px; color: #fff;
              background: #0969da; text-decoration: none; font-weight: 600; }
+.wide { overflow-x: auto; } table.mc th { white-space: normal; }
 footer { margin-top: 40px; font-size: 12px; color: var(--muted); }
 """
 
@@ -275,15 +277,159 @@ def _download_section(plan: PushPlan) -> Section:
     return Section("download", "The plan as JSON", body)
 
 
-def _simulation_section(plan: PushPlan, part: Part, tool: Tool, trials: int,
-                        seed: int) -> tuple[Section, dict[str, bytes]]:
-    body = ('<p class="note">The simulator is not available in this version of pushplan: '
-            "no Monte Carlo results.</p>")
+#: Cells (δx, δy, δθ) of the part entropy: 0.1 mm, 0.1 mm, 0.1°.
+ENTROPY_RESOLUTION = (0.1, 0.1, math.radians(0.1))
+#: MuJoCo's push speed in the report's Monte Carlo (mm/s; see docs/mujoco.md).
+MUJOCO_SPEED = 50.0
+
+
+@dataclass(frozen=True)
+class EngineRuns:
+    """Monte Carlo pushes of one engine from poses drawn uniformly from the uncertainty box.
+
+    Attributes
+    ----------
+    engine : str
+    starts : ndarray, shape (n, 3)
+        The drawn start poses (x, y, θ) of the part's frame B.
+    finals : ndarray, shape (n, 3)
+        The final poses (x, y, θ) of B.
+    com : ndarray, shape (n, 2)
+        The final CoM positions.
+    success : ndarray of bool, shape (n,)
+    settle : ndarray, shape (n,)
+        Tool travel until the part settled (NaN: not within the push).
+    """
+
+    engine: str
+    starts: Any
+    finals: Any
+    com: Any
+    success: Any
+    settle: Any
+
+    def summary(self, uncertainty: tuple[float, float, float],
+                resolution: tuple[float, float, float] = ENTROPY_RESOLUTION) -> dict[str, Any]:
+        """Success rate, spreads and the part entropy before and after (Sanderson [13]).
+
+        Before, the pose is uniform on the box: H₀ = Σ log₂(max(2ε_j, δ_j)/δ_j) bits. After,
+        the final poses (CoM x, y and θ) span the ranges R_j over the trials; the reduction is
+        at least Σ log₂(max(2ε_j, δ_j)/max(R_j, δ_j)) (a uniform spread over the ranges is
+        the most the final entropy can be).
+        """
+        import numpy as np
+
+        ok = np.asarray(self.success, dtype=bool)
+        th = np.degrees(np.asarray(self.finals)[ok, 2])
+        com = np.asarray(self.com)[ok]
+        box = 2.0 * np.asarray(uncertainty, dtype=float)
+        res = np.asarray(resolution, dtype=float)
+        h0 = float(np.sum(np.log2(np.maximum(box, res) / res)))
+        if ok.any():
+            ranges = np.array([np.ptp(com[:, 0]), np.ptp(com[:, 1]),
+                               math.radians(float(np.ptp(th)))])
+            gain = float(np.sum(np.log2(np.maximum(box, res) / np.maximum(ranges, res))))
+        else:
+            ranges = np.full(3, math.nan)
+            gain = math.nan
+        settle = np.asarray(self.settle)[ok]
+        fin = settle[np.isfinite(settle)]
+        return {"engine": self.engine, "trials": int(ok.size),
+                "success_rate": float(ok.mean()) if ok.size else math.nan,
+                "theta_mean_deg": float(np.mean(th)) if th.size else math.nan,
+                "theta_range_deg": float(np.ptp(th)) if th.size else math.nan,
+                "x_range_mm": float(ranges[0]), "y_range_mm": float(ranges[1]),
+                "settle_median_mm": float(np.median(fin)) if fin.size else math.nan,
+                "settled_rate": float(fin.size / settle.size) if settle.size else math.nan,
+                "entropy_initial_bits": h0, "entropy_reduction_bits": gain}
+
+
+def _sample_scenes(scene: Any, uncertainty: tuple[float, float, float], trials: int,
+                   seed: int) -> list[Any]:
+    """The nominal scene with the part's start pose drawn uniformly from the box."""
+    from dataclasses import replace
+
+    import numpy as np
+
+    from .geometry import Pose
+
+    rng = np.random.default_rng(seed)
+    u = rng.uniform(-1.0, 1.0, size=(trials, 3)) * np.asarray(uncertainty, dtype=float)
+    p0 = scene.part_pose
+    return [replace(scene, part_pose=Pose(p0.x + float(a), p0.y + float(b), p0.theta + float(c)))
+            for a, b, c in u]
+
+
+def mujoco_runs(plan: PushPlan, part: Part, trials: int, seed: int) -> EngineRuns:
+    """``trials`` pushes of ``plan`` in MuJoCo from poses drawn from its uncertainty box."""
+    import numpy as np
+
+    from .sim.mujoco import MujocoSettings, run_pushes
+    from .sim.plan_scene import scene_from_plan
+
+    scenes = _sample_scenes(scene_from_plan(plan, part), plan.uncertainty, trials, seed)
+    outs = run_pushes(scenes, MujocoSettings(speed=MUJOCO_SPEED), desc="mujoco")
+    starts = np.array([[s.part_pose.x, s.part_pose.y, s.part_pose.theta] for s in scenes])
+    finals = np.array([[o.final_pose.x, o.final_pose.y, o.final_pose.theta] for o in outs])
+    com = np.array([o.final_pose.apply(np.asarray(part.com)) for o in outs])
+    return EngineRuns("mujoco", starts, finals, com, np.array([o.success for o in outs]),
+                      np.array([o.settle_distance for o in outs]))
+
+
+def _mujoco_available() -> bool:
+    try:
+        import mujoco  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _simulation_section(plan: PushPlan, part: Part, tool: Tool, trials: int, seed: int,
+                        mujoco_trials: int) -> tuple[Section, dict[str, bytes]]:
+    runs: list[EngineRuns] = []
+    notes = ['<p class="note">pushplan\'s own quasi-static simulator is not available in this '
+             "version: no Monte Carlo results from it.</p>"]
+    if mujoco_trials > 0 and _mujoco_available() and math.isfinite(plan.push_distance):
+        runs.append(mujoco_runs(plan, part, mujoco_trials, seed))
+    elif mujoco_trials > 0:
+        notes.append('<p class="note">MuJoCo is not installed (<code>pip install '
+                     "'pushplan[sim]'</code>): no MuJoCo results.</p>")
+    if not runs:
+        return Section("simulation", "Monte Carlo simulation", "".join(notes)), {}
+    sums = [r.summary(plan.uncertainty) for r in runs]
+    head = ("engine", "pushes", "success", "final θ mean", "Δθ (range)", "CoM x range",
+            "CoM y range", "settled within", "entropy before", "entropy reduction ≥")
+    rows = ['<div class="wide"><table class="mc"><tr>'
+            + "".join(f"<th>{h}</th>" for h in head) + "</tr>"]
+    for d in sums:
+        cells = (d["engine"], str(d["trials"]), _f(100 * d["success_rate"], 0, " %"),
+                 _f(d["theta_mean_deg"], 2, "°"), _f(d["theta_range_deg"], 2, "°"),
+                 _f(d["x_range_mm"], 2, " mm"), _f(d["y_range_mm"], 2, " mm"),
+                 _f(d["settle_median_mm"], 0, " mm (median)"),
+                 _f(d["entropy_initial_bits"], 1, " bits"),
+                 _f(d["entropy_reduction_bits"], 1, " bits"))
+        rows.append("<tr>" + "".join(f"<td>{_e(c)}</td>" if k == 0 else
+                                     f'<td class="num">{_e(c)}</td>'
+                                     for k, c in enumerate(cells)) + "</tr>")
+    rows.append("</table></div>")
+    from .plotting import figure_png, plot_monte_carlo
+
+    png = figure_png(plot_monte_carlo(plan, runs))
+    body = ("".join(rows) + "".join(notes)
+            + f'<p class="note">Start poses drawn uniformly from the uncertainty box '
+              f"(seed {seed}); MuJoCo pushes at {MUJOCO_SPEED:g} mm/s with the support "
+              "pressure spread over the outline (docs/mujoco.md). Success: the corner ends "
+              "between the fingers. The entropy is Sanderson's part entropy in cells of "
+              "0.1 mm, 0.1 mm and 0.1°: before, uniform over the box; the reduction is a "
+              "lower bound from the ranges of the final poses.</p>"
+            + _figure(png, "Monte Carlo final poses",
+                      "Each push's final orientation against its start (left) and the final "
+                      "position of the part's frame against the plan's prediction (right)."))
     return Section("simulation", "Monte Carlo simulation", body), {}
 
 
 def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "tool",
-                trials: int = 200, seed: int = 0) -> str:
+                trials: int = 200, seed: int = 0, mujoco_trials: int = 20) -> str:
     """The report page for ``plan`` of ``part`` with ``tool`` (at γ = 0) as one HTML string.
 
     Parameters
@@ -294,9 +440,11 @@ def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "too
         The tool the plan is for, its fingers at γ = 0.
     tool_name : str
     trials : int
-        Monte Carlo pushes per simulator.
+        Monte Carlo pushes of the own simulator.
     seed : int
         Seed of the Monte Carlo sampling.
+    mujoco_trials : int
+        Monte Carlo pushes in MuJoCo where it is installed (0: none).
     """
     from . import __version__
     from .plotting import figure_png, plan_figures, plot_part, plot_tool, pyplot
@@ -311,7 +459,9 @@ def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "too
     fig.tight_layout()
     figs["part-tool"] = fig
     pngs = {k: figure_png(f) for k, f in figs.items()}
-    sim, sim_pngs = _simulation_section(plan, part, tool, trials, seed)
+    if not isinstance(mujoco_trials, int) or mujoco_trials < 0:
+        raise InputError("mujoco_trials", mujoco_trials, "a number of trials >= 0")
+    sim, sim_pngs = _simulation_section(plan, part, tool, trials, seed, mujoco_trials)
     pngs.update(sim_pngs)
     sections = [_part_section(plan, part, tool, tool_name, pngs.__getitem__),
                 _plan_section(plan), _path_section(plan, part),

@@ -23,7 +23,10 @@ def register(sub: Any) -> None:
     p.add_argument("-o", "--output", metavar="FILE", default="report.html",
                    help="the HTML file to write (default report.html)")
     p.add_argument("--trials", metavar="N", default="200",
-                   help="Monte Carlo pushes per simulator (default 200)")
+                   help="Monte Carlo pushes of the own simulator (default 200)")
+    p.add_argument("--mujoco-trials", metavar="N", default="20",
+                   help="Monte Carlo pushes in MuJoCo where it is installed (default 20; "
+                        "0: none)")
     p.add_argument("--seed", metavar="S", default="0", help="Monte Carlo seed (default 0)")
     p.add_argument("--force", action="store_true", help="overwrite an existing file")
     p.set_defaults(func=run)
@@ -45,13 +48,14 @@ def run(args: argparse.Namespace) -> int:
 
     trials = _count("--trials", args.trials, 1)
     seed = _count("--seed", args.seed, 0)
+    mujoco_trials = _count("--mujoco-trials", args.mujoco_trials, 0)
 
     def check() -> None:
         check_output_path(args.output, force=args.force, field="--output")
 
     spec, tool, plan = plan_from_args(args, check=check)
     text = report_html(plan, spec.part, tool.tool, tool_name=tool.name, trials=trials,
-                       seed=seed)
+                       seed=seed, mujoco_trials=mujoco_trials)
     write_report(text, args.output, force=args.force)
     sys.stdout.write(f"{args.output}\n")
     return 0
