@@ -626,8 +626,8 @@ def path_to_json(path: RobotPath) -> dict[str, Any]:
             "finger_n_mm": list(g.finger_n), "finger_m_mm": list(g.finger_m),
             "width_mm": g.width, "friction_needed": g.friction_needed,
             "edges": list(g.edges),
-            "rule": "grasp line through the centre of mass; least friction needed, then "
-                    "narrowest"},
+            "rule": "grasp line through the centre of mass; facet contacts first, then the "
+                    "least friction needed, then the narrowest"},
         "warnings": list(path.warnings),
     })
     return out
