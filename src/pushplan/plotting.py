@@ -605,7 +605,8 @@ def plot_tool(tool: Tool, ax: Axes | None = None, *, gamma: float | None = None)
     for t, col, label in sets:
         for k, (f, name) in enumerate(((t.n, "N"), (t.m, "M"))):
             ax.add_patch(_circle(_xy(f), r, col))
-            ax.annotate(name, _xy(f), textcoords="offset points", xytext=(5, 5), color=col)
+            ax.annotate(name, _xy(f), textcoords="offset points", xytext=(10, 8), color=col,
+                        fontweight="bold")
             if k == 0:
                 ax.plot([], [], "o", color=col, label=label)
     span = max(abs(float(base.m[0] - base.n[0])), 10.0)
