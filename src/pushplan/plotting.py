@@ -33,9 +33,18 @@ __all__ = [
     "plot_capture_region",
     "plot_uncertainty_set",
     "plot_push_world",
+    "plot_rest_pose",
+    "plot_wiggle_friction",
+    "plot_push_runs",
+    "plot_monte_carlo",
     "save_plan_figures",
     "check_figure_path",
     "plan_figure_paths",
+    "plan_figures",
+    "plot_part",
+    "plot_tool",
+    "figure_png",
+    "repr_png",
 ]
 
 #: The files :func:`save_plan_figures` writes.
@@ -148,8 +157,8 @@ def plot_stage3(r: Stage3Result, better: Stage3Result | None = None) -> Any:
     if better is not None:
         plot_com_path(better, a1, color="C2", label=f"γ = {math.degrees(better.gamma):.1f}°")
         plot_com_height(better, a2, color="C2")
-        a1.set_title("Figs. 9–10: CoM paths, failing tool and a better one")
-        a2.set_title("ᴳT_y(ϑ): no minimum (Fig. 9) and with a better γ (Fig. 10)")
+        a1.set_title("Figs. 9–10: CoM paths, failing tool and a better one", fontsize=10)
+        a2.set_title("ᴳT_y(ϑ): no minimum (Fig. 9), a better γ (Fig. 10)", fontsize=10)
         a2.legend(fontsize=8)
     fig.tight_layout()
     return fig
@@ -234,6 +243,198 @@ def save_stage3_figure(r: Stage3Result, path: str | os.PathLike[str], *,
         if res.stage3.stable:
             better = res.stage3
     save_figure(plot_stage3(r, better), path, force=force)
+
+
+def figure_png(fig: Any, *, dpi: int = 100) -> bytes:
+    """A Figure as PNG bytes (the Figure is closed)."""
+    import io
+
+    buf = io.BytesIO()
+    try:
+        fig.savefig(buf, format="png", dpi=dpi)
+    finally:
+        pyplot().close(fig)
+    return buf.getvalue()
+
+
+def repr_png(draw: Any) -> bytes | None:
+    """PNG bytes of what ``draw()`` plots (a Figure or an Axes), for Jupyter's
+    ``_repr_png_``; None when matplotlib is not installed (Jupyter then shows the text)."""
+    try:
+        pyplot()
+    except MissingExtraError:
+        return None
+    out = draw()
+    fig = out.figure if hasattr(out, "figure") and not hasattr(out, "savefig") else out
+    return figure_png(fig)
+
+
+def plot_wiggle_friction(data: dict[str, Any]) -> Any:
+    """Fig. 12 from :func:`pushplan.figures.figure_12`'s numbers; returns the Figure.
+
+    (a) at one instant: the contact's velocity (sliding v_t along the facet, the finger's
+    vertical v_z) and the friction force against it; (b) the in-plane share of the friction
+    over a wiggle period.
+    """
+    plt = pyplot()
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))
+    ins = data["instant"]
+    mu = ins["mu_contact"]
+    v = np.asarray(ins["velocity"], dtype=float)
+    f = np.asarray(ins["friction"], dtype=float)
+    kw: dict[str, Any] = {"arrowstyle": "->", "lw": 1.6}
+    a1.plot([-1.2, 1.2], [0, 0], color="0.3", lw=3)
+    a1.text(-1.15, -0.18, "facet (tangent t in the plane)", fontsize=8)
+    a1.annotate("", xy=(1.0, 0.0), xytext=(0, 0), arrowprops={**kw, "color": "C0"})
+    a1.text(0.55, 0.07, "v_t = r × ϑ̇", color="C0", fontsize=9)
+    a1.annotate("", xy=(0.0, float(v[1]) / 3), xytext=(0, 0), arrowprops={**kw, "color": "C1"})
+    a1.text(0.04, float(v[1]) / 3, "v_z (wiggle)", color="C1", fontsize=9)
+    tip = v / float(np.hypot(*v)) * 1.1
+    a1.annotate("", xy=_xy(tip), xytext=(0, 0), arrowprops={**kw, "color": "C2"})
+    a1.text(float(tip[0]) + 0.03, float(tip[1]), "relative velocity", color="C2", fontsize=9)
+    ft = f / mu * 0.9
+    a1.annotate("", xy=_xy(ft), xytext=(0, 0), arrowprops={**kw, "color": "C3"})
+    a1.text(float(ft[0]) - 0.5, float(ft[1]) - 0.12, "friction μ_c F_n", color="C3",
+            fontsize=9)
+    a1.plot([0, float(ft[0])], [float(ft[1]), float(ft[1])], ":", color="C3")
+    a1.text(float(ft[0]) - 0.05, float(ft[1]) + 0.04,
+            f"in the plane: {ins['in_plane_share']:.2f}", color="C3", fontsize=8, ha="right")
+    a1.set_xlim(-1.3, 1.4)
+    a1.set_ylim(-1.1, 1.2)
+    a1.set_aspect("equal")
+    a1.set_xticks([])
+    a1.set_yticks([])
+    a1.set_title(f"(a) at the contact: V/v_t = {ins['ratio']:g}, phase {ins['phase_deg']:g}°",
+                 fontsize=10)
+    ph = np.asarray(data["phase_deg"])
+    for k, c in enumerate(data["curves"]):
+        a2.plot(ph, c["share"], color=f"C{k}",
+                label=f"V/v_t = {c['ratio']:g} (mean {c['mean']:.2f})")
+    a2.set_xlabel("wiggle phase [deg]")
+    a2.set_ylabel("in-plane friction / μ_c F_n")
+    a2.set_ylim(0, 1.35)
+    a2.set_xlim(0, 360)
+    a2.legend(fontsize=8, loc="upper center", ncol=2)
+    a2.set_title("(b) the friction left in the plane over a period", fontsize=10)
+    fig.suptitle("Fig. 12: the forces at a contact with friction, fingers wiggled", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def plot_push_runs(part: Part, scenes: Any, outcomes: Any, *, title: str = "") -> Any:
+    """Figs. 13–14: simulated pushes of one part, numbered, in the world; returns the Figure.
+
+    Each run's part at its start (thin) and at its end (filled), the tool's fingers at the
+    start, and the push direction.
+    """
+    from .geometry import Pose
+
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(7, 6))
+    v = part.vertices
+    closed = np.vstack([v, v[:1]])
+    for k, (sc, out) in enumerate(zip(scenes, outcomes, strict=True)):
+        col = f"C{k}"
+        a = sc.part_pose.apply(closed)
+        b = Pose(out.final_pose.x, out.final_pose.y, out.final_pose.theta).apply(closed)
+        ax.plot(a[:, 0], a[:, 1], color=col, lw=1)
+        ax.fill(b[:, 0], b[:, 1], color=col, alpha=0.18)
+        ax.plot(b[:, 0], b[:, 1], color=col, lw=1.2,
+                label=f"{k + 1}: final {math.degrees(out.final_pose.theta):.2f}°")
+        t = sc.part_pose.apply(np.asarray(part.com))
+        ax.annotate(str(k + 1), _xy(t), color=col, fontsize=11, ha="center", va="center")
+    sc0 = scenes[0]
+    f0 = sc0.fingers_world(0.0)
+    ax.plot(f0[:, 0], f0[:, 1], "ko", ms=5)
+    ax.plot(f0[:, 0], f0[:, 1], "k-", lw=2)
+    d = sc0.push_distance
+    e = f0.mean(axis=0) + 0.35 * d * np.array([math.cos(sc0.push_direction),
+                                               math.sin(sc0.push_direction)])
+    ax.annotate("", xy=_xy(e), xytext=_xy(f0.mean(axis=0)),
+                arrowprops={"arrowstyle": "->", "color": "k", "lw": 1.5})
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    return fig
+
+
+def plot_monte_carlo(plan: PushPlan, runs: Any) -> Any:
+    """Monte Carlo pushes of a plan: each push's final orientation against its start, and
+    the final position of the part's frame against the plan's prediction; one colour per
+    engine (``runs``: :class:`pushplan.report.EngineRuns`). Returns the Figure.
+    """
+    plt = pyplot()
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    for k, r in enumerate(runs):
+        ok = np.asarray(r.success, dtype=bool)
+        st, fi = np.asarray(r.starts), np.asarray(r.finals)
+        col = f"C{k}"
+        a1.plot(np.degrees(st[ok, 2]), np.degrees(fi[ok, 2]), "o", color=col, ms=4,
+                label=f"{r.engine} ({ok.sum()}/{ok.size} succeeded)")
+        if (~ok).any():
+            a1.plot(np.degrees(st[~ok, 2]), np.degrees(fi[~ok, 2]), "x", color=col, ms=6)
+        a2.plot(fi[ok, 0] - plan.final_pose.x, fi[ok, 1] - plan.final_pose.y, "o", color=col,
+                ms=4, label=r.engine)
+    a1.axhline(math.degrees(plan.final_pose.theta), color="0.4", ls="--", lw=1,
+               label="predicted")
+    a1.set_xlabel("start orientation θ [deg]")
+    a1.set_ylabel("final orientation θ [deg]")
+    a1.set_title("(a) final against start orientation", fontsize=10)
+    a1.legend(fontsize=8)
+    a2.axhline(0, color="0.7", lw=0.8)
+    a2.axvline(0, color="0.7", lw=0.8)
+    a2.set_xlabel("final x − predicted [mm]")
+    a2.set_ylabel("final y − predicted [mm]")
+    a2.set_title("(b) final position of the part frame", fontsize=10)
+    a2.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def plot_rest_pose(r: Stage3Result, outline: Any, icr: Any, ax: Axes | None = None, *,
+                   color: str = "C0") -> Axes:
+    """Fig. 7: the part at ϑ_f between the fingers, the contact normals, the ICR and the
+    line along the push through it, on which the CoM lies (eq. 9 with r = 0).
+
+    Parameters
+    ----------
+    r : Stage3Result
+        A stable result (fingers after γ).
+    outline : array_like, shape (n, 2)
+        The part's outline in G at rest.
+    icr : (x, y)
+        The instantaneous centre of rotation in G.
+    """
+    from .geometry import unit
+
+    ax = _axes(ax)
+    poly = np.asarray(outline, dtype=float)
+    closed = np.vstack([poly, poly[:1]])
+    ax.fill(closed[:, 0], closed[:, 1], color=color, alpha=0.2)
+    ax.plot(closed[:, 0], closed[:, 1], color=color, lw=1.2)
+    fn, fm = np.asarray(r.finger_n), np.asarray(r.finger_m)
+    q = np.asarray(icr, dtype=float)
+    for f, nrm, name in ((fm, unit(r.theta_f + math.pi / 2), "M"),
+                         (fn, unit(r.theta_f + r.alpha - math.pi / 2), "N")):
+        far = f + nrm * float(np.dot(q - f, nrm)) * 1.15
+        ax.plot([f[0], far[0]], [f[1], far[1]], "--", color="0.35", lw=1)
+        ax.plot(*f, "ko", ms=6)
+        ax.annotate(name, _xy(f), textcoords="offset points", xytext=(4, -12))
+    ys = [float(min(fn[1], fm[1], q[1])) - 10, float(max(q[1], np.max(poly[:, 1])))]
+    ax.plot([q[0], q[0]], ys, ":", color="C3", lw=1.2, label="push line through the ICR")
+    ax.plot(*q, "s", color="C3", ms=6, label="ICR")
+    ax.plot(*r.com, "*", color="C2", ms=12, label="CoM")
+    ax.annotate("", xy=(float(q[0]) + 12, ys[0] + 25), xytext=(float(q[0]) + 12, ys[0]),
+                arrowprops={"arrowstyle": "->", "color": "k"})
+    ax.text(float(q[0]) + 14, ys[0] + 5, "push", fontsize=8)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x_G [mm]")
+    ax.set_ylabel("y_G [mm]")
+    ax.legend(fontsize=7, loc="upper right")
+    return ax
 
 
 def plot_conventions(ax: Axes | None = None, *, alpha: float = math.radians(100),
@@ -359,24 +560,40 @@ def plot_uncertainty_set(plan: PushPlan, part: Part, ax: Axes | None = None, *,
     return ax
 
 
-def plot_push_world(plan: PushPlan, part: Part, ax: Axes | None = None) -> Axes:
-    """The part and the tool at the start and at the end of the push, in the world frame."""
+def plot_push_world(plan: PushPlan, part: Part | None = None, ax: Axes | None = None) -> Axes:
+    """The part and the tool at the start and at the end of the push, in the world frame.
+
+    Without ``part`` (a plan does not hold the outline) the part's body frame B is drawn at
+    its start and final poses instead of its outline.
+    """
     from .geometry import Pose
 
     ax = _axes(ax)
-    outline = part.vertices
-    closed = np.vstack([outline, outline[:1]])
-    ex, ey, et = plan.uncertainty
-    for dth in (-et, et):
-        p = Pose(plan.pose.x, plan.pose.y, plan.pose.theta + dth).apply(closed)
-        ax.plot(p[:, 0], p[:, 1], color="0.75", lw=0.8)
-    start = plan.pose.apply(closed)
-    end = plan.final_pose.apply(closed)
-    ax.fill(start[:, 0], start[:, 1], color="C0", alpha=0.25, label="part at the start")
-    ax.fill(end[:, 0], end[:, 1], color="C2", alpha=0.35, label="part at the end")
-    for pose, col in ((plan.pose, "C0"), (plan.final_pose, "C2")):
-        t = pose.apply(np.asarray(part.com))
-        ax.plot(t[0], t[1], "*", color=col, ms=9)
+    if part is not None:
+        outline = part.vertices
+        closed = np.vstack([outline, outline[:1]])
+        ex, ey, et = plan.uncertainty
+        for dth in (-et, et):
+            p = Pose(plan.pose.x, plan.pose.y, plan.pose.theta + dth).apply(closed)
+            ax.plot(p[:, 0], p[:, 1], color="0.75", lw=0.8)
+        start = plan.pose.apply(closed)
+        end = plan.final_pose.apply(closed)
+        ax.fill(start[:, 0], start[:, 1], color="C0", alpha=0.25, label="part at the start")
+        ax.fill(end[:, 0], end[:, 1], color="C2", alpha=0.35, label="part at the end")
+        for pose, col in ((plan.pose, "C0"), (plan.final_pose, "C2")):
+            t = pose.apply(np.asarray(part.com))
+            ax.plot(t[0], t[1], "*", color=col, ms=9)
+    else:
+        size = max(20.0, 0.1 * plan.push_distance if math.isfinite(plan.push_distance)
+                   else 20.0)
+        for pose, col, label in ((plan.pose, "C0", "part frame B at the start"),
+                                 (plan.final_pose, "C2", "part frame B at the end")):
+            o = np.array([pose.x, pose.y])
+            for ang in (pose.theta, pose.theta + math.pi / 2):
+                tip = o + size * np.array([math.cos(ang), math.sin(ang)])
+                ax.annotate("", xy=_xy(tip), xytext=_xy(o),
+                            arrowprops={"arrowstyle": "->", "color": col, "lw": 1.5})
+            ax.plot(*o, "o", color=col, ms=4, label=label)
     r = max(plan.finger_radius, 1.0)
     for travelled, col in ((0.0, "C0"), (plan.push_distance, "C2")):
         if not math.isfinite(travelled):
@@ -404,6 +621,82 @@ def _circle(centre: tuple[float, float], radius: float, color: str) -> Any:
     return Circle(centre, radius, color=color)
 
 
+def plot_part(part: Part, ax: Axes | None = None, *, pushed: int | None = None) -> Axes:
+    """The part in its body frame B: the outline with its vertex numbers (as in the file),
+    the centre of mass, and the pushed corner if given."""
+    ax = _axes(ax)
+    v = part.vertices
+    closed = np.vstack([v, v[:1]])
+    ax.fill(closed[:, 0], closed[:, 1], color="C0", alpha=0.2)
+    ax.plot(closed[:, 0], closed[:, 1], color="C0", lw=1.2)
+    centre = v.mean(axis=0)
+    for k, p in enumerate(v):
+        out = p - centre
+        out = out / max(float(np.hypot(*out)), 1e-12)
+        ax.annotate(str(part.source_index[k]), _xy(p), textcoords="offset points",
+                    xytext=(float(8 * out[0]) - 3, float(8 * out[1]) - 3), fontsize=8)
+    if pushed is not None:
+        c = v[part.source_index.index(pushed)]
+        ax.plot(*c, "o", color="C3", ms=8, mfc="none", mew=2, label=f"pushed corner {pushed}")
+    ax.plot(*part.com, "*", color="C2", ms=11, label="centre of mass")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x_B [mm]")
+    ax.set_ylabel("y_B [mm]")
+    ax.set_title(f"part {part.name}", fontsize=10)
+    ax.legend(fontsize=7, loc="best")
+    return ax
+
+
+def plot_tool(tool: Tool, ax: Axes | None = None, *, gamma: float | None = None) -> Axes:
+    """The tool in its frame G: the fingers at γ = 0 and, if given, after the rotation γ."""
+    ax = _axes(ax)
+    r = max(tool.finger_radius, 0.8)
+    base = tool.rotated(0.0)
+    sets = [(base, "0.6", "γ = 0")]
+    if gamma is not None:
+        sets.append((tool.rotated(gamma), "C0", f"γ = {math.degrees(gamma):.1f}°"))
+    for t, col, label in sets:
+        for k, (f, name) in enumerate(((t.n, "N"), (t.m, "M"))):
+            ax.add_patch(_circle(_xy(f), r, col))
+            ax.annotate(name, _xy(f), textcoords="offset points", xytext=(10, 8), color=col,
+                        fontweight="bold")
+            if k == 0:
+                ax.plot([], [], "o", color=col, label=label)
+    span = max(abs(float(base.m[0] - base.n[0])), 10.0)
+    ax.annotate("", xy=(0.0, 0.4 * span), xytext=(0.0, 0.0),
+                arrowprops={"arrowstyle": "->", "color": "k"})
+    ax.text(2.0, 0.3 * span, "y_G (push)", fontsize=8)
+    ax.plot(0, 0, "k+", ms=8)
+    ax.set_xlim(-0.8 * span, 0.8 * span)
+    ax.set_ylim(-0.4 * span, 0.5 * span)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x_G [mm]")
+    ax.set_ylabel("y_G [mm]")
+    ax.set_title("tool: fingers N (left), M (right)", fontsize=10)
+    ax.legend(fontsize=7, loc="lower right")
+    return ax
+
+
+def plan_figures(plan: PushPlan, part: Part, tool: Tool) -> dict[str, Any]:
+    """The plan's figures as matplotlib Figures, by file stem: ``fig4-capture-region`` (Fig. 4
+    with the uncertainty set), ``push-world`` (the push in the world) and ``fig8-stage3``."""
+    from .mechanics.stage3 import analyze_stage3
+
+    plt = pyplot()
+    pc, reg = _plan_geometry(plan, part, tool)
+    figs: dict[str, Any] = {}
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    plot_capture_region(reg, ax)
+    plot_uncertainty_set(plan, part, ax)
+    figs["fig4-capture-region"] = fig
+    fig, ax = plt.subplots(figsize=(7, 6))
+    plot_push_world(plan, part, ax)
+    figs["push-world"] = fig
+    r = analyze_stage3(pc.corner, tool.rotated(plan.gamma))
+    figs["fig8-stage3"] = plot_stage3(r)
+    return figs
+
+
 def save_plan_figures(plan: PushPlan, part: Part, tool: Tool,
                       folder: str | os.PathLike[str], *, force: bool = False) -> list[str]:
     """Draw Fig. 4 with the uncertainty set, the world-frame push and Fig. 8 into ``folder``.
@@ -411,19 +704,10 @@ def save_plan_figures(plan: PushPlan, part: Part, tool: Tool,
     Returns the paths written: ``fig4-capture-region.png``, ``push-world.png`` and
     ``fig8-stage3.png``.
     """
-    from .mechanics.stage3 import analyze_stage3
-
     names = plan_figure_paths(folder, force=force)
     os.makedirs(os.fspath(folder), exist_ok=True)
-    plt = pyplot()
-    pc, reg = _plan_geometry(plan, part, tool)
-    fig, ax = plt.subplots(figsize=(6, 4.5))
-    plot_capture_region(reg, ax)
-    plot_uncertainty_set(plan, part, ax)
-    save_figure(fig, names[0], force=force)
-    fig, ax = plt.subplots(figsize=(7, 6))
-    plot_push_world(plan, part, ax)
-    save_figure(fig, names[1], force=force)
-    r = analyze_stage3(pc.corner, tool.rotated(plan.gamma))
-    save_figure(plot_stage3(r), names[2], force=force)
+    figs = plan_figures(plan, part, tool)
+    stems = ("fig4-capture-region", "push-world", "fig8-stage3")
+    for stem, name in zip(stems, names, strict=True):
+        save_figure(figs[stem], name, force=force)
     return names

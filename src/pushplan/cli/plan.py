@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+from pathlib import Path
 from typing import Any
 
 from ..errors import FileFormatError, InputError
@@ -13,15 +14,11 @@ from ..output import check_output_path
 from ..planning import PushPlan, plan_push, plan_to_json
 from ._common import emit, fmt, parse_number, parse_numbers
 
-__all__ = ["register", "run"]
+__all__ = ["register", "run", "add_plan_arguments", "plan_from_args"]
 
 
-def register(sub: Any) -> None:
-    p = sub.add_parser(
-        "plan", help="plan a push for a part file under pose uncertainty",
-        description="Choose the corner, the tool rotation γ (eq. 16), the push direction ψ and "
-                    "the tool's start so that the whole pose uncertainty lies inside the "
-                    "stage-2 capture region (eqs. 2-7, Fig. 4). mm and degrees.")
+def add_plan_arguments(p: argparse.ArgumentParser) -> None:
+    """The part, tool, pose, uncertainty and plan options (shared with ``pushplan report``)."""
     p.add_argument("part", metavar="PART", help="part file (YAML or JSON)")
     p.add_argument("--tool", required=True, metavar="TOOL", help="tool file (YAML or JSON)")
     p.add_argument("--pose", required=True, metavar="X,Y,THETA_DEG",
@@ -35,8 +32,27 @@ def register(sub: Any) -> None:
                         "degrees (default: the planner chooses ψ)")
     p.add_argument("--corner", metavar="K",
                    help="push only vertex K (0-based, as in the part file)")
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "plan", help="plan a push for a part file under pose uncertainty",
+        description="Choose the corner, the tool rotation γ (eq. 16), the push direction ψ and "
+                    "the tool's start so that the whole pose uncertainty lies inside the "
+                    "stage-2 capture region (eqs. 2-7, Fig. 4). mm and degrees.")
+    add_plan_arguments(p)
     p.add_argument("--plot", metavar="DIR",
                    help="draw Fig. 4, the world-frame push and Fig. 8 into DIR")
+    p.add_argument("--path", metavar="FILE.json|FILE.csv",
+                   help="write the robot's path (waypoints in the world, the grasp) to FILE")
+    p.add_argument("--speed-mm-s", metavar="V", default="10",
+                   help="push speed for the path's times, mm/s (default 10)")
+    p.add_argument("--clearance-mm", metavar="C", default="10",
+                   help="the path's approach, retreat and pre-grasp clearance, mm (default 10)")
+    p.add_argument("--wiggle-amplitude-mm", metavar="A",
+                   help="wiggle the fingers vertically during the push (with "
+                        "--wiggle-frequency-hz): the path's height profile")
+    p.add_argument("--wiggle-frequency-hz", metavar="F", help="wiggle frequency, Hz")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("-o", "--output", metavar="FILE", help="write the output to FILE")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
@@ -79,7 +95,51 @@ def _table(plan: PushPlan) -> str:
     return out
 
 
-def run(args: argparse.Namespace) -> int:
+def _path_options(args: argparse.Namespace) -> dict[str, Any] | None:
+    """The --path options checked before planning (None without --path)."""
+    wig = (args.wiggle_amplitude_mm, args.wiggle_frequency_hz)
+    if args.path is None:
+        if any(w is not None for w in wig):
+            given = "--wiggle-amplitude-mm" if wig[0] is not None else "--wiggle-frequency-hz"
+            raise InputError(given, wig[0] if wig[0] is not None else wig[1],
+                             "--path FILE as well (the wiggle profile is part of the "
+                             "robot's path)")
+        return None
+    from ..path import PATH_FORMATS
+    from ..sim.scene import Wiggle
+
+    if Path(args.path).suffix.lower() not in PATH_FORMATS:
+        raise InputError("--path", args.path, "a file name ending in .json or .csv")
+    check_output_path(args.path, force=args.force, field="--path")
+    speed = parse_number("--speed-mm-s", args.speed_mm_s)
+    if speed <= 0:
+        raise InputError("--speed-mm-s", args.speed_mm_s, "a speed > 0")
+    clearance = parse_number("--clearance-mm", args.clearance_mm)
+    if clearance <= 0:
+        raise InputError("--clearance-mm", args.clearance_mm, "a clearance > 0")
+    wiggle = None
+    if any(w is not None for w in wig):
+        if wig[0] is None or wig[1] is None:
+            missing = "--wiggle-amplitude-mm" if wig[0] is None else "--wiggle-frequency-hz"
+            raise InputError(missing, "nothing", "a value: the wiggle needs both "
+                             "--wiggle-amplitude-mm and --wiggle-frequency-hz")
+        amp = parse_number("--wiggle-amplitude-mm", wig[0])
+        freq = parse_number("--wiggle-frequency-hz", wig[1])
+        if amp <= 0:
+            raise InputError("--wiggle-amplitude-mm", wig[0], "an amplitude > 0")
+        if freq <= 0:
+            raise InputError("--wiggle-frequency-hz", wig[1], "a frequency > 0")
+        wiggle = Wiggle(amp, freq)
+    return {"speed": speed, "clearance": clearance, "wiggle": wiggle}
+
+
+def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any, Any, PushPlan]:
+    """Read the part and tool files and plan the push the options describe.
+
+    ``check()`` runs after the inputs are validated and before the (longer) planning, to
+    refuse bad output options early. Returns the part file's spec, the tool file's spec and
+    the plan.
+    """
     from ..io import load_part_spec, load_tool
 
     x, y, th = parse_numbers("--pose", args.pose, 3, "x,y,theta_deg")
@@ -109,12 +169,14 @@ def run(args: argparse.Namespace) -> int:
         except InputError as exc:
             raise InputError("--corner", args.corner, exc.expected) from None
     # Every output is checked before anything is computed or written.
-    if args.output:
+    if getattr(args, "output", None):
         check_output_path(args.output, force=args.force, field="--output")
-    if args.plot:
+    if getattr(args, "plot", None):
         from ..plotting import plan_figure_paths
 
         plan_figure_paths(args.plot, force=args.force)
+    if check is not None:
+        check()
     try:
         plan = plan_push(spec.part, tool.tool, (x, y, math.radians(th)),
                          (ex, ey, math.radians(et)), mu_contact=mu, target=target,
@@ -123,7 +185,25 @@ def run(args: argparse.Namespace) -> int:
         if exc.field != "finger_radius":
             raise
         raise FileFormatError(args.tool, "finger_radius_mm", exc.value, exc.expected) from None
+    return spec, tool, plan
+
+
+def run(args: argparse.Namespace) -> int:
+    path_options: dict[str, Any] | None = None
+
+    def check() -> None:
+        nonlocal path_options
+        path_options = _path_options(args)
+
+    spec, tool, plan = plan_from_args(args, check=check)
     emit(args, plan_to_json(plan), _table(plan))
+    if path_options is not None:
+        from ..path import robot_path, write_path
+
+        robot = robot_path(plan, spec.part, **path_options)
+        write_path(robot, args.path, force=args.force)
+        if not args.json:
+            sys.stderr.write(f"path: {args.path}\n")
     if args.plot:
         from ..plotting import save_plan_figures
 
