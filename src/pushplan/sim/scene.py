@@ -108,6 +108,9 @@ class PushScene:
         Tool speed (length per second); quasi-static results do not depend on it.
     mass : float
         The part's mass (kg); quasi-static results do not depend on it.
+    corner_index : int or None
+        Index in ``outline`` of the pushed corner's vertex C, if known; a push then succeeds
+        only with that corner between the fingers (otherwise any corner counts).
     """
 
     outline: tuple[tuple[float, float], ...]
@@ -124,6 +127,7 @@ class PushScene:
     wiggle: Wiggle | None = None
     speed: float = 10.0
     mass: float = 0.1
+    corner_index: int | None = None
     schema_version: int = SCHEMA_VERSION
 
     @property

@@ -1,0 +1,307 @@
+"""Support pressure distributions for the simulator (Balorda & Bajd 1994, §II, conditions 3–4).
+
+The paper holds the pressure distribution under the part unknown (condition 4), but its
+centroid is the centre of mass (condition 3: it follows from the vertical force and moment
+balance of a part lying on a plane). pushplan samples the distribution as weighted points
+(:class:`~pushplan.sim.scene.SupportPressure`, in the part's body frame B) and every
+constructor here puts the centroid exactly on the CoM:
+
+``uniform``
+    The part on a uniform elastic (Winkler) support: the pressure is an affine function of
+    position over the outline, the tilt being whatever moves its centroid from the area
+    centroid to the CoM (the pressure of a rigid plate on uniform springs; where it would turn
+    negative the part lifts off and the fit is repeated on the rest).
+``com``
+    Concentrated at the CoM: a small ring of points around it. (A single point exactly at the
+    CoM resists no rotation at all, and the quasi-static rotation in stage 2 becomes
+    instantaneous and undetermined; a ring of radius ρ is the limit that stays defined.)
+``points``
+    A few weighted points, e.g. three feet of a warped part: the weights closest to equal
+    that put the centroid on the CoM (unique for three points: barycentric coordinates).
+``random``
+    Random points inside the outline with random (Dirichlet) weights, then refitted the same
+    way.
+
+The refit of base weights ``w0`` to a centroid ``c`` is the smallest change in the
+χ²-sense, ``min Σ (w − w0)² / w0`` subject to ``Σ w = 1`` and ``Σ w p = c``, whose
+solution is ``w = w0 (1 + a + b·p)``: the same affine law as the elastic support.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..errors import InputError
+from ..geometry import FloatArray, check_finite, check_point
+from ._polygon import ccw, inside, signed_area
+from .scene import SupportPressure
+
+__all__ = [
+    "PRESSURE_KINDS",
+    "fit_weights",
+    "uniform_pressure",
+    "com_pressure",
+    "point_pressure",
+    "random_pressure",
+    "make_pressure",
+    "part_size",
+]
+
+#: The pressure kinds :func:`make_pressure` knows.
+PRESSURE_KINDS = ("uniform", "com", "points", "random")
+
+#: Default number of support points of the ``uniform`` and ``random`` kinds.
+DEFAULT_COUNT = 24
+
+
+def _outline(outline: ArrayLike) -> FloatArray:
+    p = np.asarray(outline, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 2 or p.shape[0] < 3 or not np.all(np.isfinite(p)):
+        raise InputError("outline", outline, "at least 3 finite (x, y) vertices")
+    if abs(float(signed_area(p))) <= 0.0:
+        raise InputError("outline", outline, "a polygon with a non-zero area")
+    return ccw(p)
+
+
+def part_size(outline: ArrayLike, com: ArrayLike) -> float:
+    """The part's size L: the largest distance from the CoM to a vertex of the outline."""
+    p = np.asarray(outline, dtype=float)
+    return float(np.max(np.hypot(*(p - np.asarray(com, dtype=float)).T)))
+
+
+def fit_weights(points: ArrayLike, com: ArrayLike, base: ArrayLike | None = None,
+                ) -> FloatArray:
+    """Weights ``w >= 0`` summing to 1 with ``Σ w p = com``, closest to ``base``.
+
+    ``w = base max(0, 1 + a + b·(p − com))``: the affine law, cut off where it would turn
+    negative (the part lifts off there).
+
+    Parameters
+    ----------
+    points : array_like, shape (K, 2)
+    com : array_like, shape (2,)
+    base : array_like, shape (K,), optional
+        Base weights (default equal).
+
+    Returns
+    -------
+    ndarray, shape (K,)
+
+    Raises
+    ------
+    InputError
+        If the CoM is not inside the convex hull of the points.
+    """
+    p = np.asarray(points, dtype=float)
+    c = np.asarray(com, dtype=float)
+    k = p.shape[0]
+    w0 = np.full(k, 1.0 / k) if base is None else np.asarray(base, dtype=float)
+    w0 = w0 / w0.sum()
+    scale = max(float(np.max(np.abs(p - c))), 1e-300)
+    phi = np.hstack([np.ones((k, 1)), (p - c) / scale])  # (K, 3)
+    e = np.array([1.0, 0.0, 0.0])
+    # The KKT solution is w = w0 max(0, 1 + ν·φ) for the multipliers ν of the equality
+    # constraints; ν maximises the concave dual g(ν) = ν·e − ½ Σ w0 max(0, 1 + ν·φ)²,
+    # found by Newton's method with backtracking (the dual is piecewise quadratic).
+
+    def dual(nu: FloatArray) -> tuple[float, FloatArray, FloatArray]:
+        z = np.maximum(0.0, 1.0 + phi @ nu)
+        w = w0 * z
+        return float(nu @ e - 0.5 * np.sum(w0 * z * z)), e - w @ phi, w
+
+    nu = np.zeros(3)
+    g, grad, w = dual(nu)
+    for _ in range(200):
+        if np.max(np.abs(grad)) < 1e-15:
+            break
+        act = w > 0
+        hess = (w0[act, None] * phi[act]).T @ phi[act] + 1e-14 * np.eye(3)
+        step = np.linalg.solve(hess, grad)
+        t = 1.0
+        while t > 1e-12:
+            g2, grad2, w2 = dual(nu + t * step)
+            if g2 >= g + 1e-4 * t * float(grad @ step) - 1e-18:
+                break
+            t *= 0.5
+        nu, g, grad, w = nu + t * step, g2, grad2, w2
+        if np.linalg.norm(nu) > 1e12:
+            break
+    if not np.max(np.abs(grad)) < 1e-9:
+        raise InputError("pressure.com", tuple(c.tolist()),
+                         "a centre of mass inside the convex hull of the support points")
+    # Polish: the exact linear solve on the points that keep a weight.
+    act = w > 0
+    m = (w0[act, None] * phi[act]).T @ phi[act]
+    try:
+        nu2 = np.linalg.solve(m, e - w0[act] @ phi[act])
+        w2 = np.where(act, w0 * (1.0 + phi @ nu2), 0.0)
+        if np.all(w2 >= 0):
+            w = w2
+    except np.linalg.LinAlgError:
+        pass
+    return np.asarray(w / w.sum())
+
+
+def _check_com(com: ArrayLike) -> FloatArray:
+    return np.asarray(check_point("com", com))
+
+
+def _grid_inside(poly: FloatArray, count: int) -> FloatArray:
+    area = abs(float(signed_area(poly)))
+    lo, hi = poly.min(axis=0), poly.max(axis=0)
+    spacing = math.sqrt(area / count)
+    pts = np.empty((0, 2))
+    for _ in range(30):
+        xs = np.arange(lo[0] + spacing / 2, hi[0], spacing)
+        ys = np.arange(lo[1] + spacing / 2, hi[1], spacing)
+        gx, gy = np.meshgrid(xs, ys)
+        cand = np.stack([gx.ravel(), gy.ravel()], axis=-1)
+        pts = cand[inside(cand, poly)]
+        if 0.8 * count <= len(pts) <= 1.25 * count:
+            break
+        spacing *= math.sqrt(max(len(pts), 1) / count)
+    return pts
+
+
+def uniform_pressure(outline: ArrayLike, com: ArrayLike, *,
+                     count: int = DEFAULT_COUNT) -> SupportPressure:
+    """The pressure of the part on a uniform elastic support (affine, centroid at the CoM).
+
+    About ``count`` points on a square grid inside the outline (each standing for an equal
+    area), weighted by the affine law that moves the centroid to the CoM.
+    """
+    poly = _outline(outline)
+    c = _check_com(com)
+    if count < 3:
+        raise InputError("count", count, "at least 3 support points")
+    pts = _grid_inside(poly, count)
+    pts, w = _fit_inside(pts, np.ones(len(pts)), poly, c)
+    return _pressure(pts, w, "uniform")
+
+
+def _fit_inside(pts: FloatArray, base: FloatArray, poly: FloatArray, com: FloatArray,
+                ) -> tuple[FloatArray, FloatArray]:
+    """:func:`fit_weights`; for a CoM outside the points' hull (close to the outline) the
+    outline's vertices join in, each with a tenth of the mean base weight."""
+    try:
+        if len(pts) >= 3:
+            return pts, fit_weights(pts, com, base)
+    except InputError:
+        pass
+    extra = np.full(len(poly), 0.1 * (float(base.mean()) if len(base) else 1.0))
+    pts2 = np.vstack([pts, poly])
+    return pts2, fit_weights(pts2, com, np.concatenate([base, extra]))
+
+
+def com_pressure(com: ArrayLike, *, radius: float, count: int = 8) -> SupportPressure:
+    """Pressure concentrated at the CoM: ``count`` equal points on a ring of ``radius``."""
+    c = _check_com(com)
+    r = check_finite("radius", radius)
+    if r <= 0:
+        raise InputError("radius", radius, "a ring radius > 0")
+    if count < 3:
+        raise InputError("count", count, "at least 3 points on the ring")
+    ang = 2 * np.pi * np.arange(count) / count
+    pts = c + r * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
+    w = fit_weights(pts, c)
+    return _pressure(pts, w, "com")
+
+
+def point_pressure(points: ArrayLike, com: ArrayLike) -> SupportPressure:
+    """A few weighted support points, weighted so that their centroid is the CoM."""
+    p = np.asarray(points, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 2 or p.shape[0] < 1 or not np.all(np.isfinite(p)):
+        raise InputError("pressure.points", points, "a list of finite (x, y) points")
+    c = _check_com(com)
+    w = fit_weights(p, c)
+    return _pressure(p, w, "points")
+
+
+def _feet(poly: FloatArray, com: FloatArray) -> FloatArray:
+    """Three feet: the outline's vertices pulled 15 % towards the CoM, the triangle of the
+    largest area that holds the CoM well inside."""
+    v = com + 0.85 * (poly - com)
+    best: tuple[float, FloatArray] | None = None
+    n = len(v)
+    for i in range(n):
+        for j in range(i + 1, n):
+            for k in range(j + 1, n):
+                tri = v[[i, j, k]]
+                d = tri - com
+                # Barycentric weights of the CoM.
+                m = np.vstack([np.ones(3), tri.T])
+                try:
+                    w = np.linalg.solve(m, np.array([1.0, com[0], com[1]]))
+                except np.linalg.LinAlgError:
+                    continue
+                if w.min() <= 0.05:
+                    continue
+                score = float(w.min()) * abs(float(np.cross(d[1] - d[0], d[2] - d[0])))
+                if best is None or score > best[0]:
+                    best = (score, tri)
+    if best is None:
+        return v
+    return best[1]
+
+
+def random_pressure(outline: ArrayLike, com: ArrayLike, *, rng: np.random.Generator,
+                    count: int = DEFAULT_COUNT) -> SupportPressure:
+    """Random support points inside the outline with random weights, refitted to the CoM."""
+    poly = _outline(outline)
+    c = _check_com(com)
+    lo, hi = poly.min(axis=0), poly.max(axis=0)
+    pts = np.empty((0, 2))
+    while len(pts) < count:
+        cand = rng.uniform(lo, hi, size=(4 * count, 2))
+        pts = np.vstack([pts, cand[inside(cand, poly)]])
+    pts = pts[:count]
+    pts, w = _fit_inside(pts, rng.dirichlet(np.ones(count)), poly, c)
+    return _pressure(pts, w, "random")
+
+
+def _pressure(points: FloatArray, weights: FloatArray, kind: str) -> SupportPressure:
+    keep = weights > 0
+    pts = points[keep]
+    w = weights[keep]
+    return SupportPressure(tuple((float(x), float(y)) for x, y in pts),
+                           tuple(float(x) for x in w / w.sum()), kind)
+
+
+def make_pressure(kind: str, outline: ArrayLike, com: ArrayLike, *,
+                  rng: np.random.Generator | None = None, count: int | None = None,
+                  ) -> SupportPressure:
+    """A pressure distribution of one of :data:`PRESSURE_KINDS` for a part.
+
+    Parameters
+    ----------
+    kind : {"uniform", "com", "points", "random"}
+    outline, com : the part in its body frame.
+    rng : numpy.random.Generator, optional
+        For ``random`` (default: seeded with 0).
+    count : int, optional
+        Number of points (``uniform``, ``random``; default 24).
+
+    Examples
+    --------
+    >>> sq = [(0, 0), (10, 0), (10, 10), (0, 10)]
+    >>> p = make_pressure("uniform", sq, (4.0, 5.0))
+    >>> np.allclose(p.centroid, (4.0, 5.0))
+    True
+    """
+    n = DEFAULT_COUNT if count is None else int(count)
+    if kind == "uniform":
+        return uniform_pressure(outline, com, count=n)
+    if kind == "com":
+        poly = _outline(outline)
+        return com_pressure(com, radius=0.02 * part_size(poly, com))
+    if kind == "points":
+        poly = _outline(outline)
+        c = _check_com(com)
+        return point_pressure(_feet(poly, c), c)
+    if kind == "random":
+        return random_pressure(outline, com, rng=rng or np.random.default_rng(0), count=n)
+    raise InputError("pressure", kind, f"one of {', '.join(PRESSURE_KINDS)}")
+
