@@ -35,7 +35,7 @@ import numpy as np
 from .._serialize import SCHEMA_VERSION, from_dict, to_dict
 from ..errors import InputError
 from ..geometry import FloatArray, Pose
-from ._polygon import ccw, edges, nearest_on_boundary, signed_area
+from ._polygon import Edges, ccw, edges, nearest_on_boundary, signed_area
 from .pressure import DEFAULT_COUNT, part_size, uniform_pressure
 from .scene import PushOutcome, PushScene
 
@@ -45,6 +45,7 @@ __all__ = [
     "simulate_push",
     "simulate_pushes",
     "simulate_batch",
+    "initial_gaps",
     "CONTACT_MODES",
 ]
 
@@ -52,6 +53,12 @@ __all__ = [
 CONTACT_MODES = ("none", "slide", "stick")
 #: Newton stops when the dimensionless squared residual falls below this.
 MERIT_TOLERANCE = 1e-14
+#: Newton evaluates all rows while more than this fraction is unconverged, else a subset.
+SUBSET_FRACTION = 0.2
+#: Below this merit Newton's last step needs no further evaluation.
+NEWTON_FINAL = 1e-8
+#: Step lengths tried at once by the line search (2^-1 … 2^-LINE_SEARCH).
+LINE_SEARCH = 12
 #: A step whose merit stays above this after Newton's method is repeated shorter.
 FAILED_MERIT = 1e-8
 #: Radius (× L) to which the simulator rounds the part's convex vertices.
@@ -70,6 +77,11 @@ class SimSettings:
     max_rotation_step : float
         The rotation per step (radians) the step size is steered to; a step that turns the
         part more than twice this is repeated with a shorter step.
+    rate_change : float
+        The largest relative change of the turning rate from one step to the next.
+    second_order : bool
+        Use the second-order backward differentiation formula (BDF2) for the part's
+        velocity where the contact modes stay (else the implicit Euler step throughout).
     max_step, min_step : float
         Bounds of the tool travel per step, × L.
     approach_step : float
@@ -91,7 +103,9 @@ class SimSettings:
         Safety limit on the number of steps per push.
     """
 
-    max_rotation_step: float = math.radians(1.0)
+    max_rotation_step: float = math.radians(2.0)
+    rate_change: float = 0.5
+    second_order: bool = True
     max_step: float = 0.25
     min_step: float = 1e-5
     approach_step: float = 0.01
@@ -106,7 +120,7 @@ class SimSettings:
     schema_version: int = SCHEMA_VERSION
 
     def __post_init__(self) -> None:
-        for name in ("max_rotation_step", "max_step", "min_step", "approach_step",
+        for name in ("max_rotation_step", "rate_change", "max_step", "min_step", "approach_step",
                      "settle_tolerance", "smoothing"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
@@ -163,39 +177,66 @@ class _Batch:
 
     def __init__(self, scenes: Sequence[PushScene], settings: SimSettings) -> None:
         m = len(scenes)
-        polys: list[FloatArray] = []
         corner = np.full(m, -1, dtype=int)
-        pts: list[FloatArray] = []
-        wts: list[FloatArray] = []
+        # Parts and pressures shared by several scenes are prepared once.
+        geo: dict[Any, int] = {}
+        polys: list[FloatArray] = []
+        inner: list[FloatArray] = []
+        sizes: list[float] = []
+        flips: list[bool] = []
+        gi = np.empty(m, dtype=int)
+        press: dict[int, int] = {}
+        p_list: list[tuple[FloatArray, FloatArray]] = []
+        pi = np.empty(m, dtype=int)
+        keep = []
         for j, sc in enumerate(scenes):
-            poly = np.asarray(sc.outline, dtype=float)
-            flipped = signed_area(poly) < 0
-            poly = ccw(poly)
-            polys.append(poly)
-            ci = getattr(sc, "corner_index", None)
+            key = (sc.outline, sc.com)
+            g = geo.get(key)
+            if g is None:
+                poly = np.asarray(sc.outline, dtype=float)
+                flips.append(bool(signed_area(poly) < 0))
+                poly = ccw(poly)
+                size = part_size(poly, sc.com)
+                # The contact geometry: the outline with its convex vertices rounded by a
+                # radius ρ (the outline offset inwards by ρ, and a finger of radius r + ρ), so
+                # that a contact at a vertex has a normal that turns smoothly; the facets
+                # keep their place.
+                inner.append(_offset_inwards(poly, VERTEX_ROUNDING * size))
+                polys.append(poly)
+                sizes.append(size)
+                g = geo[key] = len(polys) - 1
+            gi[j] = g
+            ci = sc.corner_index
             if ci is not None:
-                corner[j] = ((len(poly) - 1 - ci) if flipped else ci) % len(poly)
+                nv = len(polys[g])
+                corner[j] = ((nv - 1 - ci) if flips[g] else ci) % nv
             pr = sc.pressure
             if pr is None:
-                pr = uniform_pressure(poly, sc.com, count=settings.pressure_count)
-            pts.append(np.asarray(pr.points, dtype=float))
-            wts.append(np.asarray(pr.weights, dtype=float))
+                pr = uniform_pressure(polys[g], sc.com, count=settings.pressure_count)
+                keep.append(pr)
+            k = press.get(id(pr))
+            if k is None:
+                k = press[id(pr)] = len(p_list)
+                p_list.append((np.asarray(pr.points, dtype=float),
+                               np.asarray(pr.weights, dtype=float)))
+                keep.append(pr)
+            pi[j] = k
         self.m = m
         self.corner = corner
-        self.nvert = np.array([len(p) for p in polys])
+        self.nvert = np.array([len(polys[g]) for g in gi])
         self.com_b = np.array([sc.com for sc in scenes], dtype=float)
-        self.size = np.array([part_size(p, c) for p, c in zip(polys, self.com_b, strict=True)])
-        # The contact geometry: the outline with its convex vertices rounded by a radius ρ
-        # (the outline offset inwards by ρ, and a finger of radius r + ρ), so that a contact
-        # at a vertex has a normal that turns smoothly; the facets keep their place.
+        self.size = np.asarray(sizes)[gi]
+        ed = edges(inner)
+        self.edges = type(ed)(*(arr[gi] for arr in ed))
+        kmax = max(len(p[0]) for p in p_list)
+        pr_u = np.zeros((len(p_list), kmax, 2))
+        pw_u = np.zeros((len(p_list), kmax))
+        for k, (pts, wts) in enumerate(p_list):
+            pr_u[k, : len(pts)] = pts
+            pw_u[k, : len(wts)] = wts
+        self.pr = pr_u[pi] - self.com_b[:, None, :]
+        self.pw = pw_u[pi]
         rho = VERTEX_ROUNDING * self.size
-        self.edges = edges([_offset_inwards(p, r) for p, r in zip(polys, rho, strict=True)])
-        k = max(len(p) for p in pts)
-        self.pr = np.zeros((m, k, 2))
-        self.pw = np.zeros((m, k))
-        for j in range(m):
-            self.pr[j, : len(pts[j])] = pts[j] - self.com_b[j]
-            self.pw[j, : len(wts[j])] = wts[j]
         self.mu_s = np.array([sc.mu_support for sc in scenes], dtype=float)
         self.mu_c = np.array([sc.mu_contact for sc in scenes], dtype=float)
         self.radius = np.array([sc.finger_radius for sc in scenes], dtype=float)
@@ -293,31 +334,53 @@ def _solve3(a: FloatArray, r: FloatArray) -> FloatArray:
 
 class _Step:
     """One step for a subset of pushes: the data, the contact geometry at the end of the
-    step, the residual of the equilibrium and its Newton solve."""
+    step, the residual of the equilibrium and its Newton solve.
+
+    Per contact k (axis 1 of the (m, 2) arrays) the wrench of a unit normal force is
+    A = (n_x, n_y, a2) and that of a unit tangential force T = (t_x, t_y, t2), with the
+    outward normal n, the tangent t = (−n_y, n_x) and ω̃ = L Δθ as the third coordinate.
+    """
+
+    #: Attributes fixed during the step (the rest is the geometry at the current iterate).
+    STATIC = ("ca", "cb", "dprev", "size", "c", "th", "h", "mu_s", "mu_c", "wiggle", "z", "eps2", "jx", "jy",
+              "pw", "prb", "s_inv", "ux", "uy", "fw", "com_b", "rgeom", "e_start", "e_vec",
+              "e_len2", "e_normal", "e_normal0", "e_normal1")
 
     def __init__(self, b: _Batch, idx: np.ndarray, c: FloatArray, th: FloatArray,
-                 travel: FloatArray, h: FloatArray, z: FloatArray,
-                 settings: SimSettings) -> None:
-        self.batch = b
-        self.idx = idx
+                 travel: FloatArray, h: FloatArray, z: FloatArray, settings: SimSettings,
+                 dprev: FloatArray, omega: FloatArray) -> None:
         size = b.size[idx]
+        # BDF2 with the step ratio ω = h/h_prev (ω = 0: implicit Euler).
+        self.ca = (1.0 + 2.0 * omega) / (1.0 + omega)
+        self.cb = omega * omega / (1.0 + omega)
+        self.dprev = dprev
         self.size = size
         self.c = c
         self.th = th
-        self.travel_end = travel + h
         self.h = h
         self.mu_s = b.mu_s[idx]
         self.mu_c = b.mu_c[idx]
         self.wiggle = b.amp[idx] > 0
         self.z = z
-        self.eps = settings.smoothing * h
-        pr = _rot(b.pr[idx], th[:, None])  # pressure points about the CoM, world
-        self.pr = pr
+        self.eps2 = (settings.smoothing * h) ** 2
+        prb = b.pr[idx]
+        self.prb = prb  # pressure points about the CoM, body frame
+        cs, sn = np.cos(th)[:, None], np.sin(th)[:, None]
+        px = cs * prb[..., 0] - sn * prb[..., 1]
+        py = sn * prb[..., 0] + cs * prb[..., 1]
+        self.jx = -py / size[:, None]
+        self.jy = px / size[:, None]
         self.pw = b.pw[idx]
-        self.jx = -pr[..., 1] / size[:, None]
-        self.jy = pr[..., 0] / size[:, None]
         self.s_inv = b.s_inv[idx]
-        self.u = b.u[idx]
+        self.ux = b.u[idx, 0]
+        self.uy = b.u[idx, 1]
+        self.fw = _fingers_world(b, idx, travel + h)  # the fingers at the end of the step
+        self.com_b = b.com_b[idx]
+        self.rgeom = b.radius_geom[idx]
+        ed = b.edges
+        self.e_start, self.e_vec, self.e_len2 = ed.start[idx], ed.vec[idx], ed.length2[idx]
+        self.e_normal, self.e_normal0 = ed.normal[idx], ed.normal0[idx]
+        self.e_normal1 = ed.normal1[idx]
         self.geometry(np.zeros((idx.size, 3)))
 
     def geometry(self, q: FloatArray) -> None:
@@ -326,50 +389,58 @@ class _Step:
         The gap, normal and contact point are taken where the part would be after the step
         (an implicit step: the restoring moment of stage 3 comes from this geometry, and an
         explicit one would make large steps oscillate). The gap is linearised about ``q``:
-        ``A·q' − b`` is minus the gap at ``q' = q``.
+        ``A·q' − b`` is minus the gap at ``q' = q``. ``g`` gives the turn of the normal,
+        ∂n/∂q_j = t g_j: with the part on a flat facet (g = (0, 0, 1/L)), towards the finger
+        at a rounded vertex (g = −(t_x, t_y, t·(k × r)/L)/ρ); it makes the geometric
+        stiffness of the Jacobian.
         """
-        th_end = self.th + q[:, 2] / self.size
-        k = _contacts(self.batch, self.idx, self.c + q[:, :2], th_end, self.travel_end)
-        n_w, fc = k.n, k.fc
-        t_w = np.stack([-n_w[..., 1], n_w[..., 0]], axis=-1)
         size = self.size[:, None]
-        fxn = fc[..., 0] * n_w[..., 1] - fc[..., 1] * n_w[..., 0]
-        fxt = fc[..., 0] * t_w[..., 1] - fc[..., 1] * t_w[..., 0]
-        # r × n = (f − c) × n, and r × t = (f − c) × t − ρ, for the contact point r.
-        self.A = np.concatenate([n_w, (fxn / size)[..., None]], axis=-1)  # (m, 2, 3)
-        self.T = np.concatenate([t_w, ((fxt - k.rho) / size)[..., None]], axis=-1)
-        self.gap_end = k.gap
-        self.edge = k.edge
-        self.b = k.gap + np.einsum("mkj,mj->mk", self.A, q)
-        self.e = self.h[:, None] * np.einsum("mi,mki->mk", self.u, t_w)
-        self.r_b = _rot(k.r, -th_end[:, None])  # contact points about the CoM, body frame
-        # Derivatives ∂A_i/∂q_j, ∂T_i/∂q_j and ∂e/∂q_j (the geometric stiffness). The
-        # normal turns as ∂n/∂q_j = t g_j: with the part (g = (0, 0, 1/L)) on a flat facet,
-        # or towards the finger at a vertex (g = −(t, t·(k × r))/ρ, with ω̃ = L θ).
-        m = q.shape[0]
-        rv = k.r
-        kxr_t = (-rv[..., 1] * t_w[..., 0] + rv[..., 0] * t_w[..., 1]) / size
+        th_end = self.th + q[:, 2] / self.size
+        cs, sn = np.cos(th_end)[:, None], np.sin(th_end)[:, None]
+        dx = self.fw[..., 0] - (self.c[:, 0] + q[:, 0])[:, None]  # finger from the CoM
+        dy = self.fw[..., 1] - (self.c[:, 1] + q[:, 1])[:, None]
+        pb = np.empty(self.fw.shape)
+        pb[..., 0] = cs * dx + sn * dy + self.com_b[:, 0:1]
+        pb[..., 1] = -sn * dx + cs * dy + self.com_b[:, 1:2]
+        sd, near, nb, edge, vert = nearest_on_boundary(
+            pb, Edges(self.e_start, self.e_vec, self.e_len2, self.e_normal, self.e_normal0,
+                      self.e_normal1))
+        nx = cs * nb[..., 0] - sn * nb[..., 1]
+        ny = sn * nb[..., 0] + cs * nb[..., 1]
+        rbx = near[..., 0] - self.com_b[:, 0:1]
+        rby = near[..., 1] - self.com_b[:, 1:2]
+        rx = cs * rbx - sn * rby  # contact point from the CoM, world
+        ry = sn * rbx + cs * rby
+        fxn = dx * ny - dy * nx
+        fxt = dx * nx + dy * ny  # (f − c) × t with t = (−n_y, n_x)
+        gap = sd - self.rgeom[:, None]
+        self.nx, self.ny = nx, ny
+        self.a2 = fxn / size
+        self.t2 = (fxt - sd) / size
+        self.fxn, self.fxt = fxn, fxt
+        self.gap_end = gap
+        self.edge = edge
+        self.rbx, self.rby = rbx, rby
+        self.b = gap + nx * q[:, 0:1] + ny * q[:, 1:2] + self.a2 * q[:, 2:3]
+        un = self.ux[:, None] * nx + self.uy[:, None] * ny
+        self.un = un
+        self.e = self.h[:, None] * (-self.ux[:, None] * ny + self.uy[:, None] * nx)
         with np.errstate(divide="ignore", invalid="ignore"):
-            inv_rho = np.where(k.vertex, 1.0 / np.maximum(k.rho, 1e-12 * size), 0.0)
-        g = np.stack([-t_w[..., 0] * inv_rho, -t_w[..., 1] * inv_rho,
-                      np.where(k.vertex, -kxr_t * inv_rho, 1.0 / size)], axis=-1)
-        da = np.zeros((m, 2, 3, 3))
-        dt = np.zeros((m, 2, 3, 3))
-        da[..., 0, :] = t_w[..., 0, None] * g
-        da[..., 1, :] = t_w[..., 1, None] * g
-        da[..., 2, :] = (fxt / size)[..., None] * g
-        da[..., 2, 0] -= n_w[..., 1] / size
-        da[..., 2, 1] += n_w[..., 0] / size
-        dt[..., 0, :] = -n_w[..., 0, None] * g
-        dt[..., 1, :] = -n_w[..., 1, None] * g
-        dt[..., 2, :] = -(fxn / size)[..., None] * g
-        dt[..., 2, 0] -= t_w[..., 1] / size
-        dt[..., 2, 1] += t_w[..., 0] / size
-        self.dA = da
-        self.dT = dt
-        de = -(self.h[:, None] * np.einsum("mi,mki->mk", self.u, n_w))[..., None] * g
-        # ∂(T·q − e)/∂q: the slip's gradient.
-        self.ds = self.T + np.einsum("mkij,mi->mkj", dt, q) - de
+            inv_rho = np.where(vert, 1.0 / np.maximum(sd, 1e-12 * size), 0.0)
+        kxr_t = (ry * ny + rx * nx) / size  # t·(k × r) / L
+        self.g0 = ny * inv_rho
+        self.g1 = -nx * inv_rho
+        self.g2 = np.where(vert, -kxr_t * inv_rho, 1.0 / size)
+
+    def velocity(self, q: FloatArray) -> FloatArray:
+        """The part's velocity × h for the displacement ``q``: ``q`` for the implicit Euler
+        step, ``ca q − cb d_prev`` for the second-order BDF step (variable step ratio)."""
+        return np.asarray(self.ca[:, None] * q - self.cb[:, None] * self.dprev)
+
+    def slip(self, q: FloatArray) -> FloatArray:
+        """Tangential slip of the part against each finger over the step, (m, 2)."""
+        return np.asarray(-self.ny * q[:, 0:1] + self.nx * q[:, 1:2] + self.t2 * q[:, 2:3]
+                          - self.e)
 
     def weights(self, lam: FloatArray, chi_z: FloatArray) -> FloatArray:
         """Pressure weights with the load shift of the fingers' vertical friction."""
@@ -378,23 +449,13 @@ class _Step:
             return w
         fz = self.mu_c[:, None] * lam * chi_z  # upward force on the part (units of m g)
         a = -fz.sum(axis=1)
-        mom = -np.einsum("mk,mki->mi", fz, self.r_b)
-        beta = np.einsum("mij,mj->mi", self.s_inv, mom)
-        prb = _rot(self.pr, -self.th[:, None])
-        shift = 1.0 + a[:, None] + np.einsum("mi,mki->mk", beta, prb)
+        mom_x = -np.sum(fz * self.rbx, axis=1)
+        mom_y = -np.sum(fz * self.rby, axis=1)
+        bx = self.s_inv[:, 0, 0] * mom_x + self.s_inv[:, 0, 1] * mom_y
+        by = self.s_inv[:, 1, 0] * mom_x + self.s_inv[:, 1, 1] * mom_y
+        shift = 1.0 + a[:, None] + bx[:, None] * self.prb[..., 0] + \
+            by[:, None] * self.prb[..., 1]
         return np.asarray(np.where(self.wiggle[:, None], w * np.maximum(shift, 0.0), w))
-
-    def friction_law(self, q: FloatArray, sel: np.ndarray | None = None,
-                     ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-        """Slip s (m, 2), and for wiggling fingers χ = s/ρ, dχ/ds and the vertical part z/ρ."""
-        s = np.einsum("mkj,mj->mk", self.T, q) - self.e
-        z = self.z[:, None]
-        zf = np.where(self.wiggle[:, None], z, 1.0)
-        rho = np.sqrt(s * s + zf * zf)
-        chi = s / rho
-        dchi = zf * zf / rho**3
-        chi_z = np.where(self.wiggle[:, None], zf / rho, 0.0)
-        return s, chi, dchi, chi_z
 
     def residual(self, x: FloatArray, mode: np.ndarray, sigma: FloatArray,
                  jac: bool) -> tuple[FloatArray, FloatArray | None]:
@@ -402,66 +463,96 @@ class _Step:
         q = x[:, :3]
         lam = x[:, [3, 5]]
         phi = x[:, [4, 6]]
-        s, chi, dchi, chi_z = self.friction_law(q)
-        w = self.weights(np.maximum(lam, 0.0), chi_z) * self.mu_s[:, None]
-        vx = q[:, 0:1] + q[:, 2:3] * self.jx
-        vy = q[:, 1:2] + q[:, 2:3] * self.jy
-        rho = np.sqrt(vx * vx + vy * vy + (self.eps * self.eps)[:, None])
-        ux, uy = vx / rho, vy / rho
-        wr = w / rho
-        res = np.empty((m, 7))
-        res[:, 0] = np.sum(w * ux, axis=1)
-        res[:, 1] = np.sum(w * uy, axis=1)
-        res[:, 2] = np.sum(w * (ux * self.jx + uy * self.jy), axis=1)
-        res[:, :3] += np.einsum("mk,mkj->mj", lam, self.A) - np.einsum("mk,mkj->mj", phi,
-                                                                        self.T)
-        aq = np.einsum("mkj,mj->mk", self.A, q) - self.b
-        tq = s
+        qe = self.velocity(q)
         wig = self.wiggle[:, None]
+        s = self.slip(q)
+        sv = self.slip(qe)
+        zf = np.where(wig, self.z[:, None], 1.0)
+        rho_s = np.sqrt(sv * sv + zf * zf)
+        chi = sv / rho_s
         fric = np.where(wig, chi, sigma)
+        chi_z = np.where(wig, zf / rho_s, 0.0)
+        w = self.weights(np.maximum(lam, 0.0), chi_z) * self.mu_s[:, None]
+        vx = qe[:, 0:1] + qe[:, 2:3] * self.jx
+        vy = qe[:, 1:2] + qe[:, 2:3] * self.jy
+        rho = np.sqrt(vx * vx + vy * vy + self.eps2[:, None])
+        wr = w / rho
+        wux, wuy = wr * vx, wr * vy
+        nx, ny = self.nx, self.ny
+        res = np.empty((m, 7))
+        res[:, 0] = wux.sum(axis=1) + np.sum(lam * nx + phi * ny, axis=1)
+        res[:, 1] = wuy.sum(axis=1) + np.sum(lam * ny - phi * nx, axis=1)
+        res[:, 2] = np.sum(wux * self.jx + wuy * self.jy, axis=1) + \
+            np.sum(lam * self.a2 - phi * self.t2, axis=1)
+        aq = nx * q[:, 0:1] + ny * q[:, 1:2] + self.a2 * q[:, 2:3] - self.b
         mu = self.mu_c[:, None]
         on = mode == _ON
         st = mode == _STICK
         off = mode == _OFF
         r1 = np.where(off, lam, aq)
-        r2 = np.where(off, phi, np.where(st, tq, phi + mu * lam * fric))
+        r2 = np.where(off, phi, np.where(st, s, phi + mu * lam * fric))
         res[:, 3] = r1[:, 0]
         res[:, 4] = r2[:, 0]
         res[:, 5] = r1[:, 1]
         res[:, 6] = r2[:, 1]
         if not jac:
             return res, None
-        p11 = wr * (1.0 - ux * ux)
-        p12 = -wr * ux * uy
-        p22 = wr * (1.0 - uy * uy)
-        jac_m = np.zeros((m, 7, 7))
+        ux, uy = vx / rho, vy / rho
+        wa = wr * self.ca[:, None]  # ∂(velocity)/∂q = ca
+        p11 = wa * (1.0 - ux * ux)
+        p12 = -wa * ux * uy
+        p22 = wa * (1.0 - uy * uy)
         h02 = p11 * self.jx + p12 * self.jy
         h12 = p12 * self.jx + p22 * self.jy
-        jac_m[:, 0, 0] = p11.sum(axis=1)
-        jac_m[:, 0, 1] = jac_m[:, 1, 0] = p12.sum(axis=1)
-        jac_m[:, 1, 1] = p22.sum(axis=1)
-        jac_m[:, 0, 2] = jac_m[:, 2, 0] = h02.sum(axis=1)
-        jac_m[:, 1, 2] = jac_m[:, 2, 1] = h12.sum(axis=1)
-        jac_m[:, 2, 2] = np.sum(h02 * self.jx + h12 * self.jy, axis=1)
-        jac_m[:, :3, :3] += np.einsum("mk,mkij->mij", lam, self.dA) - \
-            np.einsum("mk,mkij->mij", phi, self.dT)
+        jm = np.zeros((7, 7, m))  # filled row by row with contiguous writes
+        jm[0, 0] = p11.sum(axis=1)
+        jm[0, 1] = jm[1, 0] = p12.sum(axis=1)
+        jm[1, 1] = p22.sum(axis=1)
+        jm[0, 2] = jm[2, 0] = h02.sum(axis=1)
+        jm[1, 2] = jm[2, 1] = h12.sum(axis=1)
+        jm[2, 2] = np.sum(h02 * self.jx + h12 * self.jy, axis=1)
+        # Geometric stiffness: Σ_k (λ ∂A + φ ∂(−T)) = Σ_k c_k ⊗ g_k plus two terms of row 2.
+        size = self.size[:, None]
+        c0 = -lam * ny + phi * nx
+        c1 = lam * nx + phi * ny
+        c2 = (lam * self.fxt + phi * self.fxn) / size
+        g = (self.g0, self.g1, self.g2)
+        for i, ci in enumerate((c0, c1, c2)):
+            for j in range(3):
+                jm[i, j] += np.sum(ci * g[j], axis=1)
+        jm[2, 0] += np.sum(c0 / size, axis=1)
+        jm[2, 1] += np.sum(c1 / size, axis=1)
+        # ∂(slip)/∂q = T + (b·q + h u·n) g + (−n_x q₂/L, −n_y q₂/L, 0).
+        beta = -nx * q[:, 0:1] - ny * q[:, 1:2] - self.a2 * q[:, 2:3] + \
+            self.h[:, None] * self.un
+        q2l = q[:, 2:3] / size
+        ds = (-ny + beta * self.g0 - nx * q2l, nx + beta * self.g1 - ny * q2l,
+              self.t2 + beta * self.g2)
+        # The same for the slip velocity T·qe − e (qe = ca q − cb d_prev).
+        ca = self.ca[:, None]
+        beta_v = -nx * qe[:, 0:1] - ny * qe[:, 1:2] - self.a2 * qe[:, 2:3] + \
+            self.h[:, None] * self.un
+        qe2l = qe[:, 2:3] / size
+        dsv = (-ca * ny + beta_v * self.g0 - nx * qe2l, ca * nx + beta_v * self.g1 - ny * qe2l,
+               ca * self.t2 + beta_v * self.g2)
+        dchi = zf * zf / rho_s**3
+        tang_v = np.where(on & wig & ~off, mu * lam * dchi, 0.0)
+        tang = np.where(st & ~off, 1.0, 0.0)
+        normal = np.where(off, 0.0, 1.0)
+        fr = np.where(on, mu * fric, 0.0)
         for k in range(2):
             cl, cp = 3 + 2 * k, 4 + 2 * k
-            jac_m[:, :3, cl] = self.A[:, k]
-            jac_m[:, :3, cp] = -self.T[:, k]
-            o, n, t = off[:, k], on[:, k], st[:, k]
-            # Row of the normal condition.
-            jac_m[:, cl, :3] = np.where(o[:, None], 0.0, self.A[:, k])
-            jac_m[:, cl, cl] = np.where(o, 1.0, 0.0)
-            # Row of the tangential condition.
-            dq = np.where(t[:, None], self.ds[:, k],
-                          np.where((n & self.wiggle)[:, None],
-                                   (self.mu_c * lam[:, k] * dchi[:, k])[:, None]
-                                   * self.ds[:, k], 0.0))
-            jac_m[:, cp, :3] = np.where(o[:, None], 0.0, dq)
-            jac_m[:, cp, cl] = np.where(n, self.mu_c * fric[:, k], 0.0)
-            jac_m[:, cp, cp] = np.where(t, 0.0, 1.0)
-        return res, jac_m
+            nk, ak = normal[:, k], self.a2[:, k]
+            jm[0, cl], jm[1, cl], jm[2, cl] = nx[:, k], ny[:, k], ak
+            jm[0, cp], jm[1, cp], jm[2, cp] = ny[:, k], -nx[:, k], -self.t2[:, k]
+            jm[cl, 0], jm[cl, 1], jm[cl, 2] = nk * nx[:, k], nk * ny[:, k], nk * ak
+            jm[cl, cl] = 1.0 - nk
+            tk, tv = tang[:, k], tang_v[:, k]
+            for j in range(3):
+                jm[cp, j] = tk * ds[j][:, k] + tv * dsv[j][:, k]
+            jm[cp, cl] = fr[:, k]
+            jm[cp, cp] = np.where(st[:, k], 0.0, 1.0)
+        return res, np.ascontiguousarray(jm.transpose(2, 0, 1))
 
     def merit(self, res: FloatArray, mode: np.ndarray) -> FloatArray:
         """Squared norm of the residual with each row made dimensionless (forces by μ_s,
@@ -470,31 +561,46 @@ class _Step:
         hs = self.h[:, None]
         normal = np.where(mode == _OFF, fs, hs)
         tangent = np.where(mode == _STICK, hs, fs)
-        scaled = np.concatenate([res[:, :3] / fs, (res[:, [3, 5]] / normal),
-                                 (res[:, [4, 6]] / tangent)], axis=1)
-        return np.asarray(np.sum(scaled * scaled, axis=1))
+        r0 = res[:, :3] / fs
+        r1 = res[:, [3, 5]] / normal
+        r2 = res[:, [4, 6]] / tangent
+        return np.asarray(np.sum(r0 * r0, axis=1) + np.sum(r1 * r1, axis=1)
+                          + np.sum(r2 * r2, axis=1))
 
     def evaluate(self, x: FloatArray, mode: np.ndarray, sigma: FloatArray,
                  ) -> tuple[FloatArray, ...]:
         """Geometry at ``x``, then the residual, its Jacobian, the merit, and the gaps,
-        slips and contact normals at the end of the step."""
+        slip velocities (× h) and contact normals at the end of the step."""
         self.geometry(x[:, :3])
         res, jac = self.residual(x, mode, sigma, True)
         assert jac is not None
-        slip = np.einsum("mkj,mj->mk", self.T, x[:, :3]) - self.e
-        return res, jac, self.merit(res, mode), self.gap_end, slip, self.A[..., :2]
+        nrm = np.stack([self.nx, self.ny], axis=-1)
+        sv = self.slip(self.velocity(x[:, :3]))
+        amat = np.stack([self.nx, self.ny, self.a2], axis=-1)
+        tmat = np.stack([-self.ny, self.nx, self.t2], axis=-1)
+        return res, jac, self.merit(res, mode), self.gap_end, sv, nrm, amat, tmat
 
     def newton(self, x: FloatArray, mode: np.ndarray, sigma: FloatArray,
                iterations: int) -> tuple[FloatArray, ...]:
         """Newton's method with a backtracking line search on :meth:`merit`.
 
-        The evaluation at a trial point also gives the next Newton step, so a full step
-        costs one evaluation. Returns the solution, the gaps, slips and normals there, and
-        the merit.
+        While many rows are unconverged an iteration evaluates all of them at once
+        (converged rows stay put; one call on many rows costs little more than on a part),
+        then only the rest; the rows whose full step does not lower the merit enough are
+        backtracked on their own. The evaluation at a trial point also gives the next
+        Newton step; a row whose merit is already below ``NEWTON_FINAL`` takes its last,
+        quadratically convergent step without another evaluation (its gaps and slips
+        updated to first order). Returns the solution, the gaps, slip velocities and
+        normals there, and the merit.
         """
         x = x.copy()
-        m = x.shape[0]
-        res, jac, f, gap, slip, nrm = self.evaluate(x, mode, sigma)
+        res, jac, f, gap, slip, nrm, amat, tmat = self.evaluate(x, mode, sigma)
+        out = [x, res, jac, f, gap, slip, nrm, amat, tmat]
+
+        def take(dst: np.ndarray, src: np.ndarray, vals: tuple[FloatArray, ...]) -> None:
+            for arr, v in zip(out, vals, strict=True):
+                arr[dst] = v[src]
+
         todo = np.flatnonzero(f > MERIT_TOLERANCE)
         for _ in range(iterations):
             if todo.size == 0:
@@ -503,29 +609,54 @@ class _Step:
             # Keep a Newton step within a few step lengths.
             big = np.max(np.abs(dx[:, :3]), axis=1) / (4.0 * self.h[todo])
             dx *= (1.0 / np.maximum(big, 1.0))[:, None]
-            t = np.ones(todo.size)
-            pend = np.arange(todo.size)
-            for _ls in range(10):
-                rows = todo[pend]
-                xt = x[rows] + t[pend, None] * dx[pend]
-                sub = self._subset(rows) if rows.size < m else self
-                rt, jt, ft, gt, st, nt = sub.evaluate(xt, mode[rows], sigma[rows])
-                ok = ft <= (1.0 - 1e-4 * t[pend]) * f[rows]
-                acc = rows[ok]
-                x[acc], res[acc], jac[acc], f[acc] = xt[ok], rt[ok], jt[ok], ft[ok]
-                gap[acc], slip[acc], nrm[acc] = gt[ok], st[ok], nt[ok]
-                pend = pend[~ok]
-                if pend.size == 0:
+            last = (f[todo] < NEWTON_FINAL) & (big <= 1.0)
+            if last.any():
+                rows, d = todo[last], dx[last]
+                dq = d[:, :3]
+                x[rows] += d
+                gap[rows] -= np.einsum("rkj,rj->rk", amat[rows], dq)
+                slip[rows] += np.einsum("rkj,rj->rk", tmat[rows], dq) * self.ca[rows, None]
+                f[rows] = 0.0
+                todo, dx = todo[~last], dx[~last]
+                if todo.size == 0:
                     break
-                t[pend] *= 0.5
+            t = np.ones(todo.size)
+            if todo.size > SUBSET_FRACTION * x.shape[0]:
+                xt = x.copy()
+                xt[todo] += dx
+                vals = (xt, *self.evaluate(xt, mode, sigma))
+                sel = todo
+            else:
+                xt = x[todo] + dx
+                vals = (xt, *self._subset(todo).evaluate(xt, mode[todo], sigma[todo]))
+                sel = np.arange(todo.size)
+            ok = vals[3][sel] <= (1.0 - 1e-4) * f[todo]
+            take(todo[ok], sel[ok], vals)
+            pend = np.flatnonzero(~ok)
+            if pend.size:
+                # Backtrack the rest: the step lengths 2^-1 … 2^-LINE_SEARCH in one call; each
+                # row takes the longest that lowers its merit enough.
+                rows = todo[pend]
+                nt_ = LINE_SEARCH
+                ts = 0.5 ** np.arange(1, nt_ + 1)
+                rr = np.tile(rows, nt_)
+                tt = np.repeat(ts, rows.size)
+                xs = x[rr] + tt[:, None] * np.tile(dx[pend], (nt_, 1))
+                vals = (xs, *self._subset(rr).evaluate(xs, mode[rr], sigma[rr]))
+                good = (vals[3] <= (1.0 - 1e-4 * tt) * f[rr]).reshape(nt_, rows.size)
+                first = np.argmax(good, axis=0)
+                found = good[first, np.arange(rows.size)]
+                pick = first * rows.size + np.arange(rows.size)
+                take(rows[found], pick[found], vals)
+                t[pend] = np.where(found, ts[first], 0.0)
             small = np.max(np.abs(t[:, None] * dx[:, :3]), axis=1) < 1e-12 * self.h[todo]
             todo = todo[(f[todo] > MERIT_TOLERANCE) & ~small]
         return x, gap, slip, nrm, f
 
     def _subset(self, rows: np.ndarray) -> _Step:
         sub = object.__new__(_Step)
-        for key, val in self.__dict__.items():
-            setattr(sub, key, val[rows] if isinstance(val, np.ndarray) else val)
+        for key in self.STATIC:
+            setattr(sub, key, getattr(self, key)[rows])
         return sub
 
 
@@ -541,7 +672,7 @@ def _start_guess(st: _Step, x: FloatArray, mode: np.ndarray) -> None:
     rows = np.flatnonzero(still & on.any(axis=1))
     if rows.size == 0:
         return
-    a = st.A[rows] * on[rows, :, None]  # (r, 2, 3); inactive rows zero
+    a = np.stack([st.nx[rows], st.ny[rows], st.a2[rows]], axis=-1) * on[rows, :, None]
     b = st.b[rows] * on[rows]
     aat = np.einsum("rki,rli->rkl", a, a) + np.where(on[rows], 0.0, 1.0)[:, :, None] * \
         np.eye(2)[None]
@@ -598,7 +729,11 @@ def simulate_batch(scenes: Sequence[PushScene], settings: SimSettings | None = N
     h = cfg.approach_step * b.size
     mode = np.zeros((m, 2), dtype=np.int8)
     sigma = np.ones((m, 2))
-    x = np.zeros((m, 7))
+    x = np.zeros((m, 7))  # the last step's solution per unit of travel (forces as they are)
+    x_prev = np.zeros((m, 7))
+    h_last = np.zeros(m)
+    h_prev = np.zeros(m)
+    smooth = np.zeros(m, dtype=bool)  # the last two steps had the same contact modes
     steps = np.zeros(m, dtype=int)
     cap = 64
     rec_s = np.full((m, cap), np.nan)
@@ -633,7 +768,12 @@ def simulate_batch(scenes: Sequence[PushScene], settings: SimSettings | None = N
         hh = np.maximum(hh, np.minimum(h_min[idx], b.dist[idx] - travel[idx]))
         t0 = travel[idx] / b.speed[idx]
         z = _wiggle_z(b, idx, t0, hh, cfg.wiggle_steps_per_cycle)
-        st = _Step(b, idx, c[idx], th[idx], travel[idx], hh, z, cfg)
+        # The second-order (BDF2) step where the modes stay and the last step exists.
+        keep = (h_last[idx] > 0) & smooth[idx] & cfg.second_order
+        omega = np.where(keep, hh / np.maximum(h_last[idx], 1e-300), 0.0)
+        omega = np.minimum(omega, 2.0)
+        dprev = x[idx, :3] * h_last[idx, None]
+        st = _Step(b, idx, c[idx], th[idx], travel[idx], hh, z, cfg, dprev, omega)
         md = mode[idx].copy()
         sg = sigma[idx].copy()
         # Contacts that the step would close join in; the warm start is the last step's
@@ -642,11 +782,15 @@ def simulate_batch(scenes: Sequence[PushScene], settings: SimSettings | None = N
         new_mode = np.where(b.mu_c[idx, None] > 0, np.where(b.amp[idx, None] > 0, _ON,
                                                              _STICK), _ON)
         md = np.where(close, new_mode, md).astype(np.int8)
-        xx = x[idx].copy()
+        # Warm start: the last two steps' solutions extrapolated to this step's midpoint.
+        sm = smooth[idx] & np.all(md == mode[idx], axis=1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lever = np.where(sm, (h_last[idx] + hh) / (h_last[idx] + h_prev[idx]), 0.0)
+        xx = x[idx] + np.nan_to_num(lever)[:, None] * (x[idx] - x_prev[idx])
         xx[:, :3] *= hh[:, None]
         _start_guess(st, xx, md)
         merit = np.zeros(idx.size)
-        n_start = st.A[..., :2].copy()
+        n_start = np.stack([st.nx, st.ny], axis=-1)
         n_end = n_start.copy()
         todo = np.arange(idx.size)
         for _ in range(cfg.mode_iterations):
@@ -698,14 +842,36 @@ def simulate_batch(scenes: Sequence[PushScene], settings: SimSettings | None = N
         c[acc] += q[ok, :2]
         th[acc] += dth[ok]
         travel[acc] += hh[ok]
+        smooth[acc] = np.all(mode[acc] == md[ok], axis=1)
         mode[acc] = md[ok]
         sigma[acc] = sg[ok]
         xs = xx[ok].copy()
         xs[:, :3] /= hh[ok, None]
+        x_prev[acc] = x[acc]
         x[acc] = xs
+        h_prev[acc] = h_last[acc]
+        h_last[acc] = hh[ok]
         ratio = turn / lim
         with np.errstate(divide="ignore"):
             factor = np.where(ratio > 0, 0.8 / ratio, cfg.growth)
+        # Error control: the turning rate may change by at most ``rate_change`` between
+        # steps (relative, per step: k h for an exponential approach e^(−k s)), which bounds
+        # the lag of the first-order step in the approach to rest. (x[:, 2] is L dθ/ds.)
+        r_new = np.zeros(idx.size)
+        r_old = np.zeros(idx.size)
+        r_new[ok] = x[acc, 2]
+        r_old[ok] = x_prev[acc, 2]
+        hp = np.zeros(idx.size)
+        hp[ok] = h_prev[acc]
+        both = ok & (hp > 0)
+        both[ok] &= smooth[acc]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            # Rates below the settle tolerance per part size no longer matter.
+            floor = 0.1 * cfg.settle_tolerance
+            rel = np.where(both, np.abs(r_new - r_old) / np.maximum(np.abs(r_new), floor)
+                           * 2.0 * hh / (hh + hp), 0.0)
+            f_err = np.where(rel > 0, 0.9 * cfg.rate_change / rel, cfg.growth)
+        factor = np.minimum(factor, f_err)
         factor = np.where(failed, 0.25, np.clip(factor, 0.1, cfg.growth))
         h[idx] = np.clip(hh * factor, h_min[idx], h_max[idx])
         retry[idx] = reject
@@ -748,31 +914,8 @@ def _finish(b: _Batch, cfg: SimSettings, c: FloatArray, th: FloatArray, travel: 
     same = edge[:, 1] == (edge[:, 0] + 1) % b.nvert
     at_corner = (b.corner < 0) | (edge[:, 1] == b.corner)
     success = touch[:, 0] & touch[:, 1] & same & at_corner
-    # Settle: the travel after which |θ − θ_end| stays within the tolerance, where the
-    # part also turns less than the tolerance per L of travel at the end.
-    tol = cfg.settle_tolerance
-    n = rec_s.shape[1]
-    valid = np.arange(n)[None, :] < count[:, None]
-    dev = np.where(valid, np.abs(rec_th - th[:, None]), 0.0)
-    out = dev > tol
-    last = np.where(out.any(axis=1), n - 1 - np.argmax(out[:, ::-1], axis=1), -1)
-    settle = np.zeros(m)
-    has = last >= 0
-    j = np.clip(last, 0, n - 2)
-    s0 = rec_s[idx, j]
-    s1 = rec_s[idx, np.minimum(j + 1, n - 1)]
-    d0 = dev[idx, j]
-    d1 = dev[idx, np.minimum(j + 1, n - 1)]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        frac = np.clip((d0 - tol) / (d0 - d1), 0.0, 1.0)
-    settle = np.where(has, s0 + frac * (s1 - s0), 0.0)
-    k1 = np.maximum(count - 2, 0)
-    ds = rec_s[idx, count - 1] - rec_s[idx, k1]
-    dt_end = np.abs(rec_th[idx, count - 1] - rec_th[idx, k1])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        rate = np.where(ds > 0, dt_end / ds, 0.0)
-    rotating = rate * b.size > tol
-    settle = np.where(rotating | ~np.isfinite(settle), np.nan, settle)
+    window = np.where(b.freq > 0, b.speed / np.maximum(b.freq, 1e-300), 0.0)
+    settle = _settle(rec_s, rec_th, count, b.size, window, cfg.settle_tolerance)
     pose = np.concatenate([c - _rot(b.com_b, th), th[:, None]], axis=1)
     trav = [rec_s[i, : count[i]].copy() for i in range(m)]
     thl = [rec_th[i, : count[i]].copy() for i in range(m)]
@@ -786,6 +929,48 @@ def _finish(b: _Batch, cfg: SimSettings, c: FloatArray, th: FloatArray, travel: 
                                          ti[:, None]], axis=1))
         modes = [rec_mode[i, : count[i]].copy() for i in range(m)]
     return BatchOutcome(pose, c.copy(), success, settle, steps, trav, thl, poses, modes)
+
+
+def _settle(rec_s: FloatArray, rec_th: FloatArray, count: np.ndarray, size: FloatArray,
+            window: FloatArray, tol: float) -> FloatArray:
+    """The settle distance of each push (NaN if it had not settled), from the records.
+
+    θ_end is the mean orientation over the last ``window`` of travel (one wiggle period;
+    the last sample without wiggling). The part has settled if it turns less than ``tol``
+    per part size L at the end (between the last two windows, or the last two samples),
+    and the settle distance is the travel after which |θ − θ_end| stays within ``tol``
+    (interpolated linearly within the step where it last left that band).
+    """
+    m, n = rec_s.shape
+    idx = np.arange(m)
+    col = np.arange(n)[None, :]
+    valid = col < count[:, None]
+    s_end = rec_s[idx, count - 1]
+    w = window[:, None]
+    last_win = valid & (rec_s >= s_end[:, None] - w)
+    prev_win = valid & (rec_s >= s_end[:, None] - 2 * w) & ~last_win
+    th = np.where(valid, rec_th, 0.0)
+    th_end = np.sum(th * last_win, axis=1) / np.maximum(last_win.sum(axis=1), 1)
+    has_prev = prev_win.sum(axis=1) > 0
+    th_prev = np.sum(th * prev_win, axis=1) / np.maximum(prev_win.sum(axis=1), 1)
+    k1 = np.maximum(count - 2, 0)
+    step_s = s_end - rec_s[idx, k1]
+    step_th = np.abs(rec_th[idx, count - 1] - rec_th[idx, k1])
+    wiggled = window > 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rate = np.where(wiggled, np.where(has_prev, np.abs(th_end - th_prev) / window, 0.0),
+                        np.where(step_s > 0, step_th / step_s, 0.0))
+    rotating = rate * size > tol
+    dev = np.where(valid, np.abs(rec_th - th_end[:, None]), 0.0)
+    out = dev > tol
+    last = np.where(out.any(axis=1), n - 1 - np.argmax(out[:, ::-1], axis=1), -1)
+    j = np.clip(last, 0, n - 2)
+    s0, s1 = rec_s[idx, j], rec_s[idx, np.minimum(j + 1, n - 1)]
+    d0, d1 = dev[idx, j], dev[idx, np.minimum(j + 1, n - 1)]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        frac = np.clip((d0 - tol) / (d0 - d1), 0.0, 1.0)
+    settle = np.where(last >= 0, s0 + np.nan_to_num(frac) * (s1 - s0), 0.0)
+    return np.asarray(np.where(rotating | (last >= count - 1), np.nan, settle))
 
 
 def _mode_label(code: np.ndarray) -> str:
@@ -826,6 +1011,19 @@ def simulate_pushes(scenes: Sequence[PushScene], settings: SimSettings | None = 
             settle_tolerance=cfg.settle_tolerance, travel=trav, poses=poses,
             contact_modes=modes))
     return results
+
+
+def initial_gaps(scenes: Sequence[PushScene], settings: SimSettings | None = None,
+                 ) -> FloatArray:
+    """The gap between each finger (N, M) and the part at the start, shape (M, 2).
+
+    A negative gap means that the finger starts inside the part: such a start cannot occur
+    and the push is not simulated meaningfully.
+    """
+    cfg = settings or SimSettings()
+    b = _Batch(scenes, cfg)
+    idx = np.arange(b.m)
+    return _contacts(b, idx, b.c0, b.theta0, np.zeros(b.m)).gap
 
 
 def simulate_push(scene: PushScene, settings: SimSettings | None = None, *,
