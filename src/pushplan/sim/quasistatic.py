@@ -343,8 +343,8 @@ class _Step:
 
     #: Attributes fixed during the step (the rest is the geometry at the current iterate).
     STATIC = ("ca", "cb", "dprev", "size", "c", "th", "h", "mu_s", "mu_c", "wiggle", "z",
-              "eps2", "jx", "jy", "pw", "prb", "s_inv", "ux", "uy", "fw", "com_b", "rgeom", "e_start", "e_vec",
-              "e_len2", "e_normal", "e_normal0", "e_normal1")
+              "eps2", "jx", "jy", "pw", "prb", "s_inv", "ux", "uy", "fw", "com_b", "rgeom",
+              "e_start", "e_vec", "e_len2", "e_normal", "e_normal0", "e_normal1")
 
     def __init__(self, b: _Batch, idx: np.ndarray, c: FloatArray, th: FloatArray,
                  travel: FloatArray, h: FloatArray, z: FloatArray, settings: SimSettings,
