@@ -15,7 +15,7 @@ import numpy as np
 
 from ..corner import Corner
 from ..errors import InputError
-from ..geometry import FloatArray, Pose, check_finite, rotate
+from ..geometry import FloatArray, Pose, check_finite, cross2, rotate
 from ..mechanics.stage3 import orientation_domain, vertex_position
 from ..tool import Tool
 from .pressure import make_pressure
@@ -41,7 +41,7 @@ def corner_polygon(corner: Corner, facet_length: float) -> FloatArray:
     d = t / tn
     # Where the ray C + s d crosses the line AB.
     e = b - a
-    s_cross = float(np.cross(a, e) / np.cross(d, e))
+    s_cross = float(cross2(a, e) / cross2(d, e))
     far = max(1.25 * s_cross, 1.5 * tn) * d
     return np.array([[0.0, 0.0], a, far, b])
 

@@ -204,7 +204,7 @@ def sample_scenes(scene: PushScene, uncertainty: Uncertainty, trials: int, seed:
     return out
 
 
-def part_entropy(poses: ArrayLike, resolution: Sequence[float]) -> float:
+def part_entropy(poses: ArrayLike, resolution: ArrayLike) -> float:
     """Plug-in entropy (bits) of poses (N, 3) binned in cells of ``resolution``."""
     p = np.asarray(poses, dtype=float)
     if p.shape[0] == 0:

@@ -35,7 +35,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import InputError
-from ..geometry import FloatArray, check_finite, check_point
+from ..geometry import FloatArray, check_finite, check_point, cross2
 from ._polygon import ccw, inside, signed_area
 from .scene import SupportPressure
 
@@ -239,7 +239,7 @@ def _feet(poly: FloatArray, com: FloatArray) -> FloatArray:
                     continue
                 if w.min() <= 0.05:
                     continue
-                score = float(w.min()) * abs(float(np.cross(d[1] - d[0], d[2] - d[0])))
+                score = float(w.min()) * abs(float(cross2(d[1] - d[0], d[2] - d[0])))
                 if best is None or score > best[0]:
                     best = (score, tri)
     if best is None:

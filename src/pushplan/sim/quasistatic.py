@@ -660,24 +660,31 @@ class _Step:
         return sub
 
 
-def _start_guess(st: _Step, x: FloatArray, mode: np.ndarray) -> None:
-    """Where the warm start has no motion but a contact is active, start from the smallest
+def _start_guess(st: _Step, x: FloatArray, mode: np.ndarray, fresh: np.ndarray) -> None:
+    """Where the warm start has no motion, or the contact modes have just changed, and a
+    contact is active, start from moving with the tool, corrected by the smallest
     displacement that closes the active contacts' gaps (in place).
 
     The support's dissipation has its kink at zero motion, where Newton's model of it is
-    useless; any motion that meets the contacts is a much better start.
+    useless; and the last step's motion after a change of contacts can push a finger deep
+    into the part near a vertex, where the nearest facet is the wrong one.
     """
     on = mode != _OFF
     still = np.max(np.abs(x[:, :3]), axis=1) < 1e-3 * st.h
-    rows = np.flatnonzero(still & on.any(axis=1))
+    rows = np.flatnonzero((still | fresh) & on.any(axis=1))
     if rows.size == 0:
         return
     a = np.stack([st.nx[rows], st.ny[rows], st.a2[rows]], axis=-1) * on[rows, :, None]
     b = st.b[rows] * on[rows]
     aat = np.einsum("rki,rli->rkl", a, a) + np.where(on[rows], 0.0, 1.0)[:, :, None] * \
         np.eye(2)[None]
+    # Move with the tool, plus the smallest correction that closes the gaps.
+    base = np.zeros((rows.size, 3))
+    base[:, 0] = st.h[rows] * st.ux[rows]
+    base[:, 1] = st.h[rows] * st.uy[rows]
+    b = b - np.einsum("rki,ri->rk", a, base)
     y = np.linalg.solve(aat, b[..., None])[..., 0]
-    x[rows, :3] = np.einsum("rki,rk->ri", a, y)
+    x[rows, :3] = base + np.einsum("rki,rk->ri", a, y)
 
 
 def _wiggle_z(b: _Batch, idx: np.ndarray, t0: FloatArray, h: FloatArray, n: int,
@@ -759,7 +766,8 @@ def simulate_batch(scenes: Sequence[PushScene], settings: SimSettings | None = N
         if guard > cfg.max_steps:
             break
         idx = active
-        gap = _contacts(b, idx, c[idx], th[idx], travel[idx]).gap
+        now = _contacts(b, idx, c[idx], th[idx], travel[idx])
+        gap = now.gap
         free = np.all(mode[idx] == _OFF, axis=1)
         reach = np.maximum(np.min(gap, axis=1), 0.0)
         hh = np.where(free & ~retry[idx],
@@ -788,9 +796,9 @@ def simulate_batch(scenes: Sequence[PushScene], settings: SimSettings | None = N
             lever = np.where(sm, (h_last[idx] + hh) / (h_last[idx] + h_prev[idx]), 0.0)
         xx = x[idx] + np.nan_to_num(lever)[:, None] * (x[idx] - x_prev[idx])
         xx[:, :3] *= hh[:, None]
-        _start_guess(st, xx, md)
+        _start_guess(st, xx, md, ~sm)
         merit = np.zeros(idx.size)
-        n_start = np.stack([st.nx, st.ny], axis=-1)
+        n_start = now.n
         n_end = n_start.copy()
         todo = np.arange(idx.size)
         for _ in range(cfg.mode_iterations):
@@ -831,7 +839,8 @@ def simulate_batch(scenes: Sequence[PushScene], settings: SimSettings | None = N
         # the part.
         cross = n_start[..., 0] * n_end[..., 1] - n_start[..., 1] * n_end[..., 0]
         dot = np.sum(n_start * n_end, axis=-1)
-        swing = np.where(md != _OFF, np.abs(np.arctan2(cross, dot)), 0.0).max(axis=1)
+        was_on = (mode[idx] != _OFF) & (md != _OFF)
+        swing = np.where(was_on, np.abs(np.arctan2(cross, dot)), 0.0).max(axis=1)
         turn = np.maximum(np.abs(dth), swing)
         lim = cfg.max_rotation_step
         # Steps that turn too far, or whose equilibrium was not found, are repeated shorter.
@@ -931,46 +940,72 @@ def _finish(b: _Batch, cfg: SimSettings, c: FloatArray, th: FloatArray, travel: 
     return BatchOutcome(pose, c.copy(), success, settle, steps, trav, thl, poses, modes)
 
 
+def _window_integral(ss: FloatArray, tv: FloatArray, cum: FloatArray, at: FloatArray,
+                     ) -> FloatArray:
+    """∫ θ ds from the first sample to ``at`` (m, k), trapezoids on the samples (m, n)."""
+    m, n = ss.shape
+    r = np.arange(m)[:, None]
+    j = np.clip(np.sum(ss[:, None, :] <= at[:, :, None], axis=2) - 1, 0, n - 2)
+    s0, s1 = ss[r, j], ss[r, j + 1]
+    t0, t1 = tv[r, j], tv[r, j + 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f = np.where(s1 > s0, np.clip((at - s0) / (s1 - s0), 0.0, 1.0), 0.0)
+    ta = t0 + f * (t1 - t0)
+    return np.asarray(cum[r, j] + 0.5 * (t0 + ta) * (at - s0) * (at > s0))
+
+
 def _settle(rec_s: FloatArray, rec_th: FloatArray, count: np.ndarray, size: FloatArray,
             window: FloatArray, tol: float) -> FloatArray:
     """The settle distance of each push (NaN if it had not settled), from the records.
 
-    θ_end is the mean orientation over the last ``window`` of travel (one wiggle period;
-    the last sample without wiggling). The part has settled if it turns less than ``tol``
-    per part size L at the end (between the last two windows, or the last two samples),
-    and the settle distance is the travel after which |θ − θ_end| stays within ``tol``
-    (interpolated linearly within the step where it last left that band).
+    θ_end is the last orientation. The part has settled if it turned less than ``tol``
+    over the last part size L of travel, and the settle distance is the travel after which
+    |θ − θ_end| stays within ``tol`` (interpolated linearly within the step where it last
+    left that band). With wiggling, θ is first averaged over the last ``window`` of travel
+    (one period) at every sample, so that the oscillation about the mean does not count
+    as turning.
     """
     m, n = rec_s.shape
     idx = np.arange(m)
-    col = np.arange(n)[None, :]
-    valid = col < count[:, None]
-    s_end = rec_s[idx, count - 1]
+    valid = np.arange(n)[None, :] < count[:, None]
+    last = count - 1
+    s_end = rec_s[idx, last]
+    th_last = rec_th[idx, last]
+    ss = np.where(valid, rec_s, s_end[:, None])
+    tv = np.where(valid, rec_th, th_last[:, None])
+    seg = 0.5 * (tv[:, 1:] + tv[:, :-1]) * np.diff(ss, axis=1)
+    cum = np.concatenate([np.zeros((m, 1)), np.cumsum(seg, axis=1)], axis=1)
+    wig = window > 0
     w = window[:, None]
-    last_win = valid & (rec_s >= s_end[:, None] - w)
-    prev_win = valid & (rec_s >= s_end[:, None] - 2 * w) & ~last_win
-    th = np.where(valid, rec_th, 0.0)
-    th_end = np.sum(th * last_win, axis=1) / np.maximum(last_win.sum(axis=1), 1)
-    has_prev = prev_win.sum(axis=1) > 0
-    th_prev = np.sum(th * prev_win, axis=1) / np.maximum(prev_win.sum(axis=1), 1)
-    k1 = np.maximum(count - 2, 0)
-    step_s = s_end - rec_s[idx, k1]
-    step_th = np.abs(rec_th[idx, count - 1] - rec_th[idx, k1])
-    wiggled = window > 0
+    theta = rec_th.copy()
+    if wig.any():
+        r = np.flatnonzero(wig)
+        lo = np.maximum(ss[r] - w[r], 0.0)
+        span = ss[r] - lo
+        integ = _window_integral(ss[r], tv[r], cum[r], ss[r]) - \
+            _window_integral(ss[r], tv[r], cum[r], lo)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            avg = np.where(span > 0, integ / span, tv[r])
+        theta[r] = np.where(ss[r] >= w[r], avg, rec_th[r])
+    th_end = np.where(wig, theta[idx, last], th_last)
+    # Still turning: more than ``tol`` over the last L of travel (or the whole push).
+    s_q = np.maximum(s_end - size, 0.0)
+    j = np.clip(np.sum(ss <= s_q[:, None], axis=1) - 1, 0, n - 2)
+    s0, s1 = ss[idx, j], ss[idx, j + 1]
     with np.errstate(divide="ignore", invalid="ignore"):
-        rate = np.where(wiggled, np.where(has_prev, np.abs(th_end - th_prev) / window, 0.0),
-                        np.where(step_s > 0, step_th / step_s, 0.0))
-    rotating = rate * size > tol
-    dev = np.where(valid, np.abs(rec_th - th_end[:, None]), 0.0)
+        f = np.where(s1 > s0, np.clip((s_q - s0) / (s1 - s0), 0.0, 1.0), 0.0)
+    th_q = theta[idx, j] + f * (theta[idx, j + 1] - theta[idx, j])
+    rotating = np.abs(th_end - th_q) > tol
+    dev = np.where(valid, np.abs(theta - th_end[:, None]), 0.0)
     out = dev > tol
-    last = np.where(out.any(axis=1), n - 1 - np.argmax(out[:, ::-1], axis=1), -1)
-    j = np.clip(last, 0, n - 2)
+    lastout = np.where(out.any(axis=1), n - 1 - np.argmax(out[:, ::-1], axis=1), -1)
+    j = np.clip(lastout, 0, n - 2)
     s0, s1 = rec_s[idx, j], rec_s[idx, np.minimum(j + 1, n - 1)]
     d0, d1 = dev[idx, j], dev[idx, np.minimum(j + 1, n - 1)]
     with np.errstate(divide="ignore", invalid="ignore"):
         frac = np.clip((d0 - tol) / (d0 - d1), 0.0, 1.0)
-    settle = np.where(last >= 0, s0 + np.nan_to_num(frac) * (s1 - s0), 0.0)
-    return np.asarray(np.where(rotating | (last >= count - 1), np.nan, settle))
+    settle = np.where(lastout >= 0, s0 + np.nan_to_num(frac) * (s1 - s0), 0.0)
+    return np.asarray(np.where(rotating | (lastout >= last), np.nan, settle))
 
 
 def _mode_label(code: np.ndarray) -> str:
