@@ -24,6 +24,7 @@ from .errors import (
     PushplanError,
 )
 from .geometry import Pose
+from .mechanics.friction import AmbiguityStatus, FrictionAmbiguity, friction_ambiguity
 from .mechanics.stage3 import (
     DomainEnd,
     Stage3Result,
@@ -58,6 +59,9 @@ __all__ = [
     "orientation_domain",
     "push_direction",
     "best_tool_rotation",
+    "friction_ambiguity",
+    "FrictionAmbiguity",
+    "AmbiguityStatus",
     "signed_symmetry",
     "Stage3Result",
     "Stage3Status",

@@ -62,7 +62,7 @@ LINE_SEARCH = 12
 #: A step whose merit stays above this after Newton's method is repeated shorter.
 FAILED_MERIT = 1e-8
 #: Radius (× L) to which the simulator rounds the part's convex vertices.
-VERTEX_ROUNDING = 2e-3
+VERTEX_ROUNDING = 2e-4
 _OFF, _ON, _STICK = 0, 1, 2
 
 
@@ -958,12 +958,13 @@ def _settle(rec_s: FloatArray, rec_th: FloatArray, count: np.ndarray, size: Floa
             window: FloatArray, tol: float) -> FloatArray:
     """The settle distance of each push (NaN if it had not settled), from the records.
 
-    θ_end is the last orientation. The part has settled if it turned less than ``tol``
-    over the last part size L of travel, and the settle distance is the travel after which
-    |θ − θ_end| stays within ``tol`` (interpolated linearly within the step where it last
-    left that band). With wiggling, θ is first averaged over the last ``window`` of travel
-    (one period) at every sample, so that the oscillation about the mean does not count
-    as turning.
+    θ_end is the last orientation. The part has settled if it turns at less than ``tol``
+    per part size L of travel at the end (over the last step), and the settle distance is
+    the travel after which |θ − θ_end| stays within ``tol`` (interpolated linearly within
+    the step where it last left that band). With wiggling, θ is first averaged over the
+    last ``window`` of travel (one period) at every sample, so that the oscillation about
+    the mean does not count as turning, and the end rate is taken over the last five
+    periods (at most L).
     """
     m, n = rec_s.shape
     idx = np.arange(m)
@@ -988,14 +989,17 @@ def _settle(rec_s: FloatArray, rec_th: FloatArray, count: np.ndarray, size: Floa
             avg = np.where(span > 0, integ / span, tv[r])
         theta[r] = np.where(ss[r] >= w[r], avg, rec_th[r])
     th_end = np.where(wig, theta[idx, last], th_last)
-    # Still turning: more than ``tol`` over the last L of travel (or the whole push).
-    s_q = np.maximum(s_end - size, 0.0)
+    # Still turning: more than ``tol`` per L of travel, over the last step, or with
+    # wiggling over the last five periods (at most L) of the period-averaged orientation.
+    base = np.where(wig, np.minimum(5.0 * window, size), 0.0)
+    s_q = np.where(wig, np.maximum(s_end - base, 0.0), rec_s[idx, np.maximum(last - 1, 0)])
     j = np.clip(np.sum(ss <= s_q[:, None], axis=1) - 1, 0, n - 2)
     s0, s1 = ss[idx, j], ss[idx, j + 1]
     with np.errstate(divide="ignore", invalid="ignore"):
         f = np.where(s1 > s0, np.clip((s_q - s0) / (s1 - s0), 0.0, 1.0), 0.0)
-    th_q = theta[idx, j] + f * (theta[idx, j + 1] - theta[idx, j])
-    rotating = np.abs(th_end - th_q) > tol
+        th_q = theta[idx, j] + f * (theta[idx, j + 1] - theta[idx, j])
+        rate = np.where(s_end > s_q, np.abs(th_end - th_q) / (s_end - s_q), 0.0)
+    rotating = rate * size > tol
     dev = np.where(valid, np.abs(theta - th_end[:, None]), 0.0)
     out = dev > tol
     lastout = np.where(out.any(axis=1), n - 1 - np.argmax(out[:, ::-1], axis=1), -1)
