@@ -27,7 +27,7 @@ import numpy as np
 
 from pushplan import Corner, Tool, analyze_stage3, best_tool_rotation
 from pushplan.reference import TABLE_I, TABLE_I_FINGER_M, TABLE_I_FINGER_N
-from pushplan.sim.corner_scene import corner_scene
+from pushplan.sim.corner_scene import corner_scene, random_corner_setups
 from pushplan.sim.montecarlo import Uncertainty, monte_carlo, sample_scenes
 from pushplan.sim.pressure import PRESSURE_KINDS
 from pushplan.sim.quasistatic import SimSettings, simulate_batch, simulate_push
@@ -85,24 +85,16 @@ def _accuracy_scenes(target: int, seed: int) -> tuple[list, list, list]:
                 labels.append(f"row {row.row}")
     rng = np.random.default_rng(seed)
     while len(scenes) < target:
-        alpha = rng.uniform(50.0, 130.0)
-        dist, frac = rng.uniform(25.0, 80.0), rng.uniform(0.2, 0.8)
-        corner = Corner(math.radians(alpha), (dist * math.cos(math.radians(frac * alpha)),
-                                              dist * math.sin(math.radians(frac * alpha))))
-        base = Tool.from_spread(rng.uniform(40.0, 80.0))
-        best = best_tool_rotation(corner, base)
-        s3 = best.stage3
-        if not s3.stable or s3.depth < 0.5 or s3.domain[1] - s3.domain[0] < math.radians(10):
-            continue
-        tool = base.rotated(best.gamma)
-        lo, hi = s3.domain
-        for kind in PRESSURE_KINDS:
-            for f in (0.15, 0.85):
-                scenes.append(corner_scene(corner, tool, lo + f * (hi - lo),
-                                           push_distance=1500.0, pressure=kind,
-                                           seed=len(scenes)))
-                expected.append(s3.theta_f)
-                labels.append("random")
+        for corner, tool in random_corner_setups(rng, 8):
+            s3 = analyze_stage3(corner, tool)
+            lo, hi = s3.domain
+            for kind in PRESSURE_KINDS:
+                for f in (0.15, 0.85):
+                    scenes.append(corner_scene(corner, tool, lo + f * (hi - lo),
+                                               push_distance=1500.0, pressure=kind,
+                                               seed=len(scenes)))
+                    expected.append(s3.theta_f)
+                    labels.append("random")
     return scenes, expected, labels
 
 

@@ -21,7 +21,7 @@ from pushplan import Corner, Tool, analyze_stage3, best_tool_rotation
 from pushplan.geometry import Pose
 from pushplan.mechanics.friction import friction_ambiguity
 from pushplan.reference import TABLE_I, TABLE_I_FINGER_M, TABLE_I_FINGER_N
-from pushplan.sim.corner_scene import corner_scene
+from pushplan.sim.corner_scene import corner_scene, random_corner_setups
 from pushplan.sim.pressure import PRESSURE_KINDS
 from pushplan.sim.quasistatic import SimSettings, simulate_push, simulate_pushes
 from pushplan.sim.scene import PushOutcome, PushScene, Wiggle
@@ -63,20 +63,9 @@ def test_frictionless_table1_every_pressure() -> None:
 
 
 def test_frictionless_random_corners() -> None:
-    rng = np.random.default_rng(7)
     scenes, expected = [], []
-    while len(expected) < 64:
-        alpha = rng.uniform(50.0, 130.0)
-        dist, frac = rng.uniform(25.0, 80.0), rng.uniform(0.2, 0.8)
-        corner = Corner(math.radians(alpha), (dist * math.cos(math.radians(frac * alpha)),
-                                              dist * math.sin(math.radians(frac * alpha))))
-        base = Tool.from_spread(rng.uniform(40.0, 80.0))
-        best = best_tool_rotation(corner, base)
-        s3 = best.stage3
-        # A valid corner: a stable minimum with some depth inside a domain of 10° or more.
-        if not s3.stable or s3.depth < 0.5 or s3.domain[1] - s3.domain[0] < math.radians(10):
-            continue
-        tool = base.rotated(best.gamma)
+    for corner, tool in random_corner_setups(np.random.default_rng(7), 8):
+        s3 = analyze_stage3(corner, tool)
         for kind in PRESSURE_KINDS:
             for th0 in _starts(*s3.domain):
                 scenes.append(corner_scene(corner, tool, th0, push_distance=1500.0,

@@ -21,7 +21,7 @@ from ..tool import Tool
 from .pressure import make_pressure
 from .scene import PushScene, SupportPressure, Wiggle
 
-__all__ = ["corner_polygon", "corner_scene"]
+__all__ = ["corner_polygon", "corner_scene", "random_corner_setups"]
 
 
 def corner_polygon(corner: Corner, facet_length: float) -> FloatArray:
@@ -135,3 +135,34 @@ def corner_scene(corner: Corner, tool: Tool, theta0: float, *, push_distance: fl
         tool_start=g, push_distance=push_distance, finger_radius=radius,
         mu_support=mu_support, mu_contact=mu_contact, pressure=sp, wiggle=wiggle,
         speed=speed, corner_index=0)
+
+
+def random_corner_setups(rng: np.random.Generator, count: int, *,
+                         alpha_deg: tuple[float, float] = (50.0, 130.0),
+                         com_distance: tuple[float, float] = (25.0, 80.0),
+                         spread: tuple[float, float] = (40.0, 80.0),
+                         min_depth: float = 0.5, min_domain_deg: float = 10.0,
+                         ) -> list[tuple[Corner, Tool]]:
+    """``count`` random valid corners, each with a tool turned by its best γ (eq. 16).
+
+    A corner is drawn with α, the CoM's distance from C and its polar angle (a fraction
+    0.2–0.8 of α) uniform in the given ranges, and a tool of a uniform finger distance; it
+    is kept if stage 3 has a stable minimum at least ``min_depth`` deep in a domain at
+    least ``min_domain_deg`` wide.
+    """
+    from ..mechanics.symmetry import best_tool_rotation
+
+    out: list[tuple[Corner, Tool]] = []
+    while len(out) < count:
+        a = math.radians(rng.uniform(*alpha_deg))
+        dist = rng.uniform(*com_distance)
+        ang = rng.uniform(0.2, 0.8) * a
+        corner = Corner(a, (dist * math.cos(ang), dist * math.sin(ang)))
+        base = Tool.from_spread(rng.uniform(*spread))
+        best = best_tool_rotation(corner, base)
+        s3 = best.stage3
+        if not s3.stable or s3.depth < min_depth or \
+                s3.domain[1] - s3.domain[0] < math.radians(min_domain_deg):
+            continue
+        out.append((corner, base.rotated(best.gamma)))
+    return out
