@@ -365,6 +365,8 @@ def plot_push_runs(part: Part, scenes: Any, outcomes: Any, *, title: str = "") -
     ax.set_ylabel("y [mm]")
     ax.set_title(title, fontsize=10)
     ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    return fig
 
 
 def plot_friction_ambiguity(r: FrictionAmbiguity, theta: float | None = None) -> Any:
