@@ -247,17 +247,21 @@ def mass_centre(outline: ArrayLike, areal_density: float, *,
     """
     p = np.asarray(outline, dtype=float)
     a = abs(polygon_area(p))
-    m_body = areal_density * a
-    moment = m_body * polygon_centroid(p)
-    total = m_body
-    for centre, radius in holes:
-        mh = areal_density * math.pi * radius * radius
-        moment = moment - mh * np.asarray(centre, dtype=float)
-        total -= mh
-    for w in weights:
-        moment = moment + w.mass * np.asarray(w.position, dtype=float)
-        total += w.mass
-    return np.asarray(moment / total), float(total)
+    # Absurd masses overflow to inf or NaN here; the caller checks (no warning reaches a
+    # terminal).
+    with np.errstate(all="ignore"):
+        m_body = areal_density * a
+        moment = m_body * polygon_centroid(p)
+        total = m_body
+        for centre, radius in holes:
+            mh = areal_density * math.pi * radius * radius
+            moment = moment - mh * np.asarray(centre, dtype=float)
+            total -= mh
+        for w in weights:
+            moment = moment + w.mass * np.asarray(w.position, dtype=float)
+            total += w.mass
+        com = np.asarray(moment / total)
+    return com, float(total)
 
 
 def effective_offset(alpha: float, finger_radius: float) -> tuple[float, float]:
@@ -450,6 +454,9 @@ class Part:
                                  "a weight on the part (its position, and its disc, inside "
                                  "the outline)")
         com, mass = mass_centre(p, rho, holes=holes, weights=tuple(weights))
+        if not (math.isfinite(mass) and np.all(np.isfinite(com))):
+            raise InputError("mass", mass, "masses and a density whose total and moments are "
+                             "finite numbers")
         if not mass > 0:
             raise InputError("mass", mass, "a positive total mass (holes larger than the part?)")
         return cls(tuple(map(tuple, p)), (float(com[0]), float(com[1])), name, mass,

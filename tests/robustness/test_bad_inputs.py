@@ -182,6 +182,8 @@ CASES: list[Case] = [
     C("part-hole-over-edge", PLAN_PART, "mass.holes[0]: expected a hole inside the outline (its whole disc)", BODY + "  holes: [{center_mm: [2, 20], radius_mm: 5}]\n"),
     C("part-holes-overlap", PLAN_PART, "mass.holes[1]: expected a hole that does not overlap hole 0", BODY + "  holes: [{center_mm: [20, 20], radius_mm: 5}, {center_mm: [22, 20], radius_mm: 5}]\n"),
     C("part-density-negative", PLAN_PART, "mass.body.areal_density_g_per_mm2: expected a number > 0", SQUARE + "mass:\n  body: {areal_density_g_per_mm2: -1}\n"),
+    C("part-mass-overflow", PLAN_PART, "mass: expected masses and a density whose total and moments are finite numbers, got inf", SQUARE + "mass:\n  body: {areal_density_g_per_mm2: 1.7e308}\n"),
+    C("part-weights-overflow", PLAN_PART, "mass: expected masses and a density whose total and moments are finite numbers", BODY + "  weights: [{position_mm: [25, 20], mass_g: 1.7e308}, {position_mm: [20, 20], mass_g: 1.7e308}]\n"),
     C("part-schema-version", PLAN_PART, "schema_version: expected schema version 1, got 2", SQUARE + "com_mm: [25, 20]\nschema_version: 2\n"),
     C("part-corner-negative", PLAN_PART, "corner: expected a number >= 0, got -1", SQUARE + "com_mm: [25, 20]\ncorner: -1\n"),
     C("part-corner-bool", PLAN_PART, "corner: expected an integer, got True", SQUARE + "com_mm: [25, 20]\ncorner: true\n"),
