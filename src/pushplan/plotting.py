@@ -414,7 +414,11 @@ def save_plan_figures(plan: PushPlan, part: Part, tool: Tool,
     from .mechanics.stage3 import analyze_stage3
 
     names = plan_figure_paths(folder, force=force)
-    os.makedirs(os.fspath(folder), exist_ok=True)
+    try:
+        os.makedirs(os.fspath(folder), exist_ok=True)
+    except OSError as exc:
+        raise InputError("--plot", os.fspath(folder),
+                         f"a folder that can be made ({exc.strerror})") from None
     plt = pyplot()
     pc, reg = _plan_geometry(plan, part, tool)
     fig, ax = plt.subplots(figsize=(6, 4.5))

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -30,6 +31,9 @@ from tests.conftest import EXAMPLES
 pytestmark = pytest.mark.filterwarnings("error")
 
 RAW, MUTATED, STRUCTURED, TOOLS = 1500, 1500, 1500, 600
+#: The same inputs on every run (a failure is reproducible); set PUSHPLAN_FUZZ_RANDOM=1 for
+#: fresh ones (a longer search: raise the counts above as well).
+DERANDOMIZE = not os.environ.get("PUSHPLAN_FUZZ_RANDOM")
 VALID = (EXAMPLES / "parts" / "paper-alpha90-row5.yaml").read_bytes()
 
 
@@ -52,7 +56,7 @@ def _run(n: int, strategy: st.SearchStrategy[Any], make: Any, loader: Any = load
     with tempfile.TemporaryDirectory() as tmp:
         paths = [Path(tmp) / f"part{s}" for s in suffixes]
 
-        @settings(max_examples=n, deadline=None, database=None,
+        @settings(max_examples=n, deadline=None, database=None, derandomize=DERANDOMIZE,
                   suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
         @given(strategy, st.sampled_from(paths))
         def fuzz(value: Any, path: Path) -> None:

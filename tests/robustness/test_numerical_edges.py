@@ -88,7 +88,7 @@ def test_region_for_fingers_almost_touching():
     assert not np.any(reg.contains(cx, th))
 
 
-@pytest.mark.parametrize("k", [1e-3, 1e4], ids=["micro", "huge"])
+@pytest.mark.parametrize("k", [2.5e-5, 1e-3, 1e2, 1e4], ids=["1e-3mm", "micro", "1e4mm", "huge"])
 def test_region_for_tiny_and_huge_parts(k):
     corner = Corner(math.radians(ROW5.alpha_deg), (ROW5.eta_mm * k, ROW5.xi_mm * k))
     tool = Tool((TOOL.finger_n[0] * k, TOOL.finger_n[1] * k),
@@ -204,6 +204,9 @@ PLANS = [
     ("micro-part", *_scaled(1e-3), (0, 0, 0.1), (1e-3, 1e-3, DEG3), 0.3, 0.0, 0, {}),
     ("micro-part-scaled-clearance", *_scaled(1e-3), (0, 0, 0.1), (1e-3, 1e-3, DEG3), 0.3, 0.0,
      0, {"clearance": 5e-3}),
+    ("part-1e-3-mm", *_scaled(1e-5), (0, 0, 0.1), (1e-5, 1e-5, DEG3), 0.3, 0.0, 0, {}),
+    ("part-1e-3-mm-scaled-clearance", *_scaled(1e-5), (0, 0, 0.1), (1e-5, 1e-5, DEG3), 0.3,
+     0.0, 0, {"clearance": 5e-5}),
     ("huge-part", *_scaled(100.0), (3e4, -2e4, 0.1), (100, 100, DEG3), 0.3, 0.0, 0, {}),
     ("zero-uncertainty", Part(RECT, (39.6, 30.2)), TOOL, (0, 0, 0.1), (0, 0, 0), 0.3, 0.0,
      None, {}),
