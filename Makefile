@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint typecheck clean
+.PHONY: demo test lint typecheck clean browser
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -25,6 +25,11 @@ demo: $(STAMP)
 		-o out/plan.json
 	$(BIN)/pushplan plan examples/parts/l-bracket.yaml --tool examples/tools/paper-tool.yaml \
 		--pose 200,100,10 --uncertainty 1,1,3 | tee out/plan-l-bracket.txt
+	$(BIN)/pushplan plan examples/parts/trapezoid-plate.yaml --tool examples/tools/round-fingers.json \
+		--pose 250,120,15 --uncertainty 2,2,5 --target-deg 0 --path out/path.json --force > /dev/null
+	$(BIN)/pushplan report examples/parts/trapezoid-plate.yaml --tool examples/tools/round-fingers.json \
+		--pose 250,120,15 --uncertainty 2,2,5 --target-deg 0 -o out/report.html --force
+	$(BIN)/pushplan figures --out out/figures --force > /dev/null
 	@echo "demo outputs written under out/"
 
 lint: $(STAMP)
@@ -33,7 +38,13 @@ lint: $(STAMP)
 typecheck: $(STAMP)
 	$(BIN)/mypy
 
-test: $(STAMP) lint typecheck
+# Headless Chromium for the report tests (Debian's packages; CI runs as root on a clean
+# machine). Nothing to do when it is installed already.
+browser:
+	@command -v chromium >/dev/null 2>&1 || { apt-get update -qq && \
+		DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver; }
+
+test: $(STAMP) browser lint typecheck
 	$(BIN)/python -m pytest -n 2 -q
 
 clean:

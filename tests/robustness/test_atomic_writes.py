@@ -25,7 +25,9 @@ WRITERS = {"open": "", "write_text": None, "write_bytes": None, "savefig": None,
            "mkstemp": "tempfile", "NamedTemporaryFile": "tempfile"}
 #: The only places allowed to: the temporary file and its rename, and the writers handed to
 #: write_with (module, enclosing function).
-ALLOWED = {("output.py", "write_with"), ("output.py", "_write"), ("plotting.py", "_w")}
+# figure_png saves into an in-memory buffer (images embedded in the report), not a file.
+ALLOWED = {("output.py", "write_with"), ("output.py", "_write"), ("plotting.py", "_w"),
+           ("plotting.py", "figure_png")}
 ANALYZE = ["analyze", "--alpha-deg", "90", "--com", "39.6,30.2", "--finger-n=-28.5,-2.5",
            "--finger-m=29.4,-2.5"]
 
