@@ -47,6 +47,7 @@ ROTATION = ("tool-rotation", *ANALYZE[1:])
 # argparse keeps the last of a repeated option: a row overrides one by appending it.
 PLAN = ("plan", "{part}", "--tool", "{tool}", "--pose", "0,0,0", "--uncertainty", "1,1,3")
 PLAN_PART = ("plan", "{file}", *PLAN[2:])
+REPORT = ("report", *PLAN[1:], "-o", "{dir}/report.html", "--mujoco-trials", "0")
 PLAN_TOOL = (*PLAN, "--tool", "{file}")
 LOAD_PLAN = ("load_plan", "{file}")
 
@@ -155,6 +156,25 @@ CASES: list[Case] = [
     C("plan-plot-is-a-file", (*PLAN, "--plot", "{out}", "--force"), "--plot: expected a folder, got '", existing=("out.json",)),
     C("plan-plot-in-missing-folder", (*PLAN, "--plot", "{dir}/a/b"), "--plot: expected a folder in an existing folder"),
     C("plan-plot-exists-output-new", (*PLAN, "-o", "{out}", "--plot", "{dir}/plots"), "--plot: {dir}/plots/fig4-capture-region.png: output file exists already", existing=("plots/fig4-capture-region.png",)),
+    C("path-suffix", (*PLAN, "--path", "{dir}/path.txt"), "--path: expected a file name ending in .json or .csv"),
+    C("path-missing-folder", (*PLAN, "--path", "{missing}.json"), "--path: expected a path in an existing folder"),
+    C("path-exists", (*PLAN, "--path", "{out}"), "--path: {out}: output file exists already", existing=("out.json",)),
+    C("path-speed-zero", (*PLAN, "--path", "{out}", "--speed-mm-s", "0"), "--speed-mm-s: expected a speed > 0"),
+    C("path-clearance-negative", (*PLAN, "--path", "{out}", "--clearance-mm=-1"), "--clearance-mm: expected a clearance > 0"),
+    C("path-wiggle-without-path", (*PLAN, "--wiggle-amplitude-mm", "1"), "--wiggle-amplitude-mm: expected --path FILE as well"),
+    C("path-wiggle-frequency-negative", (*PLAN, "--path", "{out}", "--wiggle-amplitude-mm", "1", "--wiggle-frequency-hz=-2"), "--wiggle-frequency-hz: expected a frequency > 0"),
+    C("path-wiggle-inf", (*PLAN, "--path", "{out}", "--wiggle-amplitude-mm", "inf", "--wiggle-frequency-hz", "2"), "--wiggle-amplitude-mm: expected a finite number"),
+    # ---- report and figures
+    C("report-trials-negative", (*REPORT, "--trials=-1"), "--trials: expected an integer >= 1"),
+    C("report-trials-text", (*REPORT, "--trials", "many"), "--trials: expected an integer, got 'many'"),
+    C("report-mujoco-trials-negative", (*REPORT, "--mujoco-trials=-3"), "--mujoco-trials: expected an integer >= 0"),
+    C("report-seed-text", (*REPORT, "--seed", "x"), "--seed: expected an integer, got 'x'"),
+    C("report-output-missing-folder", (*REPORT, "-o", "{missing}.html"), "--output: expected a path in an existing folder"),
+    C("report-output-exists", (*REPORT, "-o", "{dir}/r.html"), "--output: {dir}/r.html: output file exists already", existing=("r.html",)),
+    C("report-mu-absurd", (*REPORT, "--mu-contact", "50"), "--mu-contact: expected a friction coefficient from 0 to 10"),
+    C("report-bad-part", ("report", "{file}", *REPORT[2:]), "com_mm: expected a centre of mass strictly inside the outline", SQUARE + "com_mm: [60, 20]\n"),
+    C("figures-out-is-a-file", ("figures", "--out", "{out}"), "--out: expected a folder", existing=("out.json",)),
+    C("figures-examples-missing", ("figures", "--out", "{dir}/figs", "--examples", "{missing}"), "--examples: expected a folder with parts/ and tools/"),
     # ---- part files (through pushplan plan)
     C("part-nan-vertex", PLAN_PART, "outline_mm.1.1: expected a finite number", SQUARE.replace("[50, 0]", "[50, .nan]") + "com_mm: [25, 20]\n"),
     C("part-inf-vertex", PLAN_PART, "outline_mm.2.0: expected a finite number", SQUARE.replace("[50, 40]", "[.inf, 40]") + "com_mm: [25, 20]\n"),
@@ -182,6 +202,8 @@ CASES: list[Case] = [
     C("part-hole-over-edge", PLAN_PART, "mass.holes[0]: expected a hole inside the outline (its whole disc)", BODY + "  holes: [{center_mm: [2, 20], radius_mm: 5}]\n"),
     C("part-holes-overlap", PLAN_PART, "mass.holes[1]: expected a hole that does not overlap hole 0", BODY + "  holes: [{center_mm: [20, 20], radius_mm: 5}, {center_mm: [22, 20], radius_mm: 5}]\n"),
     C("part-density-negative", PLAN_PART, "mass.body.areal_density_g_per_mm2: expected a number > 0", SQUARE + "mass:\n  body: {areal_density_g_per_mm2: -1}\n"),
+    C("part-mass-overflow", PLAN_PART, "mass: expected masses and a density whose total and moments are finite numbers, got inf", SQUARE + "mass:\n  body: {areal_density_g_per_mm2: 1.7e308}\n"),
+    C("part-weights-overflow", PLAN_PART, "mass: expected masses and a density whose total and moments are finite numbers", BODY + "  weights: [{position_mm: [25, 20], mass_g: 1.7e308}, {position_mm: [20, 20], mass_g: 1.7e308}]\n"),
     C("part-schema-version", PLAN_PART, "schema_version: expected schema version 1, got 2", SQUARE + "com_mm: [25, 20]\nschema_version: 2\n"),
     C("part-corner-negative", PLAN_PART, "corner: expected a number >= 0, got -1", SQUARE + "com_mm: [25, 20]\ncorner: -1\n"),
     C("part-corner-bool", PLAN_PART, "corner: expected an integer, got True", SQUARE + "com_mm: [25, 20]\ncorner: true\n"),
