@@ -54,10 +54,12 @@ def bench_vectorised(n_loop: int, n_batch: int) -> None:
     print(f"[1] {n_loop} pushes: per-push loop {t_loop:.2f} s, vectorised {t_vec:.3f} s, "
           f"ratio {t_loop / t_vec:.0f}x; max |Δθ| between them {math.degrees(diff):.1e}°")
     big = _row5_scenes(n_batch, 2)
-    tracemalloc.start()
     t0 = time.perf_counter()
     out = simulate_batch(big, record=False)
     t_big = time.perf_counter() - t0
+    # Memory in a second run of the same call (tracing slows numpy down).
+    tracemalloc.start()
+    simulate_batch(big, record=False)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
