@@ -54,17 +54,20 @@ def bench_vectorised(n_loop: int, n_batch: int) -> None:
     print(f"[1] {n_loop} pushes: per-push loop {t_loop:.2f} s, vectorised {t_vec:.3f} s, "
           f"ratio {t_loop / t_vec:.0f}x; max |Δθ| between them {math.degrees(diff):.1e}°")
     big = _row5_scenes(n_batch, 2)
+    p0 = time.process_time()
     t0 = time.perf_counter()
     out = simulate_batch(big, record=False)
     t_big = time.perf_counter() - t0
+    cpu_big = time.process_time() - p0
     # Memory in a second run of the same call (tracing slows numpy down).
     tracemalloc.start()
     simulate_batch(big, record=False)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(f"[2] {n_batch} pushes in one call: {t_big:.2f} s, {1e3 * t_big / n_batch:.2f} ms "
-          f"per push, {n_batch / t_big:.0f} pushes/s on one core; steps per push "
+    print(f"[2] {n_batch} pushes in one call: {t_big:.2f} s wall ({cpu_big:.2f} s CPU), "
+          f"{1e3 * t_big / n_batch:.2f} ms per push, {n_batch / t_big:.0f} pushes/s on one "
+          f"core ({n_batch / cpu_big:.0f} per CPU second); steps per push "
           f"{out.steps.mean():.0f} (max {out.steps.max()}); peak traced memory "
           f"{peak / 2**20:.0f} MiB, max RSS {rss:.0f} MiB; per-push loop "
           f"{1e3 * t_loop / n_loop:.1f} ms per push -> {t_loop / n_loop / (t_big / n_batch):.0f}x")
@@ -137,11 +140,17 @@ def bench_monte_carlo(trials: int, workers: int, sample: int) -> None:
     nominal = corner_scene(ROW5, TOOL5, math.radians(50.0), push_distance=150.0,
                            clearance=15.0)
     unc = Uncertainty(3.0, 3.0, math.radians(15.0))
+    c0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    p0 = time.process_time()
     t0 = time.perf_counter()
     r = monte_carlo(nominal, unc, trials=trials, seed=7, workers=workers, progress=False)
     wall = time.perf_counter() - t0
+    c1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (c1.ru_utime + c1.ru_stime - c0.ru_utime - c0.ru_stime) + \
+        (time.process_time() - p0)
     print(f"[5] Monte Carlo of {trials} pushes (Table I row 5, ±3 mm, ±3 mm, ±15°) on "
-          f"{workers} worker(s): {wall:.2f} s wall; valid {r.valid}, success "
+          f"{workers} worker(s): {wall:.2f} s wall, {cpu:.1f} s CPU (= {cpu / workers:.2f} s "
+          f"wall on {workers} free cores); valid {r.valid}, success "
           f"{r.success_rate:.3f}, θ_final {math.degrees(r.theta_final.mean):.4f}° "
           f"(range {math.degrees(r.theta_final.range):.2e}°), push distance median "
           f"{r.push_distance.median:.1f} / p99 {r.push_distance.p99:.1f} / max "

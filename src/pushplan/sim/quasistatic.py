@@ -19,8 +19,11 @@ and T_k (tangent), the normal forces λ_k and the tangential forces φ_k. Each c
 one mode: ``none`` (λ = φ = 0), ``slide`` (A_k·Δq = b_k, the finger closes the gap exactly;
 φ_k = −μ_c λ_k sign(slip), or the smooth law −μ_c λ_k s/sqrt(s² + z²) of a wiggling
 finger with vertical travel z over the step) or ``stick`` (A_k·Δq = b_k and no slip). The
-smooth system is solved by Newton's method, the modes by an active-set iteration (a
-complementarity problem with at most two contacts), for M pushes at once with numpy.
+contact geometry is taken at the end of the step (implicit; its geometric stiffness is in
+the Jacobian), the friction laws use the BDF2 velocity where the modes stay. The smooth
+system is solved by Newton's method with a line search, the modes by an active-set
+iteration (a complementarity problem with at most two contacts), for M pushes at once with
+numpy. The step size follows the part's turning and its rate of change (see the docs).
 """
 
 from __future__ import annotations
