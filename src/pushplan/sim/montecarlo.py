@@ -273,8 +273,8 @@ def monte_carlo(scene: PushScene, uncertainty: Uncertainty | Sequence[float], *,
     workers : int, optional
         Processes (default: the number of cores); 1 runs in this process.
     chunk_size : int, optional
-        Pushes simulated together by one vectorised call (default: about a quarter of the
-        trials per worker, at most 2,500).
+        Pushes simulated together by one vectorised call (default: half of the trials per
+        worker, at most 5,000; larger chunks spend less time outside numpy).
     settings : SimSettings, optional
     resolution : (δx, δy, δθ)
         Cells of the part entropy.
@@ -296,7 +296,7 @@ def monte_carlo(scene: PushScene, uncertainty: Uncertainty | Sequence[float], *,
     kind = _pressure_key(pressure)
     scenes = sample_scenes(scene, unc, trials, seed, pressure=kind, wiggle=wiggle)
     n = len(scenes)
-    size = chunk_size or int(min(2500, max(16, math.ceil(n / (4 * n_workers)))))
+    size = chunk_size or int(min(5000, max(16, math.ceil(n / (2 * n_workers)))))
     if size < 1:
         raise InputError("chunk_size", chunk_size, "a chunk size >= 1")
     parts = list(_chunks(scenes, size))
