@@ -88,9 +88,10 @@ def main() -> None:
         d1, _ = spread(FIG14, mu9, w)
         d2, _ = spread(FIG14, 0.4, w)
         print(f"| {amp:g} | {2 * math.pi * amp / SPEED:.3f} | {d1:.3f}° | {d2:.3f}° |")
+    amps = {}
     for mu in (mu9, 0.4):
-        amp = solve(lambda a, mu=mu: -spread(FIG14, mu, Wiggle(a, 1.0))[0], 0.01, 2.0,
-                    -0.6, log=True)
+        amp = amps[mu] = solve(lambda a, mu=mu: -spread(FIG14, mu, Wiggle(a, 1.0))[0], 0.01,
+                               2.0, -0.6, log=True)
         print(f"\nμ_c = {mu:.3f}: Δϑ_f = 0.6° at an amplitude of {amp:.3f} mm at 1 Hz "
               f"(peak vertical speed {2 * math.pi * amp:.2f} mm/s = "
               f"{2 * math.pi * amp / SPEED:.3f} × the push speed)")
@@ -103,7 +104,7 @@ def main() -> None:
 
         out = Path(args.plot)
         s13 = _scenes(FIG13, mu9, None)
-        s14 = _scenes(FIG14, mu9, Wiggle(0.5, 1.0))
+        s14 = _scenes(FIG14, mu9, Wiggle(amps[mu9], 1.0))
         o13, o14 = simulate_pushes(s13), simulate_pushes(s14)
         save_figure(plot_fig13_14((s13, o13), (s14, o14)), out / "fig13_14.png", force=True)
         animate_push(s13[0], o13[0], out / "push.gif", force=True)
