@@ -12,11 +12,11 @@ import sys
 from collections.abc import Sequence
 
 from ..errors import PushplanError
-from . import analyze, figures, plan, report, reproduce
+from . import analyze, figures, plan, report, reproduce, simulate
 
 __all__ = ["main"]
 
-_MODULES = (analyze, reproduce, plan, figures, report)
+_MODULES = (analyze, reproduce, plan, simulate, figures, report)
 
 
 class _Parser(argparse.ArgumentParser):
