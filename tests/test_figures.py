@@ -22,6 +22,7 @@ NAMES = {
     "7": "fig07-final-orientation",
     "8": "fig08-stage3",
     "9-10": "fig09-10-failure-and-better-tool",
+    "11": "fig11-friction-cones",
     "12": "fig12-wiggle-friction",
     "13": "fig13-simple-push",
     "14": "fig14-wiggle-push",
@@ -168,6 +169,13 @@ def test_figs9_10_failure_and_the_better_tool(figures):
     assert f10["_d"] < 1e-6 < f9["_d"]
 
 
+def test_figure_names_match_the_figures(figures):
+    from pushplan.figures import FIGURE_NAMES
+
+    out, _ = figures
+    assert sorted(f"{n}.png" for n in FIGURE_NAMES) == sorted(p.name for p in out.glob("*.png"))
+
+
 def test_figures_refuses_to_overwrite(figures, capsys):
     out, _ = figures
     assert main(["figures", "--out", str(out)]) == 2
@@ -226,3 +234,74 @@ def test_figs13_14_wiggling_removes_the_spread(figures):
     assert max(abs(t) for t in f14["final_theta_deg"]) < 1.0
     assert f14["spread_deg"] < 1.0 < f13["spread_deg"]
     assert f14["spread_deg"] < f13["spread_deg"] / 5
+    # Without wiggling each part stops inside the rest interval of eq. (17) (Fig. 11, the
+    # same part, tool and μ_c): in the world θ = ϑ − ϑ_f, since ω = 0.
+    lo, hi = data["11"]["interval_deg"]
+    tf = data["11"]["theta_f_deg"]
+    for t in f13["final_theta_deg"]:
+        assert lo - tf - 0.5 <= t <= hi - tf + 0.5
+
+
+def _brute_lines(theta, alpha, n, m, mu, grid=401):
+    """u and v (Fig. 11) by brute force: contact forces a(n_M + s μ t_M) and b(n_N + w μ t_N)
+    over a grid of s, w in [-1, 1] with a, b >= 0 and F_M + F_N = ŷ; the range of the moment
+    M × F_M + N × F_N (= the CoM's x at rest)."""
+    nm = np.array([-math.sin(theta), math.cos(theta)])
+    nn = np.array([math.sin(theta + alpha), -math.cos(theta + alpha)])
+    tm, tn = np.array([-nm[1], nm[0]]), np.array([-nn[1], nn[0]])
+    s = np.linspace(-1, 1, grid)
+    dm = nm[None, :] + mu * s[:, None] * tm[None, :]
+    dn = nn[None, :] + mu * s[:, None] * tn[None, :]
+    d1, d2 = dm[:, None, :], dn[None, :, :]
+    det = d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0]
+    a = (0 * d2[..., 1] - 1 * d2[..., 0]) / det
+    b = (d1[..., 0] * 1 - d1[..., 1] * 0) / det
+    mom = a * (m[0] * d1[..., 1] - m[1] * d1[..., 0]) + b * (n[0] * d2[..., 1] - n[1] * d2[..., 0])
+    ok = (a >= 0) & (b >= 0)
+    vals = list(mom[ok])
+    # One finger alone carries ŷ where ŷ lies inside its cone: the moment is its x.
+    for p, nrm in ((m, nm), (n, nn)):
+        if nrm[1] > 0 and abs(nrm[0]) <= mu * nrm[1] + 1e-12 or \
+                math.atan2(abs(nrm[0]), nrm[1]) <= math.atan(mu):
+            vals.append(p[0])
+    return min(vals), max(vals)
+
+
+def test_fig11_lines_u_v_by_brute_force(figures):
+    _, data = figures
+    d = data["11"]
+    alpha = math.radians(d["alpha_deg"])
+    n, m = np.array(d["finger_n_mm"]), np.array(d["finger_m_mm"])
+    mu = d["mu_contact"]
+    assert mu == 0.3
+    th = np.radians(d["theta_deg"])
+    for k in range(0, len(th), 20):
+        u, v = _brute_lines(th[k], alpha, n, m, mu)
+        assert d["u_mm"][k] == pytest.approx(u, abs=0.05)
+        assert d["v_mm"][k] == pytest.approx(v, abs=0.05)
+    # The CoM's x is eq. (12) again; the rest interval holds ϑ_f and ends where the CoM
+    # crosses u or v (brute force, to the grid's accuracy).
+    com = np.array(d["com_part_mm"])
+    lo, hi = np.radians(d["interval_deg"])
+    assert lo < math.radians(d["theta_f_deg"]) < hi
+    for end in (lo, hi):
+        c = np.array(independent_com_x(end, alpha, com, n, m))
+        u, v = _brute_lines(end, alpha, n, m, mu)
+        assert min(abs(c - u), abs(v - c)) < 0.05
+    # In the middle of the interval the CoM lies strictly between u and v.
+    mid = 0.5 * (lo + hi)
+    u, v = _brute_lines(mid, alpha, n, m, mu)
+    assert u < independent_com_x(mid, alpha, com, n, m) < v
+    sh = d["shown"]
+    assert sh["theta_deg"] == pytest.approx(d["interval_deg"][1])
+    assert sh["com_mm"][0] == pytest.approx(sh["v_mm"], abs=1e-6) or \
+        sh["com_mm"][0] == pytest.approx(sh["u_mm"], abs=1e-6)
+
+
+def independent_com_x(theta, alpha, com, n, m):
+    """ᴳT_x at ϑ from the facet lines' intersection (as tests/_independent.py does for y)."""
+    um = np.array([math.cos(theta), math.sin(theta)])
+    un = np.array([math.cos(theta + alpha), math.sin(theta + alpha)])
+    s, _ = np.linalg.solve(np.column_stack([um, -un]), m - n)
+    c = m - s * um
+    return float(c[0] + com[0] * um[0] - com[1] * um[1])

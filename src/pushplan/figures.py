@@ -13,6 +13,7 @@ Fig. 7    the final orientation of two different parts: the CoM on the push line
           through the ICR
 Fig. 8    ᴳT(ϑ) and ᴳT_y(ϑ) of Table I's middle row at its γ of eq. (16)
 Figs. 9–10  a corner with no minimum at γ = 0, and the same corner at its γ of eq. (16)
+Fig. 11   the friction cones at the contacts, the lines u and v, the rest interval (eq. 17)
 Fig. 12   the friction at a contact wiggled vertically: its in-plane share over a period
 Fig. 13   Table I's middle row pushed from three orientations with finger friction
 Fig. 14   the same with the fingers wiggled
@@ -38,7 +39,7 @@ from .errors import InputError
 from .geometry import rotate
 
 __all__ = ["PaperFigure", "default_examples", "figure_4", "figure_7", "figure_8",
-           "figures_9_10", "figure_12", "figure_13", "figure_14", "wiggle_friction",
+           "figures_9_10", "figure_11", "figure_12", "figure_13", "figure_14", "wiggle_friction",
            "paper_figures", "write_figures", "FIGURE_PARTS"]
 
 #: The example parts (file names under ``examples/parts``) each figure is drawn from.
@@ -47,6 +48,7 @@ FIGURE_PARTS = {
     "7": ("paper-alpha90-row5.yaml", "paper-alpha60-row2.yaml"),
     "8": ("paper-alpha90-row5.yaml",),
     "9-10": ("paper-alpha90-row6.yaml",),
+    "11": ("paper-alpha90-row5.yaml",),
     "13-14": ("paper-alpha90-row5.yaml",),
 }
 #: The tool file (under ``examples/tools``) of every figure: Table I's tool.
@@ -342,13 +344,67 @@ def figure_12(examples: str | os.PathLike[str] | None = None) -> PaperFigure:
                        "faster.", data, draw)
 
 
+#: Fig. 11's finger friction (as Fig. 4's).
+FIG11_MU = 0.3
+
+
+def figure_11(examples: str | os.PathLike[str] | None = None) -> PaperFigure:
+    """Fig. 11: the friction cones at the two contacts and the lines u and v (eq. 17).
+
+    Table I's middle row at its γ with μ_c = 0.3: the part may rest wherever its CoM lies
+    between u and v (:func:`pushplan.mechanics.friction.friction_ambiguity`); drawn at the
+    upper end of the rest interval, where the CoM crosses v.
+    """
+    from .mechanics.friction import contact_normals, friction_ambiguity
+    from .mechanics.stage3 import com_path, vertex_position
+    from .planning import _icr
+
+    ex = _examples(examples)
+    part_file = FIGURE_PARTS["11"][0]
+    spec, tool, pc, rot = _figure_corner(ex, part_file)
+    tl = tool.tool.rotated(rot.gamma)
+    fa = friction_ambiguity(pc.corner, tl, FIG11_MU)
+    lo, hi = fa.domain
+    th = np.linspace(lo, hi, 181)
+    u, v = fa.lines(th)
+    tx = com_path(th, fa.alpha, fa.com_part, fa.finger_n, fa.finger_m)[:, 0]
+    show = fa.interval[1]
+    n_m, n_n = contact_normals(show, fa.alpha)
+    c = vertex_position(show, fa.alpha, fa.finger_n, fa.finger_m)
+    outline = rotate(pc.to_part_frame(spec.part.vertices), show) + c
+    us, vs = fa.lines(show)
+    icr = _icr(np.asarray(show), fa.alpha, np.asarray(fa.finger_n), np.asarray(fa.finger_m))
+    com = com_path(show, fa.alpha, fa.com_part, fa.finger_n, fa.finger_m)
+    data = {"part": part_file, "tool": FIGURE_TOOL, "corner_index": pc.source_index,
+            "alpha_deg": math.degrees(fa.alpha), "com_part_mm": list(fa.com_part),
+            "gamma_deg": math.degrees(fa.gamma), "finger_n_mm": list(fa.finger_n),
+            "finger_m_mm": list(fa.finger_m), "mu_contact": fa.mu_contact,
+            "theta_f_deg": math.degrees(fa.theta_f), "interval_deg": _deg(fa.interval),
+            "width_deg": math.degrees(fa.width), "domain_deg": _deg(fa.domain),
+            "theta_deg": _deg(th), "u_mm": u.tolist(), "v_mm": v.tolist(),
+            "com_x_mm": tx.tolist(),
+            "shown": {"theta_deg": math.degrees(show), "u_mm": float(us), "v_mm": float(vs),
+                      "normal_m": n_m.tolist(), "normal_n": n_n.tolist(),
+                      "vertex_mm": c.tolist(), "com_mm": com.tolist(), "icr_mm": icr.tolist(),
+                      "outline_mm": outline.tolist()}}
+
+    def draw() -> Any:
+        return fa.plot(show)
+
+    return PaperFigure("11", "fig11-friction-cones",
+                       "The forces acting on the object during pushing by fingers with "
+                       "friction: the friction cones at N and M and the lines u and v; the "
+                       "part may rest wherever its centre of mass lies between them (eq. 17).",
+                       data, draw)
+
+
 #: Figs. 13–14: the initial orientations of the part in the tool frame (the paper's), the
 #: push distance (mm), the finger friction, and the wiggle of Fig. 14 (amplitude mm, Hz).
 FIG13_STARTS_DEG = (20.0, 44.0, 81.0)
 FIG14_STARTS_DEG = (23.0, 67.0, 87.0)
 FIG13_DISTANCE = 150.0
 FIG13_MU = 0.3
-FIG14_WIGGLE = (1.0, 5.0)
+FIG14_WIGGLE = (3.0, 1.0)
 
 
 def _start_scene(part: Any, pc: Any, tool: Any, region: Any, theta0: float, tool_start: Any,
@@ -390,12 +446,16 @@ def _push_runs(examples: str | os.PathLike[str] | None, starts_deg: tuple[float,
     scenes = [_start_scene(spec.part, pc, tl, region, math.radians(a), g,
                            distance=FIG13_DISTANCE, mu=FIG13_MU, wiggle=wiggle)
               for a in starts_deg]
-    if engine == "mujoco":
+    if engine == "quasistatic":
+        from .sim.quasistatic import simulate_pushes
+
+        outs = simulate_pushes(scenes, record=False)
+    elif engine == "mujoco":
         from .sim.mujoco import MujocoSettings, run_pushes
 
         outs = run_pushes(scenes, MujocoSettings(speed=50.0), progress=False)
     else:
-        raise InputError("engine", engine, "'mujoco'")
+        raise InputError("engine", engine, "'quasistatic' or 'mujoco'")
     finals = [math.degrees(o.final_pose.theta) for o in outs]
     data = {"part": part_file, "tool": FIGURE_TOOL, "engine": engine,
             "corner_index": pc.source_index, "gamma_deg": math.degrees(rot.gamma),
@@ -416,17 +476,24 @@ def _pose_deg(p: Any) -> dict[str, float]:
     return {"x_mm": p.x, "y_mm": p.y, "theta_deg": math.degrees(p.theta)}
 
 
+def _draw_runs(scenes: list[Any], outs: list[Any], title: str) -> Any:
+    from .plotting import plot_push_outcomes, pyplot
+
+    fig, ax = pyplot().subplots(figsize=(7, 6))
+    plot_push_outcomes(scenes, outs, ax, title=title)
+    fig.tight_layout()
+    return fig
+
+
 def figure_13(examples: str | os.PathLike[str] | None = None, *,
-              engine: str = "mujoco") -> PaperFigure:
+              engine: str = "quasistatic") -> PaperFigure:
     """Fig. 13: a simple push (no wiggle) of Table I's middle row from the paper's three
     orientations, 20°, 44° and 81°, with finger friction: the final orientations spread."""
-    data, scenes, outs, part = _push_runs(examples, FIG13_STARTS_DEG, None, engine)
+    data, scenes, outs, _ = _push_runs(examples, FIG13_STARTS_DEG, None, engine)
 
     def draw() -> Any:
-        from .plotting import plot_push_runs
-
-        return plot_push_runs(part, scenes, outs, title="Fig. 13: simple pushing, "
-                              f"μ_c = {FIG13_MU:g}, Δϑ_f = {data['spread_deg']:.1f}°")
+        return _draw_runs(scenes, outs, f"Fig. 13: simple pushing, μ_c = {FIG13_MU:g} "
+                          f"({engine})")
 
     return PaperFigure("13", "fig13-simple-push",
                        "Simple pushing operation: three initial positions, pushed without "
@@ -435,18 +502,16 @@ def figure_13(examples: str | os.PathLike[str] | None = None, *,
 
 
 def figure_14(examples: str | os.PathLike[str] | None = None, *,
-              engine: str = "mujoco") -> PaperFigure:
+              engine: str = "quasistatic") -> PaperFigure:
     """Fig. 14: the same push with the fingers wiggled (§II-C), from 23°, 67° and 87°."""
     from .sim.scene import Wiggle
 
-    data, scenes, outs, part = _push_runs(examples, FIG14_STARTS_DEG, Wiggle(*FIG14_WIGGLE),
-                                          engine)
+    data, scenes, outs, _ = _push_runs(examples, FIG14_STARTS_DEG, Wiggle(*FIG14_WIGGLE),
+                                       engine)
 
     def draw() -> Any:
-        from .plotting import plot_push_runs
-
-        return plot_push_runs(part, scenes, outs, title="Fig. 14: pushing with wiggling, "
-                              f"Δϑ_f = {data['spread_deg']:.2f}°")
+        return _draw_runs(scenes, outs, f"Fig. 14: pushing with wiggling, μ_c = {FIG13_MU:g} "
+                          f"({engine})")
 
     return PaperFigure("14", "fig14-wiggle-push",
                        "Improving positioning accuracy by pushing with wiggling: the same "
@@ -456,7 +521,11 @@ def figure_14(examples: str | os.PathLike[str] | None = None, *,
 
 #: Every figure function, in the paper's order.
 FIGURES: tuple[Callable[..., PaperFigure], ...] = (figure_4, figure_7, figure_8, figures_9_10,
-                                                   figure_12, figure_13, figure_14)
+                                                   figure_11, figure_12, figure_13, figure_14)
+#: The file stems of :data:`FIGURES`, in the same order (checked before anything is drawn).
+FIGURE_NAMES = ("fig04-capture-region", "fig07-final-orientation", "fig08-stage3",
+                "fig09-10-failure-and-better-tool", "fig11-friction-cones",
+                "fig12-wiggle-friction", "fig13-simple-push", "fig14-wiggle-push")
 
 
 def paper_figures(examples: str | os.PathLike[str] | None = None) -> list[PaperFigure]:
@@ -478,12 +547,14 @@ def write_figures(out: str | os.PathLike[str], *, force: bool = False,
     folder = Path(out)
     if folder.exists() and not folder.is_dir():
         raise InputError("--out", str(out), "a folder")
+    names = [f.name for f in figures] if figures is not None else list(FIGURE_NAMES)
+    if folder.is_dir():
+        for name in names:
+            check_output_path(folder / f"{name}.png", force=force, field="--out")
+            check_output_path(folder / f"{name}.json", force=force, field="--out")
     figs = figures if figures is not None else paper_figures(examples)
     folder.mkdir(parents=True, exist_ok=True)
     targets = [(f, folder / f"{f.name}.png", folder / f"{f.name}.json") for f in figs]
-    for _, png, js in targets:
-        check_output_path(png, force=force, field="--out")
-        check_output_path(js, force=force, field="--out")
     written: list[Path] = []
     for f, png, js in targets:
         save_figure(f.draw(), png, force=force, field="--out")

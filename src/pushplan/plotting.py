@@ -39,7 +39,6 @@ __all__ = [
     "plot_push_world",
     "plot_rest_pose",
     "plot_wiggle_friction",
-    "plot_push_runs",
     "plot_monte_carlo",
     "save_plan_figures",
     "check_figure_path",
@@ -327,44 +326,6 @@ def plot_wiggle_friction(data: dict[str, Any]) -> Any:
     fig.suptitle("Fig. 12: the forces at a contact with friction, fingers wiggled", fontsize=10)
     fig.tight_layout()
     return fig
-
-
-def plot_push_runs(part: Part, scenes: Any, outcomes: Any, *, title: str = "") -> Any:
-    """Figs. 13–14: simulated pushes of one part, numbered, in the world; returns the Figure.
-
-    Each run's part at its start (thin) and at its end (filled), the tool's fingers at the
-    start, and the push direction.
-    """
-    from .geometry import Pose
-
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(7, 6))
-    v = part.vertices
-    closed = np.vstack([v, v[:1]])
-    for k, (sc, out) in enumerate(zip(scenes, outcomes, strict=True)):
-        col = f"C{k}"
-        a = sc.part_pose.apply(closed)
-        b = Pose(out.final_pose.x, out.final_pose.y, out.final_pose.theta).apply(closed)
-        ax.plot(a[:, 0], a[:, 1], color=col, lw=1)
-        ax.fill(b[:, 0], b[:, 1], color=col, alpha=0.18)
-        ax.plot(b[:, 0], b[:, 1], color=col, lw=1.2,
-                label=f"{k + 1}: final {math.degrees(out.final_pose.theta):.2f}°")
-        t = sc.part_pose.apply(np.asarray(part.com))
-        ax.annotate(str(k + 1), _xy(t), color=col, fontsize=11, ha="center", va="center")
-    sc0 = scenes[0]
-    f0 = sc0.fingers_world(0.0)
-    ax.plot(f0[:, 0], f0[:, 1], "ko", ms=5)
-    ax.plot(f0[:, 0], f0[:, 1], "k-", lw=2)
-    d = sc0.push_distance
-    e = f0.mean(axis=0) + 0.35 * d * np.array([math.cos(sc0.push_direction),
-                                               math.sin(sc0.push_direction)])
-    ax.annotate("", xy=_xy(e), xytext=_xy(f0.mean(axis=0)),
-                arrowprops={"arrowstyle": "->", "color": "k", "lw": 1.5})
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.set_xlabel("x [mm]")
-    ax.set_ylabel("y [mm]")
-    ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=8, loc="best")
 
 
 def plot_friction_ambiguity(r: FrictionAmbiguity, theta: float | None = None) -> Any:
