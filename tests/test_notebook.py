@@ -109,3 +109,16 @@ def test_capture_region_plot_and_png():
     w, h = _png_size(reg._repr_png_())
     assert w > 300 and h > 200
     matplotlib.pyplot.close("all")
+
+
+def test_monte_carlo_result_repr_html(plan):
+    from pushplan.report import own_monte_carlo
+
+    res = own_monte_carlo(plan, PART, 6, 1)
+    t = _Table()
+    t.feed(res._repr_html_())
+    html = res._repr_html_()
+    assert "<table" in html and "quasistatic" in html
+    # H0 = log2 of the box over the cells: ±2 mm, ±2 mm, ±5° in 0.1 mm, 0.1 mm, 0.1°.
+    assert f"{math.log2(40 * 40 * 100):.1f} bits" in html
+    assert res.trials == 6

@@ -57,7 +57,7 @@ class _Refs(HTMLParser):
 def _report(tmp_path: Path, part: Path, tool: Path = TOOL, extra=()) -> Path:
     out = tmp_path / f"{part.stem}.html"
     assert main(["report", str(part), "--tool", str(tool), "--pose", "100,50,0",
-                 "--uncertainty", "1,1,2", "--trials", "8", "--mujoco-trials", "2",
+                 "--uncertainty", "1,1,2", "--trials", "4", "--mujoco-trials", "1",
                  "-o", str(out), *extra]) == 0
     return out
 
@@ -96,14 +96,17 @@ def test_report_renders_in_chromium(tmp_path, browser, part):
     assert cell.startswith(f"vertex {plan['corner_index']} ")
     width = browser.evaluate("document.documentElement.scrollWidth")
     assert width <= 1100  # no horizontal scrolling at the window's width
-    # The Monte Carlo table: MuJoCo's two pushes, and the part entropy before the push of a
-    # pose uniform on ±1 mm, ±1 mm, ±2° in cells of 0.1 mm, 0.1 mm, 0.1°: log2(20·20·40).
+    # The Monte Carlo table: 4 own pushes and one in MuJoCo, and the part entropy before the
+    # push of a pose uniform on ±1 mm, ±1 mm, ±2° in cells of 0.1 mm, 0.1 mm, 0.1°:
+    # log2(20·20·40).
     mc = browser.evaluate("[...document.querySelectorAll('table.mc tr')].map("
                           "r => [...r.cells].map(c => c.textContent))")
     head, rows = mc[0], {r[0]: dict(zip(mc[0], r, strict=True)) for r in mc[1:]}
-    assert "entropy before" in head and "mujoco" in rows
-    assert rows["mujoco"]["pushes"] == "2"
-    assert rows["mujoco"]["entropy before"] == f"{math.log2(20 * 20 * 40):.1f} bits"
+    assert "entropy before" in head and {"quasistatic", "mujoco"} <= set(rows)
+    assert rows["quasistatic"]["pushes"] == "4" and rows["mujoco"]["pushes"] == "1"
+    for engine in ("quasistatic", "mujoco"):
+        assert rows[engine]["entropy before"] == f"{math.log2(20 * 20 * 40):.1f} bits"
+    assert len(images) >= 6  # and Fig. 11, the Monte Carlo plot
 
 
 @pytest.mark.browser

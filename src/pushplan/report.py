@@ -29,7 +29,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .tool import Tool
 
 __all__ = ["plan_rows", "plan_table_html", "report_html", "write_report", "Section",
-           "EngineRuns", "mujoco_runs"]
+           "EngineRuns", "own_monte_carlo", "mujoco_monte_carlo", "monte_carlo_table_html"]
 
 _CSS = """
 :root { --ok: #1a7f37; --warn: #9a6700; --bad: #cf222e; --muted: #57606a; --line: #d0d7de; }
@@ -263,6 +263,17 @@ def _path_section(plan: PushPlan, part: Part) -> Section:
     return Section("path", "The robot path", body)
 
 
+def _fig11(plan: PushPlan, part: Part, tool: Tool) -> Any:
+    """Fig. 11 for the plan's corner, γ and μ_c (the effective corner for round fingers)."""
+    from .mechanics.friction import friction_ambiguity
+
+    pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
+    # A 0.5° scan (its ends refined by Brent) finds the interval as well, 15 times faster.
+    fa = friction_ambiguity(pc.corner, tool.rotated(plan.gamma), plan.mu_contact,
+                            scan_step=math.radians(0.5))
+    return fa.plot()
+
+
 def _download_section(plan: PushPlan) -> Section:
     from .planning import plan_to_json
 
@@ -277,103 +288,83 @@ def _download_section(plan: PushPlan) -> Section:
     return Section("download", "The plan as JSON", body)
 
 
-#: Cells (δx, δy, δθ) of the part entropy: 0.1 mm, 0.1 mm, 0.1°.
-ENTROPY_RESOLUTION = (0.1, 0.1, math.radians(0.1))
 #: MuJoCo's push speed in the report's Monte Carlo (mm/s; see docs/mujoco.md).
 MUJOCO_SPEED = 50.0
 
 
 @dataclass(frozen=True)
 class EngineRuns:
-    """Monte Carlo pushes of one engine from poses drawn uniformly from the uncertainty box.
+    """Per-push results of one engine's Monte Carlo (for the scatter plot).
 
     Attributes
     ----------
     engine : str
-    starts : ndarray, shape (n, 3)
-        The drawn start poses (x, y, θ) of the part's frame B.
-    finals : ndarray, shape (n, 3)
-        The final poses (x, y, θ) of B.
-    com : ndarray, shape (n, 2)
-        The final CoM positions.
+    starts, finals : ndarray, shape (n, 3)
+        The start and final poses (x, y, θ) of the part's frame B.
     success : ndarray of bool, shape (n,)
-    settle : ndarray, shape (n,)
-        Tool travel until the part settled (NaN: not within the push).
     """
 
     engine: str
     starts: Any
     finals: Any
-    com: Any
     success: Any
-    settle: Any
-
-    def summary(self, uncertainty: tuple[float, float, float],
-                resolution: tuple[float, float, float] = ENTROPY_RESOLUTION) -> dict[str, Any]:
-        """Success rate, spreads and the part entropy before and after (Sanderson [13]).
-
-        Before, the pose is uniform on the box: H₀ = Σ log₂(max(2ε_j, δ_j)/δ_j) bits. After,
-        the final poses (CoM x, y and θ) span the ranges R_j over the trials; the reduction is
-        at least Σ log₂(max(2ε_j, δ_j)/max(R_j, δ_j)) (a uniform spread over the ranges is
-        the most the final entropy can be).
-        """
-        import numpy as np
-
-        ok = np.asarray(self.success, dtype=bool)
-        th = np.degrees(np.asarray(self.finals)[ok, 2])
-        com = np.asarray(self.com)[ok]
-        box = 2.0 * np.asarray(uncertainty, dtype=float)
-        res = np.asarray(resolution, dtype=float)
-        h0 = float(np.sum(np.log2(np.maximum(box, res) / res)))
-        if ok.any():
-            ranges = np.array([np.ptp(com[:, 0]), np.ptp(com[:, 1]),
-                               math.radians(float(np.ptp(th)))])
-            gain = float(np.sum(np.log2(np.maximum(box, res) / np.maximum(ranges, res))))
-        else:
-            ranges = np.full(3, math.nan)
-            gain = math.nan
-        settle = np.asarray(self.settle)[ok]
-        fin = settle[np.isfinite(settle)]
-        return {"engine": self.engine, "trials": int(ok.size),
-                "success_rate": float(ok.mean()) if ok.size else math.nan,
-                "theta_mean_deg": float(np.mean(th)) if th.size else math.nan,
-                "theta_range_deg": float(np.ptp(th)) if th.size else math.nan,
-                "x_range_mm": float(ranges[0]), "y_range_mm": float(ranges[1]),
-                "settle_median_mm": float(np.median(fin)) if fin.size else math.nan,
-                "settled_rate": float(fin.size / settle.size) if settle.size else math.nan,
-                "entropy_initial_bits": h0, "entropy_reduction_bits": gain}
 
 
-def _sample_scenes(scene: Any, uncertainty: tuple[float, float, float], trials: int,
-                   seed: int) -> list[Any]:
-    """The nominal scene with the part's start pose drawn uniformly from the box."""
+def own_monte_carlo(plan: PushPlan, part: Part, trials: int, seed: int) -> Any:
+    """The plan's Monte Carlo in the own quasi-static simulator: start poses uniform on the
+    uncertainty box, a random support pressure distribution per push (condition 4)."""
+    from .sim.montecarlo import monte_carlo
+    from .sim.plan_scene import scene_from_plan
+
+    return monte_carlo(scene_from_plan(plan, part), plan.uncertainty, trials=trials,
+                       seed=seed, pressure="random")
+
+
+def mujoco_monte_carlo(plan: PushPlan, part: Part, trials: int,
+                       seed: int) -> tuple[Any, EngineRuns]:
+    """The same draws of start poses (the seed's first ``trials``) pushed in MuJoCo."""
     from dataclasses import replace
 
     import numpy as np
 
-    from .geometry import Pose
-
-    rng = np.random.default_rng(seed)
-    u = rng.uniform(-1.0, 1.0, size=(trials, 3)) * np.asarray(uncertainty, dtype=float)
-    p0 = scene.part_pose
-    return [replace(scene, part_pose=Pose(p0.x + float(a), p0.y + float(b), p0.theta + float(c)))
-            for a, b, c in u]
-
-
-def mujoco_runs(plan: PushPlan, part: Part, trials: int, seed: int) -> EngineRuns:
-    """``trials`` pushes of ``plan`` in MuJoCo from poses drawn from its uncertainty box."""
-    import numpy as np
-
+    from .sim.montecarlo import DEFAULT_RESOLUTION, Uncertainty, sample_scenes, summarise
     from .sim.mujoco import MujocoSettings, run_pushes
     from .sim.plan_scene import scene_from_plan
 
-    scenes = _sample_scenes(scene_from_plan(plan, part), plan.uncertainty, trials, seed)
-    outs = run_pushes(scenes, MujocoSettings(speed=MUJOCO_SPEED), desc="mujoco")
-    starts = np.array([[s.part_pose.x, s.part_pose.y, s.part_pose.theta] for s in scenes])
-    finals = np.array([[o.final_pose.x, o.final_pose.y, o.final_pose.theta] for o in outs])
+    cfg = MujocoSettings(speed=MUJOCO_SPEED)
+    unc = Uncertainty(*plan.uncertainty)
+    scenes = sample_scenes(scene_from_plan(plan, part), unc, trials, seed)
+    outs = run_pushes(scenes, cfg, desc="mujoco")
+    pose = np.array([[o.final_pose.x, o.final_pose.y, o.final_pose.theta] for o in outs])
     com = np.array([o.final_pose.apply(np.asarray(part.com)) for o in outs])
-    return EngineRuns("mujoco", starts, finals, com, np.array([o.success for o in outs]),
-                      np.array([o.settle_distance for o in outs]))
+    per = {"pose": pose, "com": com, "success": np.array([o.success for o in outs]),
+           "settle": np.array([o.settle_distance for o in outs]),
+           "valid": np.ones(len(outs), dtype=bool)}
+    res = summarise(per, unc, DEFAULT_RESOLUTION, seed=seed, pressure="scene", wiggle=None,
+                    settle_tolerance=cfg.settle_tolerance)
+    starts = np.array([[sc.part_pose.x, sc.part_pose.y, sc.part_pose.theta] for sc in scenes])
+    return replace(res, engine="mujoco"), EngineRuns("mujoco", starts, pose, per["success"])
+
+
+def monte_carlo_table_html(results: Sequence[Any]) -> str:
+    """Monte Carlo results (:class:`pushplan.sim.montecarlo.MonteCarloResult`) as a table."""
+    head = ("engine", "pushes", "success", "final θ mean", "Δθ (range)", "CoM x range",
+            "CoM y range", "settled within", "entropy before", "entropy after",
+            "reduction", "reduction ≥")
+    rows = ['<div class="wide"><table class="mc"><tr>'
+            + "".join(f"<th>{h}</th>" for h in head) + "</tr>"]
+    for r in results:
+        cells = (r.engine, f"{r.valid}", _f(100 * r.success_rate, 0, " %"),
+                 _deg(r.theta_final.mean), _deg(r.theta_final.range),
+                 _f(r.x_final.range, 2, " mm"), _f(r.y_final.range, 2, " mm"),
+                 _f(r.push_distance.median, 0, " mm (median)"),
+                 _f(r.entropy_initial_bits, 1, " bits"), _f(r.entropy_final_bits, 1, " bits"),
+                 _f(r.entropy_bits, 1, " bits"), _f(r.entropy_bound_bits, 1, " bits"))
+        rows.append("<tr>" + "".join(f"<td>{_e(c)}</td>" if k == 0 else
+                                     f'<td class="num">{_e(c)}</td>'
+                                     for k, c in enumerate(cells)) + "</tr>")
+    rows.append("</table></div>")
+    return "".join(rows)
 
 
 def _mujoco_available() -> bool:
@@ -386,45 +377,36 @@ def _mujoco_available() -> bool:
 
 def _simulation_section(plan: PushPlan, part: Part, tool: Tool, trials: int, seed: int,
                         mujoco_trials: int) -> tuple[Section, dict[str, bytes]]:
+    notes: list[str] = []
+    if not math.isfinite(plan.push_distance):
+        return Section("simulation", "Monte Carlo simulation",
+                       '<p class="note">No finite push distance: nothing to simulate.</p>'), {}
+    results = [own_monte_carlo(plan, part, trials, seed)]
     runs: list[EngineRuns] = []
-    notes = ['<p class="note">pushplan\'s own quasi-static simulator is not available in this '
-             "version: no Monte Carlo results from it.</p>"]
-    if mujoco_trials > 0 and _mujoco_available() and math.isfinite(plan.push_distance):
-        runs.append(mujoco_runs(plan, part, mujoco_trials, seed))
+    if mujoco_trials > 0 and _mujoco_available():
+        res, run = mujoco_monte_carlo(plan, part, mujoco_trials, seed)
+        results.append(res)
+        runs.append(run)
     elif mujoco_trials > 0:
         notes.append('<p class="note">MuJoCo is not installed (<code>pip install '
                      "'pushplan[sim]'</code>): no MuJoCo results.</p>")
-    if not runs:
-        return Section("simulation", "Monte Carlo simulation", "".join(notes)), {}
-    sums = [r.summary(plan.uncertainty) for r in runs]
-    head = ("engine", "pushes", "success", "final θ mean", "Δθ (range)", "CoM x range",
-            "CoM y range", "settled within", "entropy before", "entropy reduction ≥")
-    rows = ['<div class="wide"><table class="mc"><tr>'
-            + "".join(f"<th>{h}</th>" for h in head) + "</tr>"]
-    for d in sums:
-        cells = (d["engine"], str(d["trials"]), _f(100 * d["success_rate"], 0, " %"),
-                 _f(d["theta_mean_deg"], 2, "°"), _f(d["theta_range_deg"], 2, "°"),
-                 _f(d["x_range_mm"], 2, " mm"), _f(d["y_range_mm"], 2, " mm"),
-                 _f(d["settle_median_mm"], 0, " mm (median)"),
-                 _f(d["entropy_initial_bits"], 1, " bits"),
-                 _f(d["entropy_reduction_bits"], 1, " bits"))
-        rows.append("<tr>" + "".join(f"<td>{_e(c)}</td>" if k == 0 else
-                                     f'<td class="num">{_e(c)}</td>'
-                                     for k, c in enumerate(cells)) + "</tr>")
-    rows.append("</table></div>")
-    from .plotting import figure_png, plot_monte_carlo
+    body = (monte_carlo_table_html(results) + "".join(notes)
+            + f'<p class="note">Start poses drawn uniformly from the uncertainty box (seed '
+              f"{seed}; MuJoCo pushes the same first draws). The own quasi-static simulator "
+              "draws a random support pressure distribution for every push (condition 4: "
+              f"unknown); MuJoCo pushes at {MUJOCO_SPEED:g} mm/s with the pressure spread "
+              "over the outline (docs/mujoco.md). Success: the corner ends between the "
+              "fingers. Part entropy (Sanderson [13]) in cells of 0.1 mm, 0.1 mm and 0.1°: "
+              "before, uniform over the box; after, the final poses binned (the reduction), "
+              "and a lower bound of the reduction from their ranges (docs/montecarlo.md).</p>")
+    if runs:
+        from .plotting import figure_png, plot_monte_carlo
 
-    png = figure_png(plot_monte_carlo(plan, runs))
-    body = ("".join(rows) + "".join(notes)
-            + f'<p class="note">Start poses drawn uniformly from the uncertainty box '
-              f"(seed {seed}); MuJoCo pushes at {MUJOCO_SPEED:g} mm/s with the support "
-              "pressure spread over the outline (docs/mujoco.md). Success: the corner ends "
-              "between the fingers. The entropy is Sanderson's part entropy in cells of "
-              "0.1 mm, 0.1 mm and 0.1°: before, uniform over the box; the reduction is a "
-              "lower bound from the ranges of the final poses.</p>"
-            + _figure(png, "Monte Carlo final poses",
-                      "Each push's final orientation against its start (left) and the final "
-                      "position of the part's frame against the plan's prediction (right)."))
+        png = figure_png(plot_monte_carlo(plan, runs))
+        body += _figure(png, "Monte Carlo final poses",
+                        "MuJoCo's pushes: each push's final orientation against its start "
+                        "(left) and the final position of the part's frame against the plan's "
+                        "prediction (right).")
     return Section("simulation", "Monte Carlo simulation", body), {}
 
 
@@ -452,6 +434,7 @@ def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "too
     if not isinstance(trials, int) or trials < 1:
         raise InputError("trials", trials, "a number of trials >= 1")
     figs = plan_figures(plan, part, tool)
+    figs["fig11-friction"] = _fig11(plan, part, tool)
     plt = pyplot()
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))
     plot_part(part, a1, pushed=plan.corner_index)
@@ -465,7 +448,13 @@ def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "too
     pngs.update(sim_pngs)
     sections = [_part_section(plan, part, tool, tool_name, pngs.__getitem__),
                 _plan_section(plan), _path_section(plan, part),
-                _figures_section(plan, pngs.__getitem__), sim, _download_section(plan)]
+                _figures_section(plan, pngs.__getitem__, [(
+                    "fig11-friction", "Fig. 11 friction cones",
+                    f"Fig. 11 for corner {plan.corner_index} at μ_c = {plan.mu_contact:g}: the "
+                    "friction cones at the two contacts and the lines u and v (left); the part "
+                    "may rest wherever its CoM lies between them, the orientations shaded on "
+                    "the right (eq. 17). Wiggling the fingers brings it back to ϑ_f.")]),
+                sim, _download_section(plan)]
     nav = "".join(f'<a href="#{s.id}">{_e(s.title)}</a>' for s in sections)
     body = "".join(f'<section id="{s.id}"><h2>{_e(s.title)}</h2>{s.body}</section>'
                    for s in sections)

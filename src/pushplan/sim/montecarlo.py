@@ -149,6 +149,12 @@ class MonteCarloResult:
     engine: str = "quasistatic"
     schema_version: int = SCHEMA_VERSION
 
+    def _repr_html_(self) -> str:
+        """The result as a table, for Jupyter."""
+        from ..report import monte_carlo_table_html
+
+        return monte_carlo_table_html([self])
+
     def to_dict(self) -> dict[str, Any]:
         return to_dict(self)
 
