@@ -772,7 +772,11 @@ def save_plan_figures(plan: PushPlan, part: Part, tool: Tool,
     ``fig8-stage3.png``.
     """
     names = plan_figure_paths(folder, force=force)
-    os.makedirs(os.fspath(folder), exist_ok=True)
+    try:
+        os.makedirs(os.fspath(folder), exist_ok=True)
+    except OSError as exc:
+        raise InputError("--plot", os.fspath(folder),
+                         f"a folder that can be made ({exc.strerror})") from None
     figs = plan_figures(plan, part, tool)
     stems = ("fig4-capture-region", "push-world", "fig8-stage3")
     for stem, name in zip(stems, names, strict=True):
