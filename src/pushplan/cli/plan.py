@@ -53,6 +53,12 @@ def register(sub: Any) -> None:
                    help="wiggle the fingers vertically during the push (with "
                         "--wiggle-frequency-hz): the path's height profile")
     p.add_argument("--wiggle-frequency-hz", metavar="F", help="wiggle frequency, Hz")
+    p.add_argument("--simulate-distance", action="store_true",
+                   help="take the push distance from simulation: the worst settle distance "
+                        "over --distance-trials pushes from the uncertainty set, plus 10 %% "
+                        "and 5 mm")
+    p.add_argument("--distance-trials", metavar="N", default="200",
+                   help="pushes for --simulate-distance (default 200)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("-o", "--output", metavar="FILE", help="write the output to FILE")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
@@ -195,8 +201,28 @@ def run(args: argparse.Namespace) -> int:
         nonlocal path_options
         path_options = _path_options(args)
 
+    trials = 0
+    if args.simulate_distance:
+        try:
+            trials = int(args.distance_trials)
+        except ValueError:
+            raise InputError("--distance-trials", args.distance_trials, "an integer") from None
+        if not 1 <= trials <= 100_000:
+            raise InputError("--distance-trials", args.distance_trials,
+                             "an integer from 1 to 100000")
     spec, tool, plan = plan_from_args(args, check=check)
-    emit(args, plan_to_json(plan), _table(plan))
+    data = plan_to_json(plan)
+    data["push_distance_source"] = "bound"
+    if trials:
+        from ..sim.plan_scene import simulated_push_distance
+
+        bound = plan.push_distance
+        plan, worst = simulated_push_distance(plan, spec.part, trials=trials,
+                                              progress=False if args.json else None)
+        data = plan_to_json(plan)
+        data.update({"push_distance_source": "simulation", "push_distance_bound_mm": bound,
+                     "simulated_worst_mm": worst, "distance_trials": trials})
+    emit(args, data, _table(plan))
     if path_options is not None:
         from ..path import robot_path, write_path
 

@@ -17,7 +17,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..part import Part
     from ..planning import PushPlan
 
-__all__ = ["scene_from_plan"]
+__all__ = ["scene_from_plan", "simulated_push_distance"]
 
 
 def scene_from_plan(plan: PushPlan, part: Part, *, mu_support: float = 0.3,
@@ -55,3 +55,50 @@ def scene_from_plan(plan: PushPlan, part: Part, *, mu_support: float = 0.3,
         finger_m=plan.finger_m, tool_start=plan.tool_start, push_distance=distance,
         finger_radius=plan.finger_radius, mu_support=mu_support, mu_contact=plan.mu_contact,
         pressure=pressure, wiggle=wiggle, speed=speed, mass=mass)
+
+
+#: The stated margin on the simulated push distance: this fraction of the worst case ...
+DISTANCE_MARGIN_FRACTION = 0.10
+#: ... plus this length (the part's unit).
+DISTANCE_MARGIN = 5.0
+
+
+def simulated_push_distance(plan: PushPlan, part: Part, *, trials: int = 200, seed: int = 0,
+                            pressure: str = "random", workers: int | None = None,
+                            progress: bool | None = None) -> tuple[PushPlan, float]:
+    """The plan with its push distance from simulation: the worst case plus a margin.
+
+    Closes the paper's first open problem (§IV) numerically: ``trials`` initial poses are
+    drawn from the plan's uncertainty set and pushed (own quasi-static simulator, a random
+    support pressure per push by default), and the distance the tool travelled until the
+    part stopped rotating is taken at its worst. The new push distance is
+    ``worst · (1 + DISTANCE_MARGIN_FRACTION) + DISTANCE_MARGIN``.
+
+    Returns
+    -------
+    plan : PushPlan
+        A copy with ``push_distance`` replaced.
+    worst : float
+        The worst simulated settle distance.
+    """
+    from dataclasses import replace
+
+    from .montecarlo import monte_carlo
+
+    scene = scene_from_plan(plan, part)
+    r = monte_carlo(scene, plan.uncertainty, trials=trials, seed=seed, pressure=pressure,
+                    workers=workers, progress=progress)
+    worst = float(r.push_distance.max)
+    if not math.isfinite(worst):
+        raise InputError("push_distance", worst,
+                         "pushes that settle within the plan's distance bound")
+    distance = worst * (1 + DISTANCE_MARGIN_FRACTION) + DISTANCE_MARGIN
+    d_end = distance - plan.push_distance
+    ux, uy = math.cos(plan.psi), math.sin(plan.psi)
+    end = (plan.path_start[0] + distance * ux, plan.path_start[1] + distance * uy)
+    shift = (d_end * ux, d_end * uy)
+    fp = plan.final_pose
+    from ..geometry import Pose
+
+    return replace(plan, push_distance=distance, path_end=end,
+                   final_pose=Pose(fp.x + shift[0], fp.y + shift[1], fp.theta)), worst
