@@ -52,3 +52,22 @@ def test_bad_counts(capsys, argv, fragment):
     assert main(["simulate", *BASE, *argv]) == 2
     err = capsys.readouterr().err
     assert fragment in err and err.count("\n") == 1
+
+
+def test_analyze_and_plan_report_the_rest_interval(capsys):
+    # Eq. 17: the interval brackets ϑ_f, widens with μ_c, and collapses to ϑ_f at μ_c = 0.
+    row5 = ["analyze", "--alpha-deg", "90", "--com", "39.6,30.2", "--finger-n=-28.5,-2.5",
+            "--finger-m=29.4,-2.5", "--gamma-deg", "14.8", "--json"]
+    widths = []
+    for mu in ("0", "0.1", "0.3"):
+        assert main([*row5, "--mu-contact", mu]) == 0
+        d = json.loads(capsys.readouterr().out)
+        lo, hi = d["friction_interval_deg"]
+        assert lo <= d["theta_f_deg"] <= hi
+        widths.append(hi - lo)
+    assert widths[0] == 0.0 < widths[1] < widths[2]
+    plan = BASE[:-1] + ["0.3"]
+    assert main(["plan", *plan, "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    lo, hi = d["friction_interval_deg"]
+    assert lo < d["theta_f_deg"] < hi

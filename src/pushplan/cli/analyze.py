@@ -38,6 +38,9 @@ def register(sub: Any) -> None:
                    help="tool rotation γ, degrees, counter-clockwise positive (default 0)")
     p.add_argument("--target-deg", default="0", metavar="DEG",
                    help="desired final orientation ω, degrees (default 0); gives ψ")
+    p.add_argument("--mu-contact", default="0", metavar="MU",
+                   help="finger friction μ_c: also report the interval of rest orientations "
+                        "(eq. 17, Fig. 11; default 0)")
     p.add_argument("--method", choices=("closed", "brent"), default="closed",
                    help="closed form (quartic) or Brent's method as in the paper")
     p.add_argument("--plot", metavar="FILE", help="draw Fig. 8 (or Figs. 9-10) to FILE (.png)")
@@ -115,8 +118,21 @@ def run_analyze(args: argparse.Namespace) -> int:
         from ..plotting import check_figure_path
 
         check_figure_path(args.plot, force=args.force, field="--plot")
+    from ..mechanics.stage2 import check_friction
+
+    mu = check_friction("--mu-contact", parse_number("--mu-contact", args.mu_contact))
     r = analyze_stage3(corner, tool.rotated(gamma), method=args.method)
     data = stage3_json(r, target)
+    data["mu_contact"] = mu
+    data["friction_interval_deg"] = [math.nan, math.nan]
+    if mu > 0 and r.stable:
+        from ..mechanics.friction import friction_ambiguity
+
+        amb = friction_ambiguity(corner, tool.rotated(gamma), mu)
+        data["friction_interval_deg"] = [math.degrees(amb.interval[0]),
+                                         math.degrees(amb.interval[1])]
+    elif r.stable:
+        data["friction_interval_deg"] = [data["theta_f_deg"], data["theta_f_deg"]]
     falls = f" (rotates to the {r.falls_at.value} end and falls out)" if r.falls_at else ""
     table = _table([
         ("status", r.status.value + falls),
@@ -124,6 +140,9 @@ def run_analyze(args: argparse.Namespace) -> int:
         ("domain (ϑ_l, ϑ_h)", f"({fmt(data['domain_deg'][0])}, {fmt(data['domain_deg'][1])}) deg"),
         ("symmetry d (eq. 16)", f"{fmt(r.symmetry)} mm"),
         ("stability margin", f"{fmt(r.depth)} mm"),
+        ("rest interval (eq. 17)", f"({fmt(data['friction_interval_deg'][0])}, "
+                                   f"{fmt(data['friction_interval_deg'][1])}) deg at μ_c = "
+                                   f"{fmt(mu, 2)}"),
         ("tool rotation γ", f"{fmt(data['gamma_deg'])} deg"),
         ("push direction ψ", f"{fmt(data['push_direction_deg'])} deg (for ω = "
                              f"{fmt(data['target_deg'])} deg)"),

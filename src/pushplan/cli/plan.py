@@ -194,6 +194,21 @@ def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any,
     return spec, tool, plan
 
 
+def _rest_interval(plan: PushPlan, part: Any) -> list[float]:
+    """The orientations ϑ (degrees, in G) at which finger friction can hold the part at rest
+    (eq. 17, Fig. 11) for the planned corner; [ϑ_f, ϑ_f] without friction."""
+    if not math.isfinite(plan.theta_f):
+        return [math.nan, math.nan]
+    if plan.mu_contact <= 0:
+        return [math.degrees(plan.theta_f)] * 2
+    from ..mechanics.friction import friction_ambiguity
+    from ..tool import Tool
+
+    pc = part.corner(plan.corner_index, finger_radius=plan.finger_radius, source=True)
+    amb = friction_ambiguity(pc.corner, Tool(plan.finger_n, plan.finger_m), plan.mu_contact)
+    return [math.degrees(amb.interval[0]), math.degrees(amb.interval[1])]
+
+
 def run(args: argparse.Namespace) -> int:
     path_options: dict[str, Any] | None = None
 
@@ -222,6 +237,7 @@ def run(args: argparse.Namespace) -> int:
         data = plan_to_json(plan)
         data.update({"push_distance_source": "simulation", "push_distance_bound_mm": bound,
                      "simulated_worst_mm": worst, "distance_trials": trials})
+    data["friction_interval_deg"] = _rest_interval(plan, spec.part)
     emit(args, data, _table(plan))
     if path_options is not None:
         from ..path import robot_path, write_path
