@@ -1,11 +1,11 @@
 """Cost of the outputs beside the plan itself: the robot path, the figures, the report.
 
 In one process, for each example part: the median time of ``plan_push`` (the baseline), of
-``robot_path`` for that plan, and of ``report_html`` (all its pictures; no Monte Carlo
-trials beyond ``--trials``); and once, ``paper_figures`` drawn to PNG. Prints the medians and
-their ratios to the plan's time.
+``robot_path`` for that plan, and of ``report_html`` (all its pictures, ``--trials`` own
+Monte Carlo pushes and ``--mujoco-trials`` in MuJoCo); and once, ``paper_figures`` drawn to
+PNG. Prints the medians and their ratios to the plan's time.
 
-    python benchmarks/bench_outputs.py [--repeat 3] [--trials 8]
+    python benchmarks/bench_outputs.py [--repeat 3] [--trials 8] [--mujoco-trials 0]
 """
 
 from __future__ import annotations
@@ -39,6 +39,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--trials", type=int, default=8)
+    ap.add_argument("--mujoco-trials", type=int, default=0)
     args = ap.parse_args()
     tool = load_tool(ROOT / "examples" / "tools" / "paper-tool.yaml")
     print(f"{'part':<22} {'plan [s]':>9} {'path/plan':>10} {'report/plan':>12}")
@@ -51,8 +52,9 @@ def main() -> None:
 
         t_plan, p = timed(plan, args.repeat)
         t_path, _ = timed(lambda p=p, part=part: robot_path(p, part), args.repeat)
-        t_rep, _ = timed(lambda p=p, part=part: report_html(p, part, tool.tool,
-                                                            trials=args.trials), args.repeat)
+        t_rep, _ = timed(lambda p=p, part=part: report_html(
+            p, part, tool.tool, trials=args.trials, mujoco_trials=args.mujoco_trials),
+            args.repeat)
         print(f"{f.stem:<22} {t_plan:>9.3f} {t_path / t_plan:>10.2f} {t_rep / t_plan:>12.1f}")
     t_fig, _ = timed(lambda: [figure_png(f.draw()) for f in paper_figures(ROOT / "examples")],
                      1)
