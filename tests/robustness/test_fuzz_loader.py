@@ -177,6 +177,14 @@ def tool_documents(draw: st.DrawFn) -> Any:
     return doc
 
 
+#: Tool documents that must load (a quarter of the draws), so that the run checks both sides.
+VALID_TOOLS = st.fixed_dictionaries({
+    "finger_n_mm": st.tuples(st.floats(-80, -10), st.floats(-10, 10)).map(list),
+    "finger_m_mm": st.tuples(st.floats(10, 80), st.floats(-10, 10)).map(list),
+    "finger_radius_mm": st.floats(0, 2), "mu_contact": st.floats(0, 1)})
+
+
 def test_tool_documents():
-    counts = _run(TOOLS, tool_documents(), _serialise, loader=load_tool)
+    docs = st.one_of(VALID_TOOLS, tool_documents(), tool_documents(), tool_documents())
+    counts = _run(TOOLS, docs, _serialise, loader=load_tool)
     assert counts["error"] > 0 and counts["loaded"] > 0
