@@ -254,7 +254,7 @@ def friction_ambiguity(corner: Corner, tool: Tool, mu_contact: float, *,
 
     The rest condition u(ϑ) <= ᴳT_x(ϑ) <= v(ϑ) (:func:`rest_margin` >= 0) is scanned over
     the stage-3 domain (ϑ_l, ϑ_h) with the step ``scan_step``, and each end of each run of
-    rest orientations is refined by Brent's root finder on the margin.
+    rest orientations is refined by bisection on the margin.
 
     Parameters
     ----------
@@ -276,8 +276,6 @@ def friction_ambiguity(corner: Corner, tool: Tool, mu_contact: float, *,
     >>> bool(r.interval[0] < r.theta_f < r.interval[1])
     True
     """
-    from scipy.optimize import brentq
-
     mu = check_finite("mu_contact", mu_contact)
     if mu < 0:
         raise InputError("mu_contact", mu_contact, "a contact friction >= 0")
@@ -305,10 +303,21 @@ def friction_ambiguity(corner: Corner, tool: Tool, mu_contact: float, *,
     theta_f = s3.theta_f if s3.status is Stage3Status.STABLE else math.nan
 
     def refine(x_in: float, x_out: float) -> float:
+        # Bisection between a rest orientation and one outside (numpy only: no scipy import
+        # on the planning path); 60 halvings of a scan step reach 1e-13 rad and below.
         f_out = margin(x_out)
         if margin(x_in) <= 0.0 or not f_out < 0.0:
             return x_in
-        return float(brentq(margin, min(x_in, x_out), max(x_in, x_out), xtol=1e-13))
+        inside, outside = x_in, x_out
+        for _ in range(60):
+            mid = 0.5 * (inside + outside)
+            if margin(mid) >= 0.0:
+                inside = mid
+            else:
+                outside = mid
+            if abs(outside - inside) < 1e-13:
+                break
+        return inside
 
     rest: list[tuple[float, float]] = []
     for i, j in _components(grid, ok):
@@ -320,17 +329,20 @@ def friction_ambiguity(corner: Corner, tool: Tool, mu_contact: float, *,
                                  math.nan, tuple(rest), (False, False), (lo_d, hi_d), **base)
 
     def end(step: int) -> tuple[float, bool]:
-        # Walk the grid away from ϑ_f until rest stops being possible; Brent on the last
-        # bracket. ϑ_f itself admits rest (the frictionless forces lie inside the cones).
+        # Walk the grid away from ϑ_f until rest stops being possible (the scan's margins,
+        # no loop), then bisect the last bracket. ϑ_f itself admits rest (the frictionless
+        # forces lie inside the cones).
         if mu == 0.0:
             return theta_f, False
-        beyond = grid[grid < theta_f][::-1] if step < 0 else grid[grid > theta_f]
-        prev = theta_f
-        for x in beyond:
-            if not margin(float(x)) >= 0.0:
-                return refine(prev, float(x)), False
-            prev = float(x)
-        return (lo_d if step < 0 else hi_d), True
+        side = grid < theta_f if step < 0 else grid > theta_f
+        beyond = grid[side][::-1] if step < 0 else grid[side]
+        fine = ok[side][::-1] if step < 0 else ok[side]
+        bad = np.flatnonzero(~fine)
+        if bad.size == 0:
+            return (lo_d if step < 0 else hi_d), True
+        k = int(bad[0])
+        prev = theta_f if k == 0 else float(beyond[k - 1])
+        return refine(prev, float(beyond[k])), False
 
     (lo_i, clip_lo), (hi_i, clip_hi) = end(-1), end(+1)
     rest = [r for r in rest if r[1] < lo_i or r[0] > hi_i] + [(lo_i, hi_i)]
