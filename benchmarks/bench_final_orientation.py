@@ -49,10 +49,9 @@ def _eq13_extended(t, alpha, com, n, m):
     return L(com[0]) * np.sin(t) + L(com[1]) * np.cos(t) + k * np.sin(t + al) + L(n[1])
 
 
-def scipy_precise_per_case(alpha, com, n, m) -> np.ndarray:
-    """The accuracy reference: one ``minimize_scalar`` Brent call per case on eq. (13) in
-    extended precision, bracketed by a 17-point grid (or, where the grid's lowest point is a
-    domain end, by points closer to that end)."""
+def _per_case(alpha, com, n, m, objective, locate) -> np.ndarray:
+    """One minimisation per case: ``locate(f, lo, hi)`` on ``f = objective(ϑ, case)`` over
+    the domain of eqs. (14)-(15); keep the result where it is an interior minimum."""
     out = np.full(alpha.shape, np.nan)
     for i in range(alpha.size):
         lo, hi = (float(v) for v in orientation_domain(alpha[i], n[i], m[i]))
@@ -60,48 +59,49 @@ def scipy_precise_per_case(alpha, com, n, m) -> np.ndarray:
             continue
 
         def f(t, i=i):
-            return _eq13_extended(t, alpha[i], com[i], n[i], m[i])
+            return objective(t, alpha[i], com[i], n[i], m[i])
 
-        g = np.linspace(lo, hi, 17)
-        fv = [f(x) for x in g]
-        j = int(np.argmin(fv))
-        bracket = None
-        if 0 < j < 16:
-            bracket = (g[j - 1], g[j], g[j + 1])
-        else:
-            # The lowest grid point is an end: look for a bracket closer to it.
-            end, step = (lo, 1.0) if j == 0 else (hi, -1.0)
-            for h in (1e-2, 1e-3, 1e-4, 1e-5, 1e-6):
-                x0, x1 = end + step * h, end + step * 2 * h
-                if f(x0) < f(end) and f(x0) < f(x1):
-                    bracket = (end, x0, x1) if step > 0 else (x1, x0, end)
-                    break
-        if bracket is None:
+        r = locate(f, lo, hi)
+        if r is None:
             continue
-        r = minimize_scalar(f, bracket=bracket, method="brent", options={"xtol": 1e-12})
         x = float(r.x)
         if x - lo > 1e-7 and hi - x > 1e-7 and r.fun < min(f(lo), f(hi)):
             out[i] = x
     return out
+
+
+def _bracketed_brent(f, lo, hi):
+    """Brent's method bracketed by a 17-point grid (or, where the grid's lowest point is a
+    domain end, by points closer to that end); None if no bracket is found."""
+    g = np.linspace(lo, hi, 17)
+    j = int(np.argmin([f(x) for x in g]))
+    bracket = None
+    if 0 < j < 16:
+        bracket = (g[j - 1], g[j], g[j + 1])
+    else:
+        end, step = (lo, 1.0) if j == 0 else (hi, -1.0)
+        for h in (1e-2, 1e-3, 1e-4, 1e-5, 1e-6):
+            x0, x1 = end + step * h, end + step * 2 * h
+            if f(x0) < f(end) and f(x0) < f(x1):
+                bracket = (end, x0, x1) if step > 0 else (x1, x0, end)
+                break
+    if bracket is None:
+        return None
+    return minimize_scalar(f, bracket=bracket, method="brent", options={"xtol": 1e-12})
+
+
+def scipy_precise_per_case(alpha, com, n, m) -> np.ndarray:
+    """The accuracy reference: one ``minimize_scalar`` Brent call per case on eq. (13) in
+    extended precision."""
+    return _per_case(alpha, com, n, m, _eq13_extended, _bracketed_brent)
 
 
 def scipy_per_case(alpha, com, n, m) -> np.ndarray:
     """The speed baseline: one bounded Brent minimisation of eq. (13) per case."""
-    out = np.full(alpha.shape, np.nan)
-    for i in range(alpha.size):
-        lo, hi = (float(v) for v in orientation_domain(alpha[i], n[i], m[i]))
-        if not hi > lo:
-            continue
-
-        def f(t, i=i):
-            return float(com_height(t, alpha[i], com[i], n[i], m[i]))
-
-        r = minimize_scalar(f, bounds=(lo, hi), method="bounded",
-                            options={"xatol": 1e-12, "maxiter": 500})
-        x = float(r.x)
-        if x - lo > 1e-7 and hi - x > 1e-7 and r.fun < min(f(lo), f(hi)):
-            out[i] = x
-    return out
+    return _per_case(
+        alpha, com, n, m, lambda t, *case: float(com_height(t, *case)),
+        lambda f, lo, hi: minimize_scalar(f, bounds=(lo, hi), method="bounded",
+                                          options={"xatol": 1e-12, "maxiter": 500}))
 
 
 def main() -> None:

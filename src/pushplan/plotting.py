@@ -244,9 +244,8 @@ def save_stage3_figure(r: Stage3Result, path: str | os.PathLike[str], *,
         from .mechanics.symmetry import best_tool_rotation
         from .tool import Tool
 
-        res = best_tool_rotation(Corner(r.alpha, r.com_part),
-                                 Tool(r.finger_n, r.finger_m).rotated(-0.0))
-        # r.finger_* are after γ; the search rotates them further by the found γ.
+        # r.finger_* are after γ; the search turns them further by the γ it finds.
+        res = best_tool_rotation(Corner(r.alpha, r.com_part), Tool(r.finger_n, r.finger_m))
         if res.stage3.stable:
             better = res.stage3
     save_figure(plot_stage3(r, better), path, force=force)

@@ -226,17 +226,17 @@ def run(args: argparse.Namespace) -> int:
             raise InputError("--distance-trials", args.distance_trials,
                              "an integer from 1 to 100000")
     spec, tool, plan = plan_from_args(args, check=check)
-    data = plan_to_json(plan)
-    data["push_distance_source"] = "bound"
+    extra: dict[str, Any] = {"push_distance_source": "bound"}
     if trials:
         from ..sim.plan_scene import simulated_push_distance
 
         bound = plan.push_distance
         plan, worst = simulated_push_distance(plan, spec.part, trials=trials,
                                               progress=False if args.json else None)
-        data = plan_to_json(plan)
-        data.update({"push_distance_source": "simulation", "push_distance_bound_mm": bound,
-                     "simulated_worst_mm": worst, "distance_trials": trials})
+        extra = {"push_distance_source": "simulation", "push_distance_bound_mm": bound,
+                 "simulated_worst_mm": worst, "distance_trials": trials}
+    data = plan_to_json(plan)
+    data.update(extra)
     data["friction_interval_deg"] = _rest_interval(plan, spec.part)
     emit(args, data, _table(plan))
     if path_options is not None:
