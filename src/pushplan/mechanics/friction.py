@@ -248,6 +248,30 @@ def _components(grid: FloatArray, ok: BoolArray) -> list[tuple[int, int]]:
     return runs
 
 
+def _bisect_rest(brackets: FloatArray, alpha: float, com: tuple[float, float],
+                 finger_n: tuple[float, float], finger_m: tuple[float, float],
+                 mu: float) -> FloatArray:
+    """The last rest orientation of each bracket (ϑ_in, ϑ_out), shape (k, 2), by bisection
+    of :func:`rest_margin` on all brackets at once; 60 halvings of a scan step reach
+    1e-13 rad. A bracket whose inner end has no positive margin, or whose outer end is not
+    clearly outside, is its inner end."""
+    if brackets.size == 0:
+        return np.empty(0)
+    inside, outside = brackets[:, 0].copy(), brackets[:, 1].copy()
+    f_in = rest_margin(inside, alpha, com, finger_n, finger_m, mu)
+    f_out = rest_margin(outside, alpha, com, finger_n, finger_m, mu)
+    live = (f_in > 0.0) & (f_out < 0.0)
+    for _ in range(60):
+        if not live.any():
+            break
+        mid = 0.5 * (inside + outside)
+        rest = rest_margin(mid, alpha, com, finger_n, finger_m, mu) >= 0.0
+        inside = np.where(live & rest, mid, inside)
+        outside = np.where(live & ~rest, mid, outside)
+        live &= np.abs(outside - inside) >= 1e-13
+    return inside
+
+
 def friction_ambiguity(corner: Corner, tool: Tool, mu_contact: float, *,
                        scan_step: float = SCAN_STEP) -> FrictionAmbiguity:
     """The interval of rest orientations with finger friction μ_c (eq. 17, Fig. 11).
@@ -293,58 +317,53 @@ def friction_ambiguity(corner: Corner, tool: Tool, mu_contact: float, *,
         return FrictionAmbiguity(AmbiguityStatus.NO_FRICTIONLESS_REST, math.nan, nan2,
                                  math.nan, (), (False, False), (lo_d, hi_d), **base)
 
-    def margin(x: float) -> float:
-        return float(rest_margin(x, a, t, n, m, mu))
-
     count = max(int(math.ceil((hi_d - lo_d) / scan_step)), 8) + 1
     grid = np.linspace(lo_d, hi_d, count)
     g = rest_margin(grid, a, t, n, m, mu)
     ok = np.nan_to_num(g, nan=-1.0) >= 0.0
     theta_f = s3.theta_f if s3.status is Stage3Status.STABLE else math.nan
 
-    def refine(x_in: float, x_out: float) -> float:
-        # Bisection between a rest orientation and one outside (numpy only: no scipy import
-        # on the planning path); 60 halvings of a scan step reach 1e-13 rad and below.
-        f_out = margin(x_out)
-        if margin(x_in) <= 0.0 or not f_out < 0.0:
-            return x_in
-        inside, outside = x_in, x_out
-        for _ in range(60):
-            mid = 0.5 * (inside + outside)
-            if margin(mid) >= 0.0:
-                inside = mid
-            else:
-                outside = mid
-            if abs(outside - inside) < 1e-13:
-                break
-        return inside
+    # Every end to refine is a bracket (a rest orientation, one outside) of the scan: the
+    # ends of each run of rest orientations, and the first orientation on each side of ϑ_f
+    # where rest stops being possible (ϑ_f itself admits rest: the frictionless forces lie
+    # inside the cones). All brackets are bisected at once.
+    brackets: list[tuple[float, float]] = []
 
-    rest: list[tuple[float, float]] = []
-    for i, j in _components(grid, ok):
-        r_lo = lo_d if i == 0 else refine(float(grid[i]), float(grid[i - 1]))
-        r_hi = hi_d if j == count - 1 else refine(float(grid[j]), float(grid[j + 1]))
-        rest.append((r_lo, r_hi))
+    def bracket(x_in: float, x_out: float) -> int:
+        brackets.append((x_in, x_out))
+        return len(brackets) - 1
+
+    runs = [((None if i == 0 else bracket(float(grid[i]), float(grid[i - 1]))),
+             (None if j == count - 1 else bracket(float(grid[j]), float(grid[j + 1]))))
+            for i, j in _components(grid, ok)]
+
+    def end(step: int) -> int | None | bool:
+        # Walk the grid away from ϑ_f until rest stops being possible (no loop): the bracket
+        # of that end, or True where rest holds up to the end of the domain.
+        side = grid < theta_f if step < 0 else grid > theta_f
+        beyond = grid[side][::-1] if step < 0 else grid[side]
+        bad = np.flatnonzero(~(ok[side][::-1] if step < 0 else ok[side]))
+        if bad.size == 0:
+            return True
+        k = int(bad[0])
+        return bracket(theta_f if k == 0 else float(beyond[k - 1]), float(beyond[k]))
+
+    ends = (end(-1), end(+1)) if math.isfinite(theta_f) and mu > 0.0 else (None, None)
+    refined = _bisect_rest(np.array(brackets).reshape(-1, 2), a, t, n, m, mu)
+    rest = [(lo_d if i is None else float(refined[i]), hi_d if j is None else float(refined[j]))
+            for i, j in runs]
     if not math.isfinite(theta_f):
         return FrictionAmbiguity(AmbiguityStatus.NO_FRICTIONLESS_REST, math.nan, nan2,
                                  math.nan, tuple(rest), (False, False), (lo_d, hi_d), **base)
 
-    def end(step: int) -> tuple[float, bool]:
-        # Walk the grid away from ϑ_f until rest stops being possible (the scan's margins,
-        # no loop), then bisect the last bracket. ϑ_f itself admits rest (the frictionless
-        # forces lie inside the cones).
-        if mu == 0.0:
+    def at(e: int | None | bool, limit: float) -> tuple[float, bool]:
+        if e is None:  # μ_c = 0: rest only at ϑ_f
             return theta_f, False
-        side = grid < theta_f if step < 0 else grid > theta_f
-        beyond = grid[side][::-1] if step < 0 else grid[side]
-        fine = ok[side][::-1] if step < 0 else ok[side]
-        bad = np.flatnonzero(~fine)
-        if bad.size == 0:
-            return (lo_d if step < 0 else hi_d), True
-        k = int(bad[0])
-        prev = theta_f if k == 0 else float(beyond[k - 1])
-        return refine(prev, float(beyond[k])), False
+        if e is True:
+            return limit, True
+        return float(refined[e]), False
 
-    (lo_i, clip_lo), (hi_i, clip_hi) = end(-1), end(+1)
+    (lo_i, clip_lo), (hi_i, clip_hi) = at(ends[0], lo_d), at(ends[1], hi_d)
     rest = [r for r in rest if r[1] < lo_i or r[0] > hi_i] + [(lo_i, hi_i)]
     rest.sort()
     return FrictionAmbiguity(AmbiguityStatus.OK, theta_f, (lo_i, hi_i), hi_i - lo_i,
