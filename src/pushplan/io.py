@@ -33,6 +33,7 @@ import re
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 from ._serialize import SCHEMA_VERSION, _plain
@@ -189,6 +190,36 @@ def read_document(path: PathLike) -> Any:
     return data
 
 
+# --------------------------------------------------------------------------- model rules
+
+# The checks that involve more than one key, shared by the pydantic models and the fast path
+# below: each returns what was expected, or None when the values are consistent.
+
+def _body_rule(areal_density: Any, mass: Any) -> str | None:
+    if (areal_density is None) == (mass is None):
+        return "exactly one of areal_density_g_per_mm2 and mass_g"
+    return None
+
+
+def _part_rule(com: Any, mass: Any) -> str | None:
+    if (com is None) == (mass is None):
+        return "exactly one of com_mm and mass"
+    return None
+
+
+def _tool_rule(finger_n: Any, finger_m: Any, spread: Any, rotation: Any) -> str | None:
+    pos = finger_n is not None or finger_m is not None
+    if pos and spread is not None:
+        return "either finger_n_mm and finger_m_mm or spread_mm, not both"
+    if not pos and spread is None:
+        return "finger_n_mm and finger_m_mm, or spread_mm"
+    if pos and (finger_n is None or finger_m is None):
+        return "both finger_n_mm and finger_m_mm"
+    if pos and rotation is not None:
+        return "rotation_deg only with spread_mm"
+    return None
+
+
 # --------------------------------------------------------------------------- pydantic models
 
 @lru_cache(maxsize=1)
@@ -226,8 +257,8 @@ def _models() -> dict[str, Any]:
 
         @model_validator(mode="after")
         def _one(self) -> Body:
-            if (self.areal_density_g_per_mm2 is None) == (self.mass_g is None):
-                raise ValueError("exactly one of areal_density_g_per_mm2 and mass_g")
+            if msg := _body_rule(self.areal_density_g_per_mm2, self.mass_g):
+                raise ValueError(msg)
             return self
 
     class Mass(BaseModel):
@@ -247,8 +278,8 @@ def _models() -> dict[str, Any]:
 
         @model_validator(mode="after")
         def _one(self) -> PartFile:
-            if (self.com_mm is None) == (self.mass is None):
-                raise ValueError("exactly one of com_mm and mass")
+            if msg := _part_rule(self.com_mm, self.mass):
+                raise ValueError(msg)
             return self
 
     class ToolFile(BaseModel):
@@ -264,18 +295,133 @@ def _models() -> dict[str, Any]:
 
         @model_validator(mode="after")
         def _fingers(self) -> ToolFile:
-            pos = self.finger_n_mm is not None or self.finger_m_mm is not None
-            if pos and self.spread_mm is not None:
-                raise ValueError("either finger_n_mm and finger_m_mm or spread_mm, not both")
-            if not pos and self.spread_mm is None:
-                raise ValueError("finger_n_mm and finger_m_mm, or spread_mm")
-            if pos and (self.finger_n_mm is None or self.finger_m_mm is None):
-                raise ValueError("both finger_n_mm and finger_m_mm")
-            if pos and self.rotation_deg is not None:
-                raise ValueError("rotation_deg only with spread_mm")
+            if msg := _tool_rule(self.finger_n_mm, self.finger_m_mm, self.spread_mm,
+                                 self.rotation_deg):
+                raise ValueError(msg)
             return self
 
     return {"PartFile": PartFile, "ToolFile": ToolFile}
+
+
+# --------------------------------------------------------------------------- fast path
+
+# Importing pydantic and setting up its models takes longer than the rest of a whole
+# ``pushplan plan`` run. A plain check therefore accepts the documents that are plainly
+# valid, with the same values the models give; whatever it does not accept goes to the
+# pydantic models, which decide and word the error. ``tests/test_io_fast.py`` checks that
+# this table matches the models and that the fast path accepts nothing the models refuse.
+
+_REQUIRED = object()
+_NO = object()  # the fast path does not accept the value
+
+
+def _num(x: Any) -> Any:
+    if type(x) is float:
+        return x if math.isfinite(x) else _NO
+    if type(x) is int and abs(x) < 1 << 53:
+        return float(x)
+    return _NO
+
+
+def _pair(x: Any) -> Any:
+    if type(x) not in (list, tuple) or len(x) != 2:
+        return _NO
+    a, b = _num(x[0]), _num(x[1])
+    return _NO if a is _NO or b is _NO else (a, b)
+
+
+def _bounded(kind: Any, gt: float | None = None, ge: float | None = None,
+             le: float | None = None) -> Any:
+    def check(x: Any) -> Any:
+        v = kind(x)
+        if v is _NO or (gt is not None and not v > gt) or (ge is not None and not v >= ge) \
+                or (le is not None and not v <= le):
+            return _NO
+        return v
+    return check
+
+
+def _name(x: Any) -> Any:
+    return x if type(x) is str and x else _NO
+
+
+def _index(x: Any) -> Any:
+    return x if type(x) is int and x >= 0 else _NO
+
+
+def _version(x: Any) -> Any:
+    return x if type(x) is int and x == 1 else _NO
+
+
+def _list_of(kind: Any, min_length: int = 0, max_length: int | None = None) -> Any:
+    def check(x: Any) -> Any:
+        if type(x) is not list or len(x) < min_length or \
+                (max_length is not None and len(x) > max_length):
+            return _NO
+        out = [kind(v) for v in x]
+        return _NO if any(v is _NO for v in out) else out
+    return check
+
+
+def _optional(kind: Any) -> Any:
+    def check(x: Any) -> Any:
+        return None if x is None else kind(x)
+    return check
+
+
+def _mapping(fields: dict[str, tuple[Any, Any]], rule: Any = None) -> Any:
+    def check(x: Any) -> Any:
+        if type(x) is not dict or not all(type(k) is str and k in fields for k in x):
+            return _NO
+        out: dict[str, Any] = {}
+        for key, (kind, default) in fields.items():
+            if key not in x:
+                if default is _REQUIRED:
+                    return _NO
+                out[key] = list(default) if isinstance(default, list) else default
+                continue
+            v = kind(x[key])
+            if v is _NO:
+                return _NO
+            out[key] = v
+        ns = SimpleNamespace(**out)
+        return _NO if rule is not None and rule(ns) else ns
+    return check
+
+
+_POSITIVE = _bounded(_num, gt=0)
+_FAST_BODY = _mapping({"areal_density_g_per_mm2": (_optional(_POSITIVE), None),
+                       "mass_g": (_optional(_POSITIVE), None)},
+                      lambda b: _body_rule(b.areal_density_g_per_mm2, b.mass_g))
+_FAST_MASS = _mapping({
+    "body": (_FAST_BODY, _REQUIRED),
+    "holes": (_list_of(_mapping({"center_mm": (_pair, _REQUIRED),
+                                 "radius_mm": (_POSITIVE, _REQUIRED)})), []),
+    "weights": (_list_of(_mapping({"position_mm": (_pair, _REQUIRED),
+                                   "mass_g": (_POSITIVE, _REQUIRED),
+                                   "radius_mm": (_bounded(_num, ge=0), 0.0)})), []),
+})
+#: The fast path of each model: key -> (check, default).
+_FAST = {
+    "PartFile": _mapping({
+        "name": (_name, _REQUIRED),
+        "outline_mm": (_list_of(_pair, 3, MAX_VERTICES), _REQUIRED),
+        "com_mm": (_optional(_pair), None),
+        "mass": (_optional(_FAST_MASS), None),
+        "corner": (_optional(_index), None),
+        "schema_version": (_version, 1),
+    }, lambda p: _part_rule(p.com_mm, p.mass)),
+    "ToolFile": _mapping({
+        "name": (_name, "tool"),
+        "finger_n_mm": (_optional(_pair), None),
+        "finger_m_mm": (_optional(_pair), None),
+        "spread_mm": (_optional(_POSITIVE), None),
+        "rotation_deg": (_optional(_num), None),
+        "finger_radius_mm": (_bounded(_num, ge=0), 0.0),
+        "mu_contact": (_optional(_bounded(_num, ge=0, le=MU_CONTACT_MAX)), None),
+        "schema_version": (_version, 1),
+    }, lambda t: _tool_rule(t.finger_n_mm, t.finger_m_mm, t.spread_mm, t.rotation_deg)),
+}
 
 
 _EXPECTED = {
@@ -333,6 +479,11 @@ def _raise_validation(path: str, exc: Any, kind: str, allowed: list[str]) -> Non
 
 
 def _validate(path: str, data: Any, model: str, kind: str) -> Any:
+    """The validated content of a part or tool file: the fast path's when it accepts the
+    document, else the pydantic model's (which raises the error)."""
+    fast = _FAST[model](data)
+    if fast is not _NO:
+        return fast
     from pydantic import ValidationError
 
     cls = _models()[model]

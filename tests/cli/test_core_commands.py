@@ -13,6 +13,7 @@ import pytest
 from pushplan.cli import main
 from pushplan.reference import TABLE_I
 from tests._independent import brute_force_minimum
+from tests.conftest import EXAMPLES
 
 ROW5 = ["--alpha-deg", "90", "--com", "39.6,30.2", "--finger-n=-28.5,-2.5",
         "--finger-m=29.4,-2.5"]
@@ -159,4 +160,18 @@ def test_help_imports_neither_matplotlib_nor_mujoco():
             "assert 'matplotlib' not in sys.modules, 'matplotlib'\n"
             "assert 'mujoco' not in sys.modules, 'mujoco'\n")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+
+
+def test_plan_of_a_valid_part_file_imports_neither_pydantic_nor_scipy(tmp_path):
+    # Issue 6: a whole `pushplan plan` within 0.2 s leaves no room for pydantic's set-up
+    # (about 0.14 s; the fast path of pushplan.io accepts valid files) nor for scipy.
+    code = ("import sys; from pushplan.cli import main\n"
+            f"assert main(['plan', {str(EXAMPLES / 'parts' / 'paper-alpha90-row5.yaml')!r},"
+            f" '--tool', {str(EXAMPLES / 'tools' / 'paper-tool.yaml')!r},"
+            " '--pose', '100,50,10', '--uncertainty', '2,2,5', '--json']) == 0\n"
+            "bad = [m for m in ('pydantic', 'scipy', 'matplotlib', 'mujoco') if m in sys.modules]\n"
+            "assert not bad, bad\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr

@@ -251,25 +251,46 @@ def _components(grid: FloatArray, ok: BoolArray) -> list[tuple[int, int]]:
 def _bisect_rest(brackets: FloatArray, alpha: float, com: tuple[float, float],
                  finger_n: tuple[float, float], finger_m: tuple[float, float],
                  mu: float) -> FloatArray:
-    """The last rest orientation of each bracket (ϑ_in, ϑ_out), shape (k, 2), by bisection
-    of :func:`rest_margin` on all brackets at once; 60 halvings of a scan step reach
-    1e-13 rad. A bracket whose inner end has no positive margin, or whose outer end is not
-    clearly outside, is its inner end."""
+    """The last rest orientation of each bracket (ϑ_in, ϑ_out), shape (k, 2), where
+    :func:`rest_margin` changes sign, to 1e-13 rad: all brackets at once.
+
+    Each step takes the Illinois variant of regula falsi (the margin is smooth within a
+    scan step) and evaluates the margin there and 5e-14 rad further out, which closes the
+    bracket as soon as the step lands on the boundary. A bracket whose inner end has no
+    positive margin, or whose outer end is not clearly outside, is its inner end.
+    """
     if brackets.size == 0:
         return np.empty(0)
-    inside, outside = brackets[:, 0].copy(), brackets[:, 1].copy()
-    f_in = rest_margin(inside, alpha, com, finger_n, finger_m, mu)
-    f_out = rest_margin(outside, alpha, com, finger_n, finger_m, mu)
+    unique, back = np.unique(brackets, axis=0, return_inverse=True)
+    inside, outside = unique[:, 0].copy(), unique[:, 1].copy()
+    k = len(inside)
+    f = rest_margin(unique.T.ravel(), alpha, com, finger_n, finger_m, mu)
+    f_in, f_out = f[:k], f[k:]
     live = (f_in > 0.0) & (f_out < 0.0)
-    for _ in range(60):
+    kept = np.zeros(k, dtype=int)  # +1: the inner end survived the last step, -1: the outer
+    for _ in range(100):
         if not live.any():
             break
-        mid = 0.5 * (inside + outside)
-        rest = rest_margin(mid, alpha, com, finger_n, finger_m, mu) >= 0.0
-        inside = np.where(live & rest, mid, inside)
-        outside = np.where(live & ~rest, mid, outside)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            w = f_in / (f_in - f_out)
+        x = inside + np.where(np.isfinite(w), np.clip(w, 0.0, 1.0), 0.5) * (outside - inside)
+        x2 = x + np.copysign(5e-14, outside - inside)
+        f = rest_margin(np.concatenate([x, x2]), alpha, com, finger_n, finger_m, mu)
+        f1, f2 = f[:k], f[k:]
+        rest = live & (f1 >= 0.0)
+        out = live & ~(f1 >= 0.0)
+        # Illinois: halve the value kept at an end that survives twice in a row.
+        f_out = np.where(rest & (kept == -1), 0.5 * f_out, f_out)
+        f_in = np.where(out & (kept == 1), 0.5 * f_in, f_in)
+        inside, f_in = np.where(rest, x, inside), np.where(rest, f1, f_in)
+        outside, f_out = np.where(out, x, outside), np.where(out, f1, f_out)
+        beyond_in = rest & (f2 >= 0.0)  # still at rest just beyond x
+        closes = rest & ~(f2 >= 0.0)    # the boundary lies between x and x2
+        inside, f_in = np.where(beyond_in, x2, inside), np.where(beyond_in, f2, f_in)
+        outside, f_out = np.where(closes, x2, outside), np.where(closes, f2, f_out)
+        kept = np.where(rest, -1, np.where(out, 1, kept))
         live &= np.abs(outside - inside) >= 1e-13
-    return inside
+    return inside[back.ravel()]
 
 
 def friction_ambiguity(corner: Corner, tool: Tool, mu_contact: float, *,
