@@ -8,7 +8,6 @@ either the old file or the new one, never a torn one.
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
@@ -42,6 +41,8 @@ def write_with(path: str | os.PathLike[str], writer: Callable[[Path], None], *,
     """
     p = check_output_path(path, force=force, field=field)
     parent = p.parent if str(p.parent) else Path(".")
+    import tempfile  # only when writing (start-up time)
+
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=p.suffix or ".tmp", dir=parent)
     except OSError as exc:

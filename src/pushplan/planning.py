@@ -30,7 +30,6 @@ inside the capture region; ``status`` is ``ok`` when s >= 1.
 from __future__ import annotations
 
 import enum
-import html
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -246,6 +245,8 @@ class PushPlan:
 
     def _repr_html_(self) -> str:
         """The plan's numbers as an HTML table, for Jupyter."""
+        import html
+
         from .report import plan_table_html
 
         warn = "".join(f"<p>warning: {html.escape(w)}</p>" for w in self.warnings)
@@ -444,14 +445,18 @@ def _placement(region: CaptureRegion, vertex_b: FloatArray, phi: float, pose: Po
     offs = np.stack([sj * et, -sj * et], axis=-1)  # (P, K, 2)
     theta = pose.theta + offs
     ux, uy = np.sin(psis), -np.cos(psis)  # x_G in W
-    rv = rotate(vertex_b, theta)  # (P, K, 2, 2)
-    c = ux[:, None, None] * (rv[..., 0] + pose.x) + uy[:, None, None] * (rv[..., 1] + pose.y)
+    # C_x = x_G · (R(θ) b + p) = a cos θ + b sin θ + const = amp cos(θ − δ) + const.
+    vx, vy = float(vertex_b[0]), float(vertex_b[1])
+    ca, cb = ux * vx + uy * vy, uy * vx - ux * vy
+    amp, delta = np.hypot(ca, cb), np.arctan2(cb, ca)
+    c = amp[:, None, None] * np.cos(theta - delta[:, None, None]) \
+        + (ux * pose.x + uy * pose.y)[:, None, None]  # (P, K, 2)
     vt = _near_range(theta + phi - psis[:, None, None] + np.pi / 2, region)
     left, right = region.bounds(vt)
-    left = np.where(np.isnan(left), np.inf, left)
-    right = np.where(np.isnan(right), -np.inf, right)
-    gl = np.max(left - c, axis=-1)  # (P, K)
-    gr = np.min(right - c, axis=-1)
+    left = np.where(np.isnan(left), np.inf, left) - c
+    right = np.where(np.isnan(right), -np.inf, right) - c
+    gl = np.maximum(left[..., 0], left[..., 1])  # (P, K): the worse of ±s ε_θ
+    gr = np.minimum(right[..., 0], right[..., 1])
     gl = np.maximum.accumulate(gl, axis=1)
     gr = np.minimum.accumulate(gr, axis=1)
     room = gr - gl - 2 * sj * w[:, None]

@@ -175,3 +175,19 @@ def test_plan_of_a_valid_part_file_imports_neither_pydantic_nor_scipy(tmp_path):
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
+
+
+def test_the_command_table_names_every_subcommand():
+    # main() registers only the module of the command given (start-up time); the table it
+    # uses must name each subcommand the modules register, with the module that does.
+    import argparse
+
+    from pushplan.cli import COMMANDS, build_parser
+
+    def choices(parser: argparse.ArgumentParser) -> set[str]:
+        sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+        return set(sub.choices)
+
+    assert choices(build_parser()) == set(COMMANDS)
+    for command, module in COMMANDS.items():
+        assert command in choices(build_parser(command)), (command, module)

@@ -1,22 +1,27 @@
 """The ``pushplan`` command: a thin layer over the library.
 
 Each subcommand lives in its own module with ``register(subparsers)``; the library does the
-work. Errors in the user's input print one line and exit with status 2.
+work. Errors in the user's input print one line and exit with status 2. Only the module of
+the command given is imported and registered (the others' imports and argument set-up would
+cost start-up time); without a known command, all are, for the full help.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import sys
 from collections.abc import Sequence
 
 from ..errors import PushplanError
-from . import analyze, figures, plan, report, reproduce, simulate
 
 __all__ = ["main"]
 
-_MODULES = (analyze, reproduce, plan, simulate, figures, report)
+#: Every subcommand and the module (in this package) that registers it, in help order.
+COMMANDS = {"analyze": "analyze", "tool-rotation": "analyze", "reproduce": "reproduce",
+            "plan": "plan", "simulate": "simulate", "validate": "simulate",
+            "figures": "figures", "report": "report"}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -27,7 +32,8 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The command line's parser; with a known ``command``, only that command's module."""
     parser = _Parser(
         prog="pushplan",
         description="Plan and check sensorless two-finger pushing operations "
@@ -35,8 +41,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    for module in _MODULES:
-        module.register(sub)
+    modules = [COMMANDS[command]] if command in COMMANDS else dict.fromkeys(COMMANDS.values())
+    for name in modules:
+        importlib.import_module(f"{__name__}.{name}").register(sub)
     return parser
 
 
@@ -45,7 +52,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     # The command line uses no pydantic plugins; skipping their entry-point scan saves
     # start-up time (pydantic reads this when it is first imported, by the file loaders).
     os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(argv[0] if argv else None)
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help (0) or a usage error (2), already printed
