@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import enum
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -686,7 +687,7 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
                              f"of a corner at rest (every corner: {every})")
         raise InputError("part", part.name, "a part with at least one corner that the tool "
                          f"can hold (every corner: {every})")
-    fields = best_info.fields
+    fields = best_info.fields()
     for key in ("tool_start", "final_pose"):
         q = fields[key]
         fields[key] = Pose(q.x + float(origin[0]), q.y + float(origin[1]), q.theta)
@@ -702,14 +703,19 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
 
 @dataclass
 class _Finished:
+    """A candidate's guarantee after the approach check (which, with it, ranks the
+    candidate), and how to work out the rest of its plan: push distance, final pose and
+    spread, needed for the chosen corner only."""
+
     guarantee: Guarantee
-    fields: dict[str, Any]
+    fields: Callable[[], dict[str, Any]]
 
 
 def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
             unc: tuple[float, float, float], mu: float, omega: float | None,
             clearance: float, tol: float, rho: float) -> _Finished:
-    """Start pose, approach check, guarantee, push distance and final pose of a candidate."""
+    """Start pose, approach check and guarantee of a candidate; its push distance and final
+    pose when asked (``_Finished.fields``)."""
     assert c.region is not None and c.s3 is not None
     pc, s3, reg = c.pc, c.s3, c.region
     psi = c.psi
@@ -766,56 +772,60 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
     m_first, entry, lam0 = _stage_entry(reg, s3, cx, th, gap_m, gap_n)
     interval = (float(min(np.min(entry), s3.theta_f)), float(max(np.max(entry), s3.theta_f)))
     gres = guaranteed_class(pc.corner, n, m, interval)
-    # Push distance: approach + stage 2 + stage 3 (docs/planning.md).
-    # A start from which neither finger meets the part (possible only when not even the
-    # nominal pose fits, scale 0) bounds no distance: said, and left out of the maximum.
-    reach = np.minimum(gap_m, gap_n)
-    meets = np.isfinite(reach)
-    if not np.all(meets):
-        warnings.append(f"in {100 * (1 - float(np.mean(meets))):.0f}% of the sampled start "
-                        "poses neither finger meets the part")
-    approach = float(np.max(reach[meets])) if np.any(meets) else 0.0
-    lam_b = np.where(m_first,
-                     contact_bound(th, pc.alpha, pc.corner.com, mu, "M", lever_offset=r),
-                     contact_bound(th, pc.alpha, pc.corner.com, mu, "N", lever_offset=r))
-    tilt = np.where(m_first, th, np.pi - th - pc.alpha)
-    height = np.where(m_first, pc.corner.xi,
-                      pc.corner.eta * math.sin(pc.alpha) - pc.corner.xi * math.cos(pc.alpha)) - r
-    stage2 = float(np.max(stage2_distance(lam0 - lam_b, tilt, np.abs(entry - th), height,
-                                          rho, mu)))
-    stage3 = push_distance_bound(pc.corner, n, m, s3.theta_f, interval, rho, tolerance=tol)
-    distance = approach + stage2 + stage3
-    end = g + distance * v
-    # Final pose: P' at rest in G, then in W, then B = P' ∘ (P' in B)^-1.
-    vert = vertex_position(s3.theta_f, pc.alpha, n, m)
-    tool_end = Pose(float(end[0]), float(end[1]), psi - math.pi / 2)
-    p_world = tool_end.compose(Pose(float(vert[0]), float(vert[1]), s3.theta_f))
-    b_world = p_world.compose(_inverse(pc.effective_frame))
-    final = Pose(b_world.x, b_world.y, float(wrap_angle(b_world.theta)))
-    spread = recommended_spread(part, pc, tool, mu, lateral_uncertainty=unc[0] + unc[1])
-    warnings.extend(spread.warnings)
-    if gres.status is Guarantee.MAY_FAIL:
-        leaves = ", ".join(f"{math.degrees(a0):.1f} to {math.degrees(b0):.1f} deg"
-                           for a0, b0 in gres.leaves)
-        warnings.append(f"not in the guaranteed class (Fig. 11): the CoM leaves the contact "
-                        f"normals' inner half-planes at ϑ = {leaves}")
-    th0 = float(_near_range(pose.theta + pc.frame.theta - psi + math.pi / 2, reg))
-    c0 = float((rotate(np.asarray(pc.effective_vertex), pose.theta)
-                + np.array([pose.x, pose.y]) - g) @ u)
-    tolerated = (unc[0] * c.scale, unc[1] * c.scale, unc[2] * c.scale)
-    fields = {
-        "gamma": c.rot.gamma, "psi": psi, "tool_start": tool_start,
-        "finger_n": (float(n[0]), float(n[1])), "finger_m": (float(m[0]), float(m[1])),
-        "finger_radius": r, "path_start": (float(g[0]), float(g[1])),
-        "path_end": (float(end[0]), float(end[1])), "push_distance": distance,
-        "theta_f": s3.theta_f, "final_pose": final,
-        "target": omega if omega is not None else math.nan,
-        "nominal": (c0, float(th0)), "margin": c.margin, "margin_theta": c.margin_theta,
-        "scale": c.scale, "tolerated": tolerated, "guarantee": gres.status,
-        "guarantee_interval": gres.interval, "guarantee_leaves": gres.leaves,
-        "recommended_spread": spread.recommended, "warnings": tuple(warnings),
-    }
-    return _Finished(gres.status, fields)
+
+    def details() -> dict[str, Any]:
+        # Push distance: approach + stage 2 + stage 3 (docs/planning.md).
+        # A start from which neither finger meets the part (possible only when not even the
+        # nominal pose fits, scale 0) bounds no distance: said, and left out of the maximum.
+        reach = np.minimum(gap_m, gap_n)
+        meets = np.isfinite(reach)
+        if not np.all(meets):
+            warnings.append(f"in {100 * (1 - float(np.mean(meets))):.0f}% of the sampled start "
+                            "poses neither finger meets the part")
+        approach = float(np.max(reach[meets])) if np.any(meets) else 0.0
+        lam_b = np.where(m_first,
+                         contact_bound(th, pc.alpha, pc.corner.com, mu, "M", lever_offset=r),
+                         contact_bound(th, pc.alpha, pc.corner.com, mu, "N", lever_offset=r))
+        tilt = np.where(m_first, th, np.pi - th - pc.alpha)
+        xi_n = pc.corner.eta * math.sin(pc.alpha) - pc.corner.xi * math.cos(pc.alpha)
+        height = np.where(m_first, pc.corner.xi, xi_n) - r
+        stage2 = float(np.max(stage2_distance(lam0 - lam_b, tilt, np.abs(entry - th), height,
+                                              rho, mu)))
+        stage3 = push_distance_bound(pc.corner, n, m, s3.theta_f, interval, rho, tolerance=tol)
+        distance = approach + stage2 + stage3
+        end = g + distance * v
+        # Final pose: P' at rest in G, then in W, then B = P' ∘ (P' in B)^-1.
+        vert = vertex_position(s3.theta_f, pc.alpha, n, m)
+        tool_end = Pose(float(end[0]), float(end[1]), psi - math.pi / 2)
+        p_world = tool_end.compose(Pose(float(vert[0]), float(vert[1]), s3.theta_f))
+        b_world = p_world.compose(_inverse(pc.effective_frame))
+        final = Pose(b_world.x, b_world.y, float(wrap_angle(b_world.theta)))
+        spread = recommended_spread(part, pc, tool, mu, lateral_uncertainty=unc[0] + unc[1])
+        warnings.extend(spread.warnings)
+        if gres.status is Guarantee.MAY_FAIL:
+            leaves = ", ".join(f"{math.degrees(a0):.1f} to {math.degrees(b0):.1f} deg"
+                               for a0, b0 in gres.leaves)
+            warnings.append(f"not in the guaranteed class (Fig. 11): the CoM leaves the contact "
+                            f"normals' inner half-planes at ϑ = {leaves}")
+        th0 = float(_near_range(pose.theta + pc.frame.theta - psi + math.pi / 2, reg))
+        c0 = float((rotate(np.asarray(pc.effective_vertex), pose.theta)
+                    + np.array([pose.x, pose.y]) - g) @ u)
+        tolerated = (unc[0] * c.scale, unc[1] * c.scale, unc[2] * c.scale)
+        fields = {
+            "gamma": c.rot.gamma, "psi": psi, "tool_start": tool_start,
+            "finger_n": (float(n[0]), float(n[1])), "finger_m": (float(m[0]), float(m[1])),
+            "finger_radius": r, "path_start": (float(g[0]), float(g[1])),
+            "path_end": (float(end[0]), float(end[1])), "push_distance": distance,
+            "theta_f": s3.theta_f, "final_pose": final,
+            "target": omega if omega is not None else math.nan,
+            "nominal": (c0, float(th0)), "margin": c.margin, "margin_theta": c.margin_theta,
+            "scale": c.scale, "tolerated": tolerated, "guarantee": gres.status,
+            "guarantee_interval": gres.interval, "guarantee_leaves": gres.leaves,
+            "recommended_spread": spread.recommended, "warnings": tuple(warnings),
+        }
+        return fields
+
+    return _Finished(gres.status, details)
 
 
 def _finite(x: float) -> float | None:
