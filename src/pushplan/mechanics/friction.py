@@ -233,19 +233,12 @@ class FrictionAmbiguity:
         return plot_friction_ambiguity(self, theta=theta)
 
 
-def _components(grid: FloatArray, ok: BoolArray) -> list[tuple[int, int]]:
+def _components(ok: BoolArray) -> list[tuple[int, int]]:
     """Index ranges [i, j] of the runs of True in ``ok``."""
-    runs: list[tuple[int, int]] = []
-    start = -1
-    for i, flag in enumerate(ok):
-        if flag and start < 0:
-            start = i
-        if not flag and start >= 0:
-            runs.append((start, i - 1))
-            start = -1
-    if start >= 0:
-        runs.append((start, len(ok) - 1))
-    return runs
+    edges = np.diff(np.concatenate([[False], ok, [False]]).astype(np.int8))
+    starts = np.flatnonzero(edges == 1)
+    stops = np.flatnonzero(edges == -1) - 1
+    return [(int(i), int(j)) for i, j in zip(starts, stops, strict=True)]
 
 
 def _bisect_rest(brackets: FloatArray, alpha: float, com: tuple[float, float],
@@ -356,7 +349,7 @@ def friction_ambiguity(corner: Corner, tool: Tool, mu_contact: float, *,
 
     runs = [((None if i == 0 else bracket(float(grid[i]), float(grid[i - 1]))),
              (None if j == count - 1 else bracket(float(grid[j]), float(grid[j + 1]))))
-            for i, j in _components(grid, ok)]
+            for i, j in _components(ok)]
 
     def end(step: int) -> int | None | bool:
         # Walk the grid away from ϑ_f until rest stops being possible (no loop): the bracket
