@@ -9,7 +9,8 @@ Prints, in one run:
    pressure distribution);
 4. the error of the settle distance at the default step control against fine steps;
 5. a Monte Carlo of 10,000 pushes of Table I row 5 on all cores (wall time), and the
-   per-push simulator on a sample of the same pushes beside it.
+   per-push simulator and MuJoCo (``pushplan.sim.mujoco``, default settings) on samples of
+   the same pushes beside it, with their times extrapolated to all 10,000.
 
 Run: ``python benchmarks/bench_simulator.py`` (``--quick`` for a smaller run).
 """
@@ -136,7 +137,7 @@ def bench_settle(n: int) -> None:
           f"{fine.steps.mean():.0f}")
 
 
-def bench_monte_carlo(trials: int, workers: int, sample: int) -> None:
+def bench_monte_carlo(trials: int, workers: int, sample: int, mj_sample: int) -> None:
     nominal = corner_scene(ROW5, TOOL5, math.radians(50.0), push_distance=150.0,
                            clearance=15.0)
     unc = Uncertainty(3.0, 3.0, math.radians(15.0))
@@ -164,19 +165,35 @@ def bench_monte_carlo(trials: int, workers: int, sample: int) -> None:
           f"(-> {t_one / sample * trials:.0f} s for all {trials} on one core); its θ_final "
           f"{math.degrees(th.mean()):.4f}°, |Δ| to the Monte Carlo mean "
           f"{math.degrees(abs(th.mean() - r.theta_final.mean)):.1e}°")
+    if mj_sample:
+        from pushplan.sim.mujoco import run_pushes
+
+        t0 = time.perf_counter()
+        mj = run_pushes(scenes[:mj_sample], workers=1, progress=False)
+        t_mj = time.perf_counter() - t0
+        tm = np.array([o.final_pose.theta for o in mj if o.success])
+        print(f"      MuJoCo on {mj_sample} of the same pushes (one core): {t_mj:.1f} s "
+              f"(-> {t_mj / mj_sample * trials:.0f} s for all {trials} on one core, "
+              f"{t_mj / mj_sample * trials / workers:.0f} s on {workers}; "
+              f"{t_mj / mj_sample * trials / wall:.0f}x the Monte Carlo's wall time); "
+              f"success {len(tm)}/{mj_sample}, θ_final {math.degrees(tm.mean()):.4f}°, "
+              f"|Δ| to the Monte Carlo mean "
+              f"{math.degrees(abs(tm.mean() - r.theta_final.mean)):.1e}°")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="smaller sizes")
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--no-mujoco", action="store_true", help="skip the MuJoCo sample")
     args = ap.parse_args()
     q = args.quick
     print(f"cores: {os.cpu_count()}, load average {os.getloadavg()[0]:.2f}")
     bench_vectorised(20 if q else 100, 500 if q else 5000)
     bench_accuracy(300 if q else 1000)
     bench_settle(4 if q else 10)
-    bench_monte_carlo(1000 if q else 10000, args.workers, 10 if q else 50)
+    bench_monte_carlo(1000 if q else 10000, args.workers, 10 if q else 50, 0 if args.no_mujoco
+                      else 4 if q else 20)
 
 
 if __name__ == "__main__":
