@@ -10,6 +10,7 @@ $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
 	$(BIN)/pip install -q -e ".[all,dev]"
+	$(BIN)/python -m compileall -q src  # bytecode, as a wheel install leaves it (start-up)
 	touch $(STAMP)
 
 demo: $(STAMP)

@@ -1,5 +1,5 @@
 """``python -m pushplan``: the same as the ``pushplan`` command."""
 
-from .cli import main
+from .cli import entry
 
-raise SystemExit(main())
+entry()
