@@ -15,35 +15,69 @@ Examples
 
 from __future__ import annotations
 
-from .corner import Corner
-from .errors import (
-    FileFormatError,
-    InputError,
-    MissingExtraError,
-    OutputExistsError,
-    PushplanError,
-)
-from .geometry import Pose
-from .mechanics.friction import AmbiguityStatus, FrictionAmbiguity, friction_ambiguity
-from .mechanics.stage3 import (
-    DomainEnd,
-    Stage3Result,
-    Stage3Status,
-    analyze_stage3,
-    com_height,
-    com_path,
-    final_orientation,
-    orientation_domain,
-    push_direction,
-    vertex_position,
-)
-from .mechanics.symmetry import (
-    RotationStatus,
-    ToolRotationResult,
-    best_tool_rotation,
-    signed_symmetry,
-)
-from .tool import Tool
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .corner import Corner
+    from .errors import (
+        FileFormatError,
+        InputError,
+        MissingExtraError,
+        OutputExistsError,
+        PushplanError,
+    )
+    from .geometry import Pose
+    from .mechanics.friction import AmbiguityStatus, FrictionAmbiguity, friction_ambiguity
+    from .mechanics.stage3 import (
+        DomainEnd,
+        Stage3Result,
+        Stage3Status,
+        analyze_stage3,
+        com_height,
+        com_path,
+        final_orientation,
+        orientation_domain,
+        push_direction,
+        vertex_position,
+    )
+    from .mechanics.symmetry import (
+        RotationStatus,
+        ToolRotationResult,
+        best_tool_rotation,
+        signed_symmetry,
+    )
+    from .tool import Tool
+
+#: Where each name of the package lives. The modules are imported on first use (PEP 562), so
+#: that ``import pushplan.cli`` and ``pushplan --help`` do not load numpy.
+_EXPORTS = {
+    "Corner": "corner", "Tool": "tool", "Pose": "geometry",
+    "FileFormatError": "errors", "InputError": "errors", "MissingExtraError": "errors",
+    "OutputExistsError": "errors", "PushplanError": "errors",
+    "AmbiguityStatus": "mechanics.friction", "FrictionAmbiguity": "mechanics.friction",
+    "friction_ambiguity": "mechanics.friction",
+    **dict.fromkeys(["DomainEnd", "Stage3Result", "Stage3Status", "analyze_stage3",
+                     "com_height", "com_path", "final_orientation", "orientation_domain",
+                     "push_direction", "vertex_position"], "mechanics.stage3"),
+    **dict.fromkeys(["RotationStatus", "ToolRotationResult", "best_tool_rotation",
+                     "signed_symmetry"], "mechanics.symmetry"),
+}
+
+
+def __getattr__(name: str) -> Any:
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'pushplan' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_EXPORTS))
+
 
 __version__ = "0.1.0"
 

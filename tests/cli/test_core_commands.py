@@ -191,3 +191,18 @@ def test_the_command_table_names_every_subcommand():
     assert choices(build_parser()) == set(COMMANDS)
     for command, module in COMMANDS.items():
         assert command in choices(build_parser(command)), (command, module)
+
+
+def test_the_package_names_load_on_first_use():
+    # Issue 6: the console script's start-up settings (pushplan.cli.entry) take effect
+    # before numpy and the mechanics load, which needs an `import pushplan.cli` without
+    # them; every name of __all__ is one the package can load.
+    import pushplan
+
+    assert set(pushplan.__all__) == set(pushplan._EXPORTS) | {"__version__"}
+    for name in pushplan.__all__:
+        assert getattr(pushplan, name) is not None
+    code = ("import sys; from pushplan.cli import entry\n"
+            "assert 'numpy' not in sys.modules, 'numpy'\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr

@@ -100,6 +100,9 @@ def entry() -> None:
     walk them all, about 15 ms of a 0.2 s ``pushplan plan``. Files are closed and the
     standard streams flushed as usual.
     """
+    # A short-lived process allocates mostly during its imports: collect the youngest
+    # generation every 50,000 allocations rather than every 700 (about 6 ms of a plan).
+    gc.set_threshold(50_000, 20, 100)
     status = main()
     gc.freeze()
     sys.exit(status)
