@@ -397,18 +397,27 @@ def _inverse(p: Pose) -> Pose:
     return Pose(float(q[0]), float(q[1]), -p.theta)
 
 
-@dataclass
 class _Candidate:
-    pc: PartCorner
-    rot: ToolRotationResult
-    s3: Stage3Result | None
-    status: str
-    scale: float = 0.0
-    margin: float = -math.inf
-    margin_theta: float = -math.inf
-    psi: float = math.nan
-    shift: float = math.nan  # A: C_x = c(θ) + lateral + A
-    region: CaptureRegion | None = None
+    """A corner under consideration (a plain class: the planner's own bookkeeping needs no
+    generated methods, which cost start-up time)."""
+
+    __slots__ = ("pc", "rot", "s3", "status", "scale", "margin", "margin_theta", "psi",
+                 "shift", "region")
+
+    def __init__(self, pc: PartCorner, rot: ToolRotationResult, s3: Stage3Result | None,
+                 status: str, scale: float = 0.0, margin: float = -math.inf,
+                 margin_theta: float = -math.inf, psi: float = math.nan,
+                 shift: float = math.nan, region: CaptureRegion | None = None) -> None:
+        self.pc = pc
+        self.rot = rot
+        self.s3 = s3
+        self.status = status
+        self.scale = scale
+        self.margin = margin
+        self.margin_theta = margin_theta
+        self.psi = psi
+        self.shift = shift  # A: C_x = c(θ) + lateral + A
+        self.region = region
 
 
 def _near_range(theta: ArrayLike, region: CaptureRegion) -> FloatArray:
@@ -701,14 +710,16 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
     )
 
 
-@dataclass
 class _Finished:
     """A candidate's guarantee after the approach check (which, with it, ranks the
     candidate), and how to work out the rest of its plan: push distance, final pose and
     spread, needed for the chosen corner only."""
 
-    guarantee: Guarantee
-    fields: Callable[[], dict[str, Any]]
+    __slots__ = ("guarantee", "fields")
+
+    def __init__(self, guarantee: Guarantee, fields: Callable[[], dict[str, Any]]) -> None:
+        self.guarantee = guarantee
+        self.fields = fields
 
 
 def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
