@@ -251,3 +251,32 @@ def test_batch_across_blocks_matches_brute_force(rng):
             assert theta[i] == pytest.approx(x, abs=1e-6)
         elif x - lo < 1e-7 or hi - x < 1e-7:
             assert math.isnan(theta[i])
+
+
+def test_many_pairs_at_once_match_brute_force_and_flag_degenerate_tools(rng):
+    # analyze_stage3_many (the planner's tool-rotation search) evaluates all pairs in one
+    # closed form: each stable ϑ_f is the dense brute-force minimum of the independent
+    # geometric model, and the degenerate tools among them (fingers together or in the
+    # wrong order) are reported as such without disturbing their neighbours.
+    from pushplan.mechanics.stage3 import analyze_stage3_many
+
+    corners, tools, degenerate = [], [], []
+    for i in range(200):
+        a, t, n, m = random_case(rng)
+        corners.append(Corner(a, tuple(t)))
+        bad = i % 17 == 0
+        tools.append(Tool(tuple(n), tuple(n if i % 34 == 0 else 2 * n - m) if bad else tuple(m)))
+        degenerate.append(bad)
+    many = analyze_stage3_many(corners, tools)
+    stable = 0
+    for c, tool, r, bad in zip(corners, tools, many, degenerate, strict=True):
+        if bad:
+            assert r.status is Stage3Status.DEGENERATE_TOOL
+            continue
+        assert r.status is not Stage3Status.DEGENERATE_TOOL
+        if r.stable:
+            stable += 1
+            lo, hi = r.domain
+            x, _ = brute_force_minimum(c.alpha, np.array(c.com), tool.n, tool.m, lo, hi)
+            assert r.theta_f == pytest.approx(x, abs=1e-6)
+    assert stable > 60

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import enum
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -46,6 +47,7 @@ __all__ = [
     "stationary_orientations",
     "final_orientation",
     "analyze_stage3",
+    "analyze_stage3_many",
     "push_direction",
 ]
 
@@ -595,8 +597,35 @@ def analyze_stage3(corner: Corner, tool: Tool, *, method: str = "closed") -> Sta
     """
     if method not in ("closed", "brent"):
         raise ValueError(f"method: expected 'closed' or 'brent', got {method!r}")
-    n = tool.n
-    m = tool.m
+    return analyze_stage3_many([corner], [tool], method=method)[0]
+
+
+def analyze_stage3_many(corners: Sequence[Corner], tools: Sequence[Tool], *,
+                        method: str = "closed") -> list[Stage3Result]:
+    """:func:`analyze_stage3` for each pair ``(corners[i], tools[i])``, the closed form of
+    all of them in one vectorised evaluation (the planner's tool-rotation search)."""
+    if len(corners) != len(tools):
+        raise ValueError("corners and tools: expected sequences of the same length")
+    if not corners:
+        return []
+    ns = np.array([tool.n for tool in tools])
+    ms = np.array([tool.m for tool in tools])
+    alphas = np.array([c.alpha for c in corners])
+    coms = np.array([c.com for c in corners], dtype=float)
+    d = ms - ns
+    ok = ~((np.hypot(d[:, 0], d[:, 1]) <= 1e-12 * np.maximum(1.0, np.hypot(*coms.T)))
+           | (d[:, 0] <= 0) | (np.sin(alphas) < 1e-9))
+    det = _final_orientation_details(alphas[ok], coms[ok], ns[ok], ms[ok]) if ok.any() else {}
+    row = np.cumsum(ok) - 1
+    return [_stage3_result(corner, tool, ns[i], ms[i],
+                           {k: v[row[i]] for k, v in det.items()} if ok[i] else None, method)
+            for i, (corner, tool) in enumerate(zip(corners, tools, strict=True))]
+
+
+def _stage3_result(corner: Corner, tool: Tool, n: FloatArray, m: FloatArray,
+                   det: dict[str, FloatArray] | None, method: str) -> Stage3Result:
+    """The Stage3Result of one case from its closed-form details (eqs. 13–15); ``det`` is
+    None for a degenerate tool (fingers together or in the wrong order, or α = 0 or π)."""
     a = corner.alpha
     t = np.asarray(corner.com)
     nan2 = (math.nan, math.nan)
@@ -604,12 +633,9 @@ def analyze_stage3(corner: Corner, tool: Tool, *, method: str = "closed") -> Sta
         "alpha": a, "com_part": corner.com, "finger_n": (float(n[0]), float(n[1])),
         "finger_m": (float(m[0]), float(m[1])), "gamma": tool.rotation, "method": method,
     }
-    d = m - n
-    if np.hypot(*d) <= 1e-12 * max(1.0, float(np.hypot(*t))) or d[0] <= 0 or \
-            math.sin(a) < 1e-9:
+    if det is None:
         return Stage3Result(Stage3Status.DEGENERATE_TOOL, math.nan, nan2, nan2, nan2, math.nan,
                             math.nan, None, **base)
-    det = _final_orientation_details(a, t, n, m)
     lo, hi = float(det["lo"]), float(det["hi"])
     if not hi - lo > EMPTY_DOMAIN_WIDTH:
         return Stage3Result(Stage3Status.EMPTY_DOMAIN, math.nan, (lo, hi), nan2, nan2, math.nan,

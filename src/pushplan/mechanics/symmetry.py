@@ -30,6 +30,7 @@ from .stage3 import (
     Stage3Status,
     _final_orientation_details,
     analyze_stage3,
+    analyze_stage3_many,
     com_height,
     final_orientation,
     orientation_domain,
@@ -271,10 +272,15 @@ def best_tool_rotations(corners: Sequence[Corner], tool: Tool, *,
             if np.all(done):
                 break
         roots[keep] = b_k
+    # Stage 3 at every root of every corner, in one vectorised evaluation.
+    fin = np.isfinite(roots)
+    at_roots = analyze_stage3_many([corners[k] for k in ci[fin]],
+                                   [base.rotated(float(r)) for r in roots[fin]])
     out: list[ToolRotationResult] = []
     for k, corner in enumerate(corners):
-        rk = [float(r) for r in roots[ci == k] if np.isfinite(r)]
-        results = [(r, analyze_stage3(corner, base.rotated(r))) for r in rk]
+        rk = [float(r) for r in roots[fin][ci[fin] == k]]
+        results = [(r, at_roots[i]) for r, i in zip(rk, np.flatnonzero(ci[fin] == k),
+                                                    strict=True)]
         stable = [(r, s) for r, s in results if s.status is Stage3Status.STABLE]
         if stable:
             gamma, res = max(stable, key=lambda rs: rs[1].depth)
