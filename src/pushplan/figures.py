@@ -538,13 +538,13 @@ def write_figures(out: str | os.PathLike[str], *, force: bool = False,
                   figures: list[PaperFigure] | None = None) -> list[Path]:
     """Draw every figure into the folder ``out``: ``NAME.png`` and ``NAME.json`` each.
 
-    Refuses to overwrite existing files unless ``force``; creates ``out`` if needed.
-    Returns the paths written.
+    Refuses to overwrite existing files unless ``force``; creates ``out`` if needed, but
+    not a missing folder above it (like every output path). Returns the paths written.
     """
-    from .output import check_output_path, write_atomic
+    from .output import check_output_path, check_parent_folder, write_atomic
     from .plotting import save_figure
 
-    folder = Path(out)
+    folder = check_parent_folder(out, field="--out")
     if folder.exists() and not folder.is_dir():
         raise InputError("--out", str(out), "a folder")
     names = [f.name for f in figures] if figures is not None else list(FIGURE_NAMES)
@@ -553,7 +553,7 @@ def write_figures(out: str | os.PathLike[str], *, force: bool = False,
             check_output_path(folder / f"{name}.png", force=force, field="--out")
             check_output_path(folder / f"{name}.json", force=force, field="--out")
     figs = figures if figures is not None else paper_figures(examples)
-    folder.mkdir(parents=True, exist_ok=True)
+    folder.mkdir(exist_ok=True)
     targets = [(f, folder / f"{f.name}.png", folder / f"{f.name}.json") for f in figs]
     written: list[Path] = []
     for f, png, js in targets:

@@ -14,17 +14,23 @@ from pathlib import Path
 
 from .errors import InputError, OutputExistsError
 
-__all__ = ["check_output_path", "write_atomic", "write_with"]
+__all__ = ["check_parent_folder", "check_output_path", "write_atomic", "write_with"]
 
 
-def check_output_path(path: str | os.PathLike[str], *, force: bool = False,
-                      field: str = "output") -> Path:
-    """Check that ``path`` may be written: its folder exists, and it is new or ``force``."""
+def check_parent_folder(path: str | os.PathLike[str], *, field: str = "output") -> Path:
+    """Check that the folder ``path`` lies in exists (pushplan creates no missing folders)."""
     p = Path(path)
     parent = p.parent if str(p.parent) else Path(".")
     if not parent.is_dir():
         raise InputError(field, str(p), f"a path in an existing folder ({str(parent)!r} "
                          "does not exist)")
+    return p
+
+
+def check_output_path(path: str | os.PathLike[str], *, force: bool = False,
+                      field: str = "output") -> Path:
+    """Check that ``path`` may be written: its folder exists, and it is new or ``force``."""
+    p = check_parent_folder(path, field=field)
     if p.is_dir():
         raise InputError(field, str(p), "a file path, not a folder")
     if p.exists() and not force:

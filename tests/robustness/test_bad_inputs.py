@@ -5,8 +5,7 @@ writes nothing.
 Each row of ``CASES`` is one bad input: the command line (with placeholders for the files
 it needs), the exact fragment its one-line message must contain (the field or option and
 what was expected), and the content of the file it reads, if any. Adding a case is one line;
-adding a command (``simulate``, ``validate``, ``report``) is a new argument tuple like
-``PLAN`` below. Plan files have no command that reads them yet: their rows run
+adding a command is a new argument tuple like ``PLAN`` below. Plan files have no command that reads them yet: their rows run
 :func:`pushplan.io.load_plan` (``args[0] == "load_plan"``) until ``validate PLAN`` exists.
 
 Placeholders, filled per test in a fresh folder: ``{part}``, ``{tool}`` the example part and
@@ -48,6 +47,9 @@ ROTATION = ("tool-rotation", *ANALYZE[1:])
 PLAN = ("plan", "{part}", "--tool", "{tool}", "--pose", "0,0,0", "--uncertainty", "1,1,3")
 PLAN_PART = ("plan", "{file}", *PLAN[2:])
 REPORT = ("report", *PLAN[1:], "-o", "{dir}/report.html", "--mujoco-trials", "0")
+SIMULATE = ("simulate", *PLAN[1:])
+VALIDATE = ("validate", *PLAN[1:])
+FIGURES = ("figures", "--out", "{dir}/figs")
 PLAN_TOOL = (*PLAN, "--tool", "{file}")
 LOAD_PLAN = ("load_plan", "{file}")
 
@@ -164,17 +166,52 @@ CASES: list[Case] = [
     C("path-wiggle-without-path", (*PLAN, "--wiggle-amplitude-mm", "1"), "--wiggle-amplitude-mm: expected --path FILE as well"),
     C("path-wiggle-frequency-negative", (*PLAN, "--path", "{out}", "--wiggle-amplitude-mm", "1", "--wiggle-frequency-hz=-2"), "--wiggle-frequency-hz: expected a frequency > 0"),
     C("path-wiggle-inf", (*PLAN, "--path", "{out}", "--wiggle-amplitude-mm", "inf", "--wiggle-frequency-hz", "2"), "--wiggle-amplitude-mm: expected a finite number"),
+    # ---- simulate and validate
+    C("simulate-trials-zero", (*SIMULATE, "--trials", "0"), "--trials: expected an integer from 1 to 1000000, got '0'"),
+    C("simulate-trials-negative", (*SIMULATE, "--trials=-5"), "--trials: expected an integer from 1 to 1000000, got '-5'"),
+    C("simulate-trials-nan", (*SIMULATE, "--trials", "nan"), "--trials: expected an integer, got 'nan'"),
+    C("simulate-trials-huge", (*SIMULATE, "--trials", "1000001"), "--trials: expected an integer from 1 to 1000000, got '1000001'"),
+    C("simulate-trials-exponent", (*SIMULATE, "--trials", "1e3"), "--trials: expected an integer, got '1e3'"),
+    C("simulate-trials-fraction", (*SIMULATE, "--trials", "2.5"), "--trials: expected an integer, got '2.5'"),
+    C("simulate-pressure-unknown", (*SIMULATE, "--pressure", "flat"), "argument --pressure: invalid choice: 'flat' (choose from 'uniform', 'com', 'random')"),
+    C("simulate-pressure-points", (*SIMULATE, "--pressure", "points"), "argument --pressure: invalid choice: 'points'"),
+    C("simulate-wiggle-value", (*SIMULATE, "--wiggle=2"), "argument --wiggle: ignored explicit argument '2'"),
+    C("simulate-seed-negative", (*SIMULATE, "--seed=-1"), "--seed: expected an integer from 0 to 4294967295, got '-1'"),
+    C("simulate-seed-huge", (*SIMULATE, "--seed", "4294967296"), "--seed: expected an integer from 0 to 4294967295, got '4294967296'"),
+    C("simulate-seed-text", (*SIMULATE, "--seed", "lucky"), "--seed: expected an integer, got 'lucky'"),
+    C("simulate-output-missing-folder", (*SIMULATE, "-o", "{missing}"), "--output: expected a path in an existing folder"),
+    C("simulate-output-exists", (*SIMULATE, "--json", "-o", "{out}"), "--output: {out}: output file exists already; pass --force", existing=("out.json",)),
+    C("simulate-output-is-folder", (*SIMULATE, "-o", "{dir}"), "--output: expected a file path, not a folder"),
+    C("validate-engine-unknown", (*VALIDATE, "--engine", "bullet"), "argument --engine: invalid choice: 'bullet' (choose from 'mujoco')"),
+    C("validate-trials-zero", (*VALIDATE, "--trials", "0"), "--trials: expected an integer from 1 to 1000000, got '0'"),
+    C("validate-trials-inf", (*VALIDATE, "--trials", "inf"), "--trials: expected an integer, got 'inf'"),
+    C("validate-seed-fraction", (*VALIDATE, "--seed", "1.5"), "--seed: expected an integer, got '1.5'"),
+    C("validate-no-pressure", (*VALIDATE, "--pressure", "uniform"), "unrecognized arguments: --pressure uniform"),
+    C("validate-output-exists", (*VALIDATE, "-o", "{out}"), "--output: {out}: output file exists already; pass --force", existing=("out.json",)),
+    C("validate-output-missing-folder", (*VALIDATE, "--json", "-o", "{missing}"), "--output: expected a path in an existing folder"),
     # ---- report and figures
-    C("report-trials-negative", (*REPORT, "--trials=-1"), "--trials: expected an integer >= 1"),
+    C("report-trials-negative", (*REPORT, "--trials=-1"), "--trials: expected an integer from 1 to 1000000, got '-1'"),
+    C("report-trials-zero", (*REPORT, "--trials", "0"), "--trials: expected an integer from 1 to 1000000, got '0'"),
+    C("report-trials-huge", (*REPORT, "--trials", "10000000"), "--trials: expected an integer from 1 to 1000000, got '10000000'"),
     C("report-trials-text", (*REPORT, "--trials", "many"), "--trials: expected an integer, got 'many'"),
-    C("report-mujoco-trials-negative", (*REPORT, "--mujoco-trials=-3"), "--mujoco-trials: expected an integer >= 0"),
+    C("report-mujoco-trials-negative", (*REPORT, "--mujoco-trials=-3"), "--mujoco-trials: expected an integer from 0 to 1000000, got '-3'"),
+    C("report-mujoco-trials-huge", (*REPORT, "--mujoco-trials", "1000001"), "--mujoco-trials: expected an integer from 0 to 1000000, got '1000001'"),
+    C("report-mujoco-trials-nan", (*REPORT, "--mujoco-trials", "nan"), "--mujoco-trials: expected an integer, got 'nan'"),
+    C("report-seed-negative", (*REPORT, "--seed=-2"), "--seed: expected an integer from 0 to 4294967295, got '-2'"),
+    C("report-seed-huge", (*REPORT, "--seed", "99999999999"), "--seed: expected an integer from 0 to 4294967295, got '99999999999'"),
+    C("report-output-is-folder", (*REPORT, "-o", "{dir}"), "--output: expected a file path, not a folder"),
     C("report-seed-text", (*REPORT, "--seed", "x"), "--seed: expected an integer, got 'x'"),
     C("report-output-missing-folder", (*REPORT, "-o", "{missing}.html"), "--output: expected a path in an existing folder"),
     C("report-output-exists", (*REPORT, "-o", "{dir}/r.html"), "--output: {dir}/r.html: output file exists already", existing=("r.html",)),
     C("report-mu-absurd", (*REPORT, "--mu-contact", "50"), "--mu-contact: expected a friction coefficient from 0 to 10"),
     C("report-bad-part", ("report", "{file}", *REPORT[2:]), "com_mm: expected a centre of mass strictly inside the outline", SQUARE + "com_mm: [60, 20]\n"),
     C("figures-out-is-a-file", ("figures", "--out", "{out}"), "--out: expected a folder", existing=("out.json",)),
-    C("figures-examples-missing", ("figures", "--out", "{dir}/figs", "--examples", "{missing}"), "--examples: expected a folder with parts/ and tools/"),
+    C("figures-examples-missing", (*FIGURES, "--examples", "{missing}"), "--examples: expected a folder with parts/ and tools/"),
+    C("figures-out-missing-folder", ("figures", "--out", "{missing}"), "--out: expected a path in an existing folder"),
+    C("figures-output-exists", FIGURES, "--out: {dir}/figs/fig04-capture-region.png: output file exists already; pass --force", existing=("figs/fig04-capture-region.png",)),
+    C("figures-json-exists", FIGURES, "--out: {dir}/figs/fig13-simple-push.json: output file exists already; pass --force", existing=("figs/fig13-simple-push.json",)),
+    C("figures-out-missing", ("figures",), "the following arguments are required: --out"),
+    C("figures-force-value", (*FIGURES, "--force=yes"), "argument --force: ignored explicit argument 'yes'"),
     # ---- part files (through pushplan plan)
     C("part-nan-vertex", PLAN_PART, "outline_mm.1.1: expected a finite number", SQUARE.replace("[50, 0]", "[50, .nan]") + "com_mm: [25, 20]\n"),
     C("part-inf-vertex", PLAN_PART, "outline_mm.2.0: expected a finite number", SQUARE.replace("[50, 40]", "[.inf, 40]") + "com_mm: [25, 20]\n"),

@@ -12,7 +12,13 @@ from .._serialize import _plain
 from ..errors import InputError
 from ..output import write_atomic
 
-__all__ = ["parse_number", "parse_pair", "parse_numbers", "emit", "fmt", "add_output_options"]
+__all__ = ["parse_number", "parse_pair", "parse_numbers", "parse_count", "emit", "fmt",
+           "add_output_options", "MAX_TRIALS", "MAX_SEED"]
+
+#: The most Monte Carlo pushes one command runs (``--trials``, ``--mujoco-trials``, ...).
+MAX_TRIALS = 1_000_000
+#: The largest random seed the commands accept (``--seed``).
+MAX_SEED = 2**32 - 1
 
 
 def parse_number(option: str, text: str) -> float:
@@ -24,6 +30,17 @@ def parse_number(option: str, text: str) -> float:
     if not math.isfinite(x):
         raise InputError(option, text, "a finite number")
     return x
+
+
+def parse_count(option: str, text: str, low: int, high: int) -> int:
+    """An integer from ``low`` to ``high`` from an option's text, or :class:`InputError`."""
+    try:
+        n = int(text)
+    except (TypeError, ValueError):
+        raise InputError(option, text, "an integer") from None
+    if not low <= n <= high:
+        raise InputError(option, text, f"an integer from {low} to {high}")
+    return n
 
 
 def parse_numbers(option: str, text: str, count: int, what: str) -> tuple[float, ...]:

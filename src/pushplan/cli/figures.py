@@ -15,7 +15,9 @@ def register(sub: Any) -> None:
         description="Compute and draw every figure of Balorda & Bajd (1994) that pushplan can "
                     "compute, from the example parts; each figure is written as NAME.png with "
                     "its numbers in NAME.json beside it.")
-    p.add_argument("--out", required=True, metavar="DIR", help="folder to write the figures to")
+    p.add_argument("--out", required=True, metavar="DIR",
+                   help="folder to write the figures to (made if missing; the folder it lies "
+                        "in must exist)")
     p.add_argument("--examples", metavar="DIR",
                    help="folder with the example parts/ and tools/ (default: the source "
                         "tree's examples/)")

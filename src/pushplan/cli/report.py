@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import Any
 
-from ..errors import InputError
+from ._common import MAX_SEED, MAX_TRIALS, parse_count
 from .plan import add_plan_arguments, plan_from_args
 
 __all__ = ["register", "run"]
@@ -23,32 +23,24 @@ def register(sub: Any) -> None:
     p.add_argument("-o", "--output", metavar="FILE", default="report.html",
                    help="the HTML file to write (default report.html)")
     p.add_argument("--trials", metavar="N", default="200",
-                   help="Monte Carlo pushes of the own simulator (default 200)")
+                   help=f"Monte Carlo pushes of the own simulator, 1 to {MAX_TRIALS:,} "
+                        "(default 200)")
     p.add_argument("--mujoco-trials", metavar="N", default="20",
-                   help="Monte Carlo pushes in MuJoCo where it is installed (default 20; "
-                        "0: none)")
-    p.add_argument("--seed", metavar="S", default="0", help="Monte Carlo seed (default 0)")
+                   help=f"Monte Carlo pushes in MuJoCo where it is installed, 0 to "
+                        f"{MAX_TRIALS:,} (default 20; 0: none)")
+    p.add_argument("--seed", metavar="S", default="0",
+                   help=f"Monte Carlo seed, 0 to {MAX_SEED} (default 0)")
     p.add_argument("--force", action="store_true", help="overwrite an existing file")
     p.set_defaults(func=run)
-
-
-def _count(option: str, text: str, low: int) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise InputError(option, text, "an integer") from None
-    if n < low:
-        raise InputError(option, text, f"an integer >= {low}")
-    return n
 
 
 def run(args: argparse.Namespace) -> int:
     from ..output import check_output_path
     from ..report import report_html, write_report
 
-    trials = _count("--trials", args.trials, 1)
-    seed = _count("--seed", args.seed, 0)
-    mujoco_trials = _count("--mujoco-trials", args.mujoco_trials, 0)
+    trials = parse_count("--trials", args.trials, 1, MAX_TRIALS)
+    seed = parse_count("--seed", args.seed, 0, MAX_SEED)
+    mujoco_trials = parse_count("--mujoco-trials", args.mujoco_trials, 0, MAX_TRIALS)
 
     def check() -> None:
         check_output_path(args.output, force=args.force, field="--output")

@@ -11,8 +11,7 @@ import argparse
 import math
 from typing import Any
 
-from ..errors import InputError
-from ._common import emit, fmt
+from ._common import MAX_SEED, MAX_TRIALS, emit, fmt, parse_count
 from .plan import add_plan_arguments, plan_from_args
 
 __all__ = ["register"]
@@ -20,10 +19,12 @@ __all__ = ["register"]
 
 def _common(p: argparse.ArgumentParser) -> None:
     add_plan_arguments(p)
-    p.add_argument("--trials", metavar="N", default="200", help="pushes (default 200)")
+    p.add_argument("--trials", metavar="N", default="200",
+                   help=f"pushes, 1 to {MAX_TRIALS:,} (default 200)")
     p.add_argument("--wiggle", action="store_true",
                    help="wiggle the fingers vertically (2 mm at 1 Hz, §II-C)")
-    p.add_argument("--seed", metavar="S", default="0", help="random seed (default 0)")
+    p.add_argument("--seed", metavar="S", default="0",
+                   help=f"random seed, 0 to {MAX_SEED} (default 0)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("-o", "--output", metavar="FILE", help="write the output to FILE")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
@@ -46,22 +47,12 @@ def register(sub: Any) -> None:
     q.set_defaults(func=run_validate)
 
 
-def _count(option: str, text: str, low: int, high: int) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise InputError(option, text, "an integer") from None
-    if not low <= n <= high:
-        raise InputError(option, text, f"an integer from {low} to {high}")
-    return n
-
-
 def _setup(args: argparse.Namespace) -> tuple[Any, Any, Any, Any, int, int]:
     from ..sim.plan_scene import scene_from_plan
     from ..sim.scene import Wiggle
 
-    trials = _count("--trials", args.trials, 1, 1_000_000)
-    seed = _count("--seed", args.seed, 0, 2**32 - 1)
+    trials = parse_count("--trials", args.trials, 1, MAX_TRIALS)
+    seed = parse_count("--seed", args.seed, 0, MAX_SEED)
     spec, tool, plan = plan_from_args(args)
     wiggle = Wiggle(2.0, 1.0) if args.wiggle else None
     scene = scene_from_plan(plan, spec.part, wiggle=wiggle)
