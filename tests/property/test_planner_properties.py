@@ -10,7 +10,11 @@
   absolute 5 length units; ``tests/robustness/test_numerical_edges.py`` shows what a fixed
   clearance does to a micro-part).
 * Every stored result survives JSON: PushPlan (and the file of ``save_plan``), CaptureRegion,
-  GuaranteeResult, SpreadAdvice, and part and tool files through ``pushplan.io``.
+  GuaranteeResult, SpreadAdvice, and part and tool files through ``pushplan.io``. The plans
+  of the rigid-motion property are the ones stored (a plan's JSON and its file), so that
+  each of its cases plans twice, not three times.
+
+Every property runs 1,000 cases.
 
 The moved scene pushes the corner the first plan chose: which of two corners with an equal
 score wins is decided by rounding and is no invariant.
@@ -56,34 +60,34 @@ SETTINGS = settings(max_examples=1000, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 
 
-def PLANNED(n: int) -> settings:  # noqa: N802 (a decorator)
-    """Fewer cases where each runs the whole planner (two plans, ~60 ms a case): the
-    planner properties would otherwise take minutes (see the module docstring)."""
-    return settings(SETTINGS, max_examples=n)
-
-
 _JITTER = np.array([0.0731, 0.0113, 0.1571, 0.0419, 0.1237, 0.0953])
 
 
 @st.composite
-def parts(draw: st.DrawFn) -> Part:
+def maybe_parts(draw: st.DrawFn) -> Part | None:
     """A star-shaped polygon about the origin (3 to 6 vertices, convex or not), its CoM near
-    the origin."""
+    the origin; None where the drawn outline has a gap of 0.9π or more or the CoM falls
+    outside it."""
     n = draw(st.integers(3, 6))
     # Fixed irregular offsets keep even the simplest drawn values from a symmetric scene, in
     # which two corners or two tool rotations tie and rounding picks one.
     gaps = np.array(draw(st.lists(st.floats(0.3, 2.0), min_size=n, max_size=n))) + _JITTER[:n]
     angles = np.cumsum(gaps / gaps.sum() * 2 * math.pi) + draw(st.floats(0, 2 * math.pi))
-    assume(np.max(gaps / gaps.sum()) * 2 * math.pi < 0.9 * math.pi)
     radii = np.array(draw(st.lists(st.floats(25.0, 90.0), min_size=n, max_size=n)))
     radii = radii + 10 * _JITTER[:n]
     outline = np.stack([radii * np.cos(angles), radii * np.sin(angles)], 1)
     com = (draw(st.floats(-6, 6)) + 0.731, draw(st.floats(-6, 6)) - 0.417)
+    if np.max(gaps / gaps.sum()) * 2 * math.pi >= 0.9 * math.pi:
+        return None
     try:
         return Part([tuple(p) for p in outline.tolist()], com)
     except InputError:
-        assume(False)
-        raise
+        return None
+
+
+def parts() -> st.SearchStrategy[Part]:
+    """:func:`maybe_parts` without the None."""
+    return maybe_parts().filter(lambda p: p is not None)  # type: ignore[return-value]
 
 
 @st.composite
@@ -97,12 +101,15 @@ def tools(draw: st.DrawFn) -> Tool:
                 (c[0] + h * math.cos(tilt), c[1] + h * math.sin(tilt)), 0.0, radius)
 
 
+#: The part's nominal world pose (x, y, θ) and the uncertainty (ε_x, ε_y, ε_θ) about it.
+POSES = st.tuples(st.floats(-300, 300), st.floats(-300, 300), st.floats(-math.pi, math.pi))
+UNCERTAINTIES = st.tuples(st.floats(0, 3), st.floats(0, 3), st.floats(0, 8).map(math.radians))
+
+
 @st.composite
 def scenes(draw: st.DrawFn):
     part, tool = draw(parts()), draw(tools())
-    pose = (draw(st.floats(-300, 300)), draw(st.floats(-300, 300)),
-            draw(st.floats(-math.pi, math.pi)))
-    unc = (draw(st.floats(0, 3)), draw(st.floats(0, 3)), math.radians(draw(st.floats(0, 8))))
+    pose, unc = draw(POSES), draw(UNCERTAINTIES)
     mu = draw(st.sampled_from([0.0, 0.2, 0.5]))
     target = draw(st.one_of(st.none(), st.floats(-math.pi, math.pi)))
     return part, tool, pose, unc, mu, target
@@ -131,7 +138,7 @@ def _point_close(p, q, size: float) -> bool:
                             atol=1e-7 * size))
 
 
-@PLANNED(300)
+@SETTINGS
 @given(scenes(), st.floats(-1e4, 1e4), st.floats(-1e4, 1e4), st.integers(-3, 3),
        st.booleans(), st.floats(-math.pi, math.pi))
 def test_rigid_motion_of_the_world_moves_the_plan(scene, tx, ty, quarter, free, phi_any):
@@ -148,7 +155,8 @@ def test_rigid_motion_of_the_world_moves_the_plan(scene, tx, ty, quarter, free, 
     moved = _plan(part, tool, (float(xy[0]), float(xy[1]), pose[2] + phi), moved_unc, mu,
                   None if target is None else target + phi, corner=base.corner_index)
     size = 1.0 + float(np.max(np.abs(xy))) + base.push_distance
-    _same(PushPlan.from_dict(_json(base)), base)  # and the plan survives JSON
+    _same(PushPlan.from_dict(_json(base)), base)  # and the plan survives JSON ...
+    _survives_its_file(moved)  # ... and its file
     assert moved.status is base.status
     assert math.isclose(moved.scale, base.scale, rel_tol=1e-6, abs_tol=1e-9)
     assert math.isclose(moved.gamma, base.gamma, abs_tol=1e-9)
@@ -166,7 +174,7 @@ def test_rigid_motion_of_the_world_moves_the_plan(scene, tx, ty, quarter, free, 
     assert np.allclose(moved.nominal, base.nominal, atol=1e-7 * size)
 
 
-@PLANNED(300)
+@SETTINGS
 @given(scenes(), st.floats(1e-2, 1e2))
 def test_scaling_the_scene_scales_lengths_and_keeps_angles(scene, k):
     part, tool, pose, unc, mu, target = scene
@@ -296,10 +304,8 @@ def test_part_and_tool_files_round_trip(part, tool, suffix, mu):
         assert load_tool(t) == ToolSpec(tool, "fingers", mu)
 
 
-@PLANNED(100)
-@given(scenes())
-def test_plan_files_round_trip(scene):
-    plan = _plan(*scene)
+def _survives_its_file(plan: PushPlan) -> None:
+    """``save_plan`` then ``load_plan`` gives the plan back, field for field."""
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "plan.json"
         save_plan(plan, path)

@@ -1,4 +1,5 @@
-"""Invariants of stage 3 (eqs. 10–16) over random corners and tools (hypothesis)."""
+"""Invariants of stage 3 (eqs. 10–16) over random corners and tools (hypothesis), 1,000
+cases each."""
 
 from __future__ import annotations
 
@@ -90,7 +91,7 @@ def test_stage3_result_json_round_trip(scene):
         assert other == value
 
 
-@settings(max_examples=150, deadline=None)
+@SETTINGS
 @given(scenes())
 def test_tool_rotation_result_json_round_trip(scene):
     corner, tool = scene
