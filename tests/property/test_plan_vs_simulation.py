@@ -47,15 +47,16 @@ slides off the finger (a). Random runs found two more: a part that turns to 61°
 part turned to 62° (c). The planner checks the facets only at the first contact and at
 rest. About half of the clean plans meet (a)–(c).
 
-The draws are the same on every run (``derandomize``), so that ``make test`` does not
-depend on whether a run meets another gap of the planner; set ``PUSHPLAN_PROPERTY_RANDOM=1``
-for fresh ones.
+The draws are the same on every run (a fixed seed), so that ``make test`` does not depend
+on whether a run meets another gap of the planner; set ``PUSHPLAN_PROPERTY_RANDOM=1`` for
+fresh ones.
 
-Cost: 1,000 plans and 5,000 pushes per run (the test counts them), up to 10 plans per
-hypothesis example and one simulator call per example for all its pushes (vectorised; the
-simulator's time goes mostly into per-step overhead, so pushes are cheap in bulk). Some
-2,800 plans are made to find the 1,000; about 190 s on one core, 80 s of it planning and
-90 s simulating.
+Cost: 1,000 plans and 5,000 pushes per run (the test counts them), in two test items of
+500 with their own seeds, so that the two workers of ``make test`` run them side by side;
+up to 10 plans per hypothesis example and one simulator call per example for all its
+pushes (vectorised; the simulator's time goes mostly into per-step overhead, so pushes are
+cheap in bulk). Some 2,800 plans are made to find the 1,000; about 190 s on one core in
+all, 80 s of it planning and 90 s simulating.
 """
 
 from __future__ import annotations
@@ -66,7 +67,8 @@ from dataclasses import replace
 from typing import Any
 
 import numpy as np
-from hypothesis import HealthCheck, Phase, given, settings
+import pytest
+from hypothesis import HealthCheck, Phase, given, seed, settings
 from hypothesis import strategies as st
 
 from pushplan.errors import InputError
@@ -83,10 +85,12 @@ from pushplan.tool import Tool
 
 from .test_planner_properties import POSES, SETTINGS, UNCERTAINTIES, maybe_parts, tools
 
-#: Plans checked per run; per example at most CASES (one simulator call) of the ATTEMPTS
-#: drawn (an example's draws must stay within hypothesis's buffer of 8 KB); EXAMPLES
-#: examples check TOTAL with room to spare (the test counts them).
+#: Plans checked per run, in PARTS test items (the workers of ``make test`` share them);
+#: per example at most CASES (one simulator call) of the ATTEMPTS drawn (an example's
+#: draws must stay within hypothesis's buffer of 8 KB); EXAMPLES examples check TOTAL with
+#: room to spare (the test counts them).
 TOTAL = 1000
+PARTS = 2
 CASES = 10
 ATTEMPTS = 28
 EXAMPLES = 200
@@ -96,8 +100,8 @@ POSITION_TOL = 1e-5  # × the part's size L
 #: The rest contacts must lie this fraction of their facet's length from its ends (a).
 FACET_MARGIN = 0.05
 
-#: The same draws on every run (see the module docstring).
-DERANDOMIZE = not os.environ.get("PUSHPLAN_PROPERTY_RANDOM")
+#: The same draws on every run, a seed per test item (see the module docstring).
+FIXED = not os.environ.get("PUSHPLAN_PROPERTY_RANDOM")
 
 #: A tetrahedron inscribed in the box [-1, 1]^3: every coordinate at both extremes.
 TETRAHEDRON = np.array([(-1, -1, -1), (-1, 1, 1), (1, -1, 1), (1, 1, -1)], dtype=float)
@@ -203,28 +207,32 @@ def _check(cases: list[tuple[Part, PushPlan, tuple[float, float, float], bool]])
                                                                                  what)
 
 
-def test_predicted_final_pose_lies_in_the_simulated_range() -> None:
+@pytest.mark.parametrize("part", range(PARTS))
+def test_predicted_final_pose_lies_in_the_simulated_range(part: int) -> None:
     checked = [0]
+    total = TOTAL // PARTS
 
-    @settings(SETTINGS, max_examples=EXAMPLES, derandomize=DERANDOMIZE, database=None,
-              phases=[Phase.generate],
-              suppress_health_check=[*SETTINGS.suppress_health_check,
-                                     HealthCheck.large_base_example,
-                                     HealthCheck.data_too_large])
-    @given(st.lists(CASE, min_size=ATTEMPTS, max_size=ATTEMPTS))
     def run(drawn: list[tuple[Any, ...]]) -> None:
         # Every example draws the same (no assume(): one rejected draw would reject the
-        # whole example), and plans only until CASES are usable or TOTAL are checked.
+        # whole example), and plans only until CASES are usable or all are checked.
         cases: list[tuple[Part, PushPlan, tuple[float, float, float], bool]] = []
-        for part, tool, pose, unc, inside, flip in drawn:
-            if len(cases) == CASES or checked[0] + len(cases) >= TOTAL:
+        for shape, tool, pose, unc, inside, flip in drawn:
+            if len(cases) == CASES or checked[0] + len(cases) >= total:
                 break
-            plan = None if part is None else _plan(part, tool, pose, unc)
-            if part is not None and plan is not None and _usable(plan, part):
-                cases.append((part, plan, inside, flip))
+            plan = None if shape is None else _plan(shape, tool, pose, unc)
+            if shape is not None and plan is not None and _usable(plan, shape):
+                cases.append((shape, plan, inside, flip))
         if cases:
             _check(cases)
             checked[0] += len(cases)
 
-    run()
-    assert checked[0] >= TOTAL  # 1,000 plans checked, and counted
+    test = given(st.lists(CASE, min_size=ATTEMPTS, max_size=ATTEMPTS))(run)
+    test = settings(SETTINGS, max_examples=EXAMPLES // PARTS, database=None,
+                    phases=[Phase.generate],
+                    suppress_health_check=[*SETTINGS.suppress_health_check,
+                                           HealthCheck.large_base_example,
+                                           HealthCheck.data_too_large])(test)
+    if FIXED:
+        test = seed(part)(test)
+    test()
+    assert checked[0] >= total  # every plan checked, and counted
