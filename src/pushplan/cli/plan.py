@@ -12,7 +12,7 @@ from ..errors import FileFormatError, InputError
 from ..mechanics.stage2 import check_friction
 from ..output import check_output_path
 from ..planning import PushPlan, plan_push, plan_to_json
-from ._common import emit, fmt, parse_number, parse_numbers
+from ._common import emit, fmt, parse_count, parse_number, parse_numbers
 
 __all__ = ["register", "run", "add_plan_arguments", "plan_from_args"]
 
@@ -218,13 +218,7 @@ def run(args: argparse.Namespace) -> int:
 
     trials = 0
     if args.simulate_distance:
-        try:
-            trials = int(args.distance_trials)
-        except ValueError:
-            raise InputError("--distance-trials", args.distance_trials, "an integer") from None
-        if not 1 <= trials <= 100_000:
-            raise InputError("--distance-trials", args.distance_trials,
-                             "an integer from 1 to 100000")
+        trials = parse_count("--distance-trials", args.distance_trials, 1, 100_000)
     spec, tool, plan = plan_from_args(args, check=check)
     extra: dict[str, Any] = {"push_distance_source": "bound"}
     if trials:

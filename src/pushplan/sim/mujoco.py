@@ -962,7 +962,7 @@ def render_push(scene: PushScene, path: str | os.PathLike[str], *,
         Where no OpenGL context can be made (set ``MUJOCO_GL=egl`` with libEGL, or
         ``MUJOCO_GL=osmesa`` with libOSMesa, before MuJoCo is imported).
     """
-    from ..output import check_output_path, write_with
+    from ..output import check_output_path, check_parent_folder, write_with
 
     mj = _mujoco()
     w = int(width)
@@ -983,6 +983,8 @@ def render_push(scene: PushScene, path: str | os.PathLike[str], *,
         check_output_path(out, force=force)
     else:
         from PIL import Image  # noqa: F811 - Pillow also writes the PNG frames
+
+        check_parent_folder(out, field="path")  # the frames' folder may be new, its parent not
     push = build_push(scene, settings)
     child = bool(os.environ.get("_PUSHPLAN_RENDER_CHILD"))
     if not child and sys.platform.startswith("linux") and not os.environ.get("MUJOCO_GL") \
@@ -1021,7 +1023,7 @@ def render_push(scene: PushScene, path: str | os.PathLike[str], *,
                            duration=int(round(1000 / rate)), loop=0)
 
         return [write_with(out, write_gif, force=force)]
-    out.mkdir(parents=True, exist_ok=True)
+    out.mkdir(exist_ok=True)
     written = []
     for i, im in enumerate(images):
         def write_png(tmp: Path, im: Any = im) -> None:
