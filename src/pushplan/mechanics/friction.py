@@ -241,7 +241,7 @@ def _components(ok: BoolArray) -> list[tuple[int, int]]:
     return [(int(i), int(j)) for i, j in zip(starts, stops, strict=True)]
 
 
-def _bisect_rest(brackets: FloatArray, alpha: float, com: tuple[float, float],
+def _refine_rest_ends(brackets: FloatArray, alpha: float, com: tuple[float, float],
                  finger_n: tuple[float, float], finger_m: tuple[float, float],
                  mu: float) -> FloatArray:
     """The last rest orientation of each bracket (ϑ_in, ϑ_out), shape (k, 2), where
@@ -363,7 +363,7 @@ def friction_ambiguity(corner: Corner, tool: Tool, mu_contact: float, *,
         return bracket(theta_f if k == 0 else float(beyond[k - 1]), float(beyond[k]))
 
     ends = (end(-1), end(+1)) if math.isfinite(theta_f) and mu > 0.0 else (None, None)
-    refined = _bisect_rest(np.array(brackets).reshape(-1, 2), a, t, n, m, mu)
+    refined = _refine_rest_ends(np.array(brackets).reshape(-1, 2), a, t, n, m, mu)
     rest = [(lo_d if i is None else float(refined[i]), hi_d if j is None else float(refined[j]))
             for i, j in runs]
     if not math.isfinite(theta_f):

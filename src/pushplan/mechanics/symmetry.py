@@ -274,13 +274,13 @@ def best_tool_rotations(corners: Sequence[Corner], tool: Tool, *,
         roots[keep] = b_k
     # Stage 3 at every root of every corner, in one vectorised evaluation.
     fin = np.isfinite(roots)
-    at_roots = analyze_stage3_many([corners[k] for k in ci[fin]],
-                                   [base.rotated(float(r)) for r in roots[fin]])
+    rf, cf = [float(r) for r in roots[fin]], ci[fin]
+    at_roots = analyze_stage3_many([corners[k] for k in cf], [base.rotated(r) for r in rf])
     out: list[ToolRotationResult] = []
     for k, corner in enumerate(corners):
-        rk = [float(r) for r in roots[fin][ci[fin] == k]]
-        results = [(r, at_roots[i]) for r, i in zip(rk, np.flatnonzero(ci[fin] == k),
-                                                    strict=True)]
+        mine = np.flatnonzero(cf == k)
+        rk = [rf[i] for i in mine]
+        results = [(rf[i], at_roots[i]) for i in mine]
         stable = [(r, s) for r, s in results if s.status is Stage3Status.STABLE]
         if stable:
             gamma, res = max(stable, key=lambda rs: rs[1].depth)
