@@ -24,6 +24,7 @@ __all__ = [
     "check_coordinates",
     "MAX_COORDINATE",
     "Pose",
+    "first_hits",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -147,7 +148,50 @@ class Pose:
         p = np.asarray(points, dtype=float) - np.array([self.x, self.y])
         return rotate(p, -self.theta)
 
+    def inverse(self) -> Pose:
+        """The inverse pose: ``self.compose(self.inverse())`` is the identity."""
+        q = rotate([-self.x, -self.y], -self.theta)
+        return Pose(float(q[0]), float(q[1]), -self.theta)
+
     def compose(self, other: Pose) -> Pose:
         """The pose ``self * other`` (apply ``other`` first, then ``self``)."""
         p = self.apply([other.x, other.y])
         return Pose(float(p[0]), float(p[1]), self.theta + other.theta)
+
+
+def first_hits(outlines: ArrayLike, xs: ArrayLike) -> tuple[NDArray[np.int64], FloatArray]:
+    """Vertical rays ``x = xs`` going +y against polygons: the lowest hit and its edge.
+
+    Parameters
+    ----------
+    outlines : array_like, shape (S, n, 2)
+        S polygons of n vertices each (edge k runs from vertex k to vertex k + 1).
+    xs : array_like, shape (F,)
+        The rays' x.
+
+    Returns
+    -------
+    edge : ndarray of int, shape (S, F)
+        The edge each ray meets first (lowest y), −1 where it misses.
+    y : ndarray, shape (S, F)
+        The height of that hit (inf where it misses).
+
+    Examples
+    --------
+    >>> sq = [[(0.0, 1.0), (2.0, 1.0), (2.0, 3.0), (0.0, 3.0)]]
+    >>> edge, y = first_hits(sq, [1.0, 5.0])
+    >>> edge.tolist(), y.tolist()
+    ([[0, -1]], [[1.0, inf]])
+    """
+    a = np.asarray(outlines, dtype=float)
+    b = np.roll(a, -1, axis=1)
+    x = np.asarray(xs, dtype=float)[None, :, None]
+    ax_, bx_ = a[:, None, :, 0], b[:, None, :, 0]
+    ay_, by_ = a[:, None, :, 1], b[:, None, :, 1]
+    cross = (np.minimum(ax_, bx_) <= x) & (x <= np.maximum(ax_, bx_)) & (ax_ != bx_)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (x - ax_) / (bx_ - ax_)
+    y = np.where(cross, ay_ + t * (by_ - ay_), np.inf)
+    edge = np.argmin(y, axis=-1)
+    ymin = np.min(y, axis=-1)
+    return np.asarray(np.where(np.isfinite(ymin), edge, -1)), np.asarray(ymin)

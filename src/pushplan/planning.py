@@ -41,7 +41,7 @@ from numpy.typing import ArrayLike
 from ._serialize import SCHEMA_VERSION, from_dict, to_dict
 from .corner import Corner
 from .errors import InputError
-from .geometry import FloatArray, Pose, check_finite, rotate, unit, wrap_angle
+from .geometry import FloatArray, Pose, check_finite, first_hits, rotate, unit, wrap_angle
 from .mechanics.guarantee import Guarantee, guaranteed_class, two_contact_positions
 from .mechanics.stage2 import (
     CaptureRegion,
@@ -392,11 +392,6 @@ def check_uncertainty(uncertainty: Any) -> tuple[float, float, float]:
     return (out[0], out[1], out[2])
 
 
-def _inverse(p: Pose) -> Pose:
-    q = rotate([-p.x, -p.y], -p.theta)
-    return Pose(float(q[0]), float(q[1]), -p.theta)
-
-
 class _Candidate:
     """A corner under consideration (a plain class: the planner's own bookkeeping needs no
     generated methods, which cost start-up time)."""
@@ -508,23 +503,6 @@ def _box_samples(pose: Pose, unc: tuple[float, float, float], num: int = 21) -> 
     out[..., 1] = xy[None, :, 1]
     out[..., 2] = th[:, None]
     return out.reshape(-1, 3)
-
-
-def _first_hits(outline_g: FloatArray, xs: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """For vertical rays x = xs (shape (F,)) going +y against outlines (S, n, 2):
-    the lowest hit's edge index (−1: miss) and height, shape (S, F)."""
-    a = outline_g
-    b = np.roll(a, -1, axis=1)
-    x = xs[None, :, None]
-    ax_, bx_ = a[:, None, :, 0], b[:, None, :, 0]
-    ay_, by_ = a[:, None, :, 1], b[:, None, :, 1]
-    cross = (np.minimum(ax_, bx_) <= x) & (x <= np.maximum(ax_, bx_)) & (ax_ != bx_)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (x - ax_) / (bx_ - ax_)
-    y = np.where(cross, ay_ + t * (by_ - ay_), np.inf)
-    edge = np.argmin(y, axis=-1)
-    ymin = np.min(y, axis=-1)
-    return np.where(np.isfinite(ymin), edge, -1), ymin
 
 
 def _stage_entry(region: CaptureRegion, s3: Stage3Result, cx: FloatArray, th: FloatArray,
@@ -759,7 +737,7 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
     th = _near_range(samples[:, 2] + pc.frame.theta - (psi - math.pi / 2), reg)
     # Approach: the first edge each finger meets must be its own facet (or none).
     fx = np.array([n[0] - r, n[0], n[0] + r, m[0] - r, m[0], m[0] + r])
-    edge, yhit = _first_hits(outline_g, fx)
+    edge, yhit = first_hits(outline_g, fx)
     nn = len(outline)
     own_n = (pc.index - 1) % nn
     own_m = pc.index
@@ -809,7 +787,7 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
         vert = vertex_position(s3.theta_f, pc.alpha, n, m)
         tool_end = Pose(float(end[0]), float(end[1]), psi - math.pi / 2)
         p_world = tool_end.compose(Pose(float(vert[0]), float(vert[1]), s3.theta_f))
-        b_world = p_world.compose(_inverse(pc.effective_frame))
+        b_world = p_world.compose(pc.effective_frame.inverse())
         final = Pose(b_world.x, b_world.y, float(wrap_angle(b_world.theta)))
         spread = recommended_spread(part, pc, tool, mu, lateral_uncertainty=unc[0] + unc[1])
         warnings.extend(spread.warnings)

@@ -180,7 +180,7 @@ def sample_scenes(scene: PushScene, uncertainty: Uncertainty, trials: int, seed:
     """The scenes of the trials: the nominal scene with its part pose drawn from the box.
 
     ``pressure`` (a kind of :data:`~pushplan.sim.pressure.PRESSURE_KINDS`) replaces the
-    scene's pressure; ``random`` draws a new distribution for every trial. ``wiggle``
+    scene's pressure; ``random`` and ``tripod`` draw a new distribution for every trial. ``wiggle``
     replaces the scene's wiggle (None: no wiggling). The draws depend only on ``seed``.
     """
     n = int(trials)
@@ -195,16 +195,17 @@ def sample_scenes(scene: PushScene, uncertainty: Uncertainty, trials: int, seed:
     p0 = scene.part_pose
     base = scene if wiggle == _SCENE else replace(scene, wiggle=wiggle)
     shared = None
-    if kind not in (_SCENE, "random"):
+    drawn = kind in ("random", "tripod")  # a new distribution for every trial
+    if kind != _SCENE and not drawn:
         shared = make_pressure(kind, scene.outline, scene.com)
         base = replace(base, pressure=shared)
-    seeds = press_seq.spawn(n) if kind == "random" else None
+    seeds = press_seq.spawn(n) if drawn else None
     out = []
     for i in range(n):
         sc = replace(base, part_pose=Pose(p0.x + float(u[i, 0]), p0.y + float(u[i, 1]),
                                           p0.theta + float(u[i, 2])))
         if seeds is not None:
-            sc = replace(sc, pressure=make_pressure("random", scene.outline, scene.com,
+            sc = replace(sc, pressure=make_pressure(kind, scene.outline, scene.com,
                                                     rng=np.random.default_rng(seeds[i])))
         out.append(sc)
     return out

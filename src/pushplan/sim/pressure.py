@@ -21,6 +21,18 @@ constructor here puts the centroid exactly on the CoM:
 ``random``
     Random points inside the outline with random (Dirichlet) weights, then refitted the same
     way.
+``rim``
+    On the outline only (a part that is dished, or rests on a raised rim): points spaced
+    evenly along the boundary, weighted as above. Of all distributions it resists rotation
+    most for its translation (the largest moments of inertia about the CoM).
+``tripod``
+    Three random points on the outline (a warped part on three feet at its edge) with the
+    barycentric weights of the CoM, drawn again until every weight is at least 0.05.
+
+A *pressure family* (:func:`pressure_family`) names several of them, a seeded kind with its
+seed after a dash: ``("uniform", "com", "rim", "tripod-1", "tripod-2", "tripod-3")`` is the
+family the capture sets are built with (:data:`PRESSURE_FAMILY`), and
+:data:`VALIDATION_FAMILY` a larger one, disjoint from it, that checks them.
 
 The refit of base weights ``w0`` to a centroid ``c`` is the smallest change in the
 χ²-sense, ``min Σ (w − w0)² / w0`` subject to ``Σ w = 1`` and ``Σ w p = c``, whose
@@ -48,10 +60,24 @@ __all__ = [
     "random_pressure",
     "make_pressure",
     "part_size",
+    "rim_pressure",
+    "tripod_pressure",
+    "PRESSURE_FAMILY",
+    "VALIDATION_FAMILY",
+    "pressure_family",
 ]
 
 #: The pressure kinds :func:`make_pressure` knows.
-PRESSURE_KINDS = ("uniform", "com", "points", "random")
+PRESSURE_KINDS = ("uniform", "com", "points", "random", "rim", "tripod")
+
+#: The pressure models the capture sets and the plan check are built with: a bracket of the
+#: support's behaviour from all pressure at the CoM (the fastest turning) to all on the rim
+#: (the slowest), the elastic support, and three feet at the edge.
+PRESSURE_FAMILY = ("uniform", "com", "rim", "tripod-1", "tripod-2", "tripod-3")
+
+#: A second, larger family, disjoint from :data:`PRESSURE_FAMILY`, for checking it.
+VALIDATION_FAMILY = ("points", "random-1", "random-2", "random-3", "random-4", "tripod-11",
+                     "tripod-12", "tripod-13", "tripod-14", "tripod-15")
 
 #: Default number of support points of the ``uniform`` and ``random`` kinds.
 DEFAULT_COUNT = 24
@@ -262,6 +288,78 @@ def random_pressure(outline: ArrayLike, com: ArrayLike, *, rng: np.random.Genera
     return _pressure(pts, w, "random")
 
 
+def _boundary_points(poly: FloatArray, t: FloatArray) -> FloatArray:
+    """Points on the closed outline at the arc-length fractions ``t`` (in [0, 1))."""
+    q = np.roll(poly, -1, axis=0)
+    seg = np.hypot(*(q - poly).T)
+    cum = np.concatenate([[0.0], np.cumsum(seg)])
+    s = np.asarray(t, dtype=float) * cum[-1]
+    k = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(poly) - 1)
+    f = (s - cum[k]) / np.maximum(seg[k], 1e-300)
+    return np.asarray(poly[k] + f[:, None] * (q[k] - poly[k]))
+
+
+def rim_pressure(outline: ArrayLike, com: ArrayLike, *,
+                 count: int = DEFAULT_COUNT) -> SupportPressure:
+    """Pressure on the outline only: the vertices and points evenly spaced along it."""
+    poly = _outline(outline)
+    c = _check_com(com)
+    pts = np.vstack([poly, _boundary_points(poly, (np.arange(count) + 0.5) / count)])
+    return _pressure(pts, fit_weights(pts, c), "rim")
+
+
+def tripod_pressure(outline: ArrayLike, com: ArrayLike, *,
+                    rng: np.random.Generator) -> SupportPressure:
+    """Three random feet on the outline, weighted by the CoM's barycentric coordinates.
+
+    Feet are drawn uniformly by arc length until the CoM lies inside their triangle with
+    every weight at least 0.05 (at most 10,000 draws, then the best draw is taken).
+    """
+    poly = _outline(outline)
+    c = _check_com(com)
+    best: tuple[float, FloatArray, FloatArray] | None = None
+    for _ in range(10_000):
+        tri = _boundary_points(poly, rng.uniform(0.0, 1.0, 3))
+        m = np.vstack([np.ones(3), tri.T])
+        try:
+            w = np.linalg.solve(m, np.array([1.0, c[0], c[1]]))
+        except np.linalg.LinAlgError:
+            continue
+        if best is None or w.min() > best[0]:
+            best = (float(w.min()), tri, w)
+        if w.min() >= 0.05:
+            break
+    if best is None or best[0] <= 0:
+        raise InputError("pressure.com", tuple(c.tolist()),
+                         "a centre of mass inside a triangle of points on the outline")
+    return _pressure(best[1], best[2], "tripod")
+
+
+def pressure_family(names: tuple[str, ...] | list[str], outline: ArrayLike, com: ArrayLike,
+                    ) -> tuple[SupportPressure, ...]:
+    """The named pressure models for one part, e.g. ``("uniform", "tripod-2")``.
+
+    A kind that draws at random (``random``, ``tripod``) takes its seed after a dash
+    (default 0); the same name gives the same distribution for the same part.
+
+    Examples
+    --------
+    >>> sq = [(0, 0), (10, 0), (10, 10), (0, 10)]
+    >>> fam = pressure_family(("rim", "tripod-1"), sq, (4.0, 5.0))
+    >>> [p.kind for p in fam], [bool(np.allclose(p.centroid, (4.0, 5.0))) for p in fam]
+    (['rim', 'tripod'], [True, True])
+    """
+    out = []
+    for name in names:
+        kind, _, seed = str(name).partition("-")
+        if kind not in PRESSURE_KINDS or (seed and not seed.isdigit()):
+            raise InputError("pressure", name, f"one of {', '.join(PRESSURE_KINDS)}, a seeded "
+                             "kind optionally with '-SEED' (e.g. tripod-3)")
+        rng = np.random.default_rng(int(seed) if seed else 0)
+        out.append(make_pressure(kind, outline, com, rng=rng))
+    return tuple(out)
+
+
 def _pressure(points: FloatArray, weights: FloatArray, kind: str) -> SupportPressure:
     keep = weights > 0
     pts = points[keep]
@@ -277,7 +375,7 @@ def make_pressure(kind: str, outline: ArrayLike, com: ArrayLike, *,
 
     Parameters
     ----------
-    kind : {"uniform", "com", "points", "random"}
+    kind : {"uniform", "com", "points", "random", "rim", "tripod"}
     outline, com : the part in its body frame.
     rng : numpy.random.Generator, optional
         For ``random`` (default: seeded with 0).
@@ -303,5 +401,9 @@ def make_pressure(kind: str, outline: ArrayLike, com: ArrayLike, *,
         return point_pressure(_feet(poly, c), c)
     if kind == "random":
         return random_pressure(outline, com, rng=rng or np.random.default_rng(0), count=n)
+    if kind == "rim":
+        return rim_pressure(outline, com, count=n)
+    if kind == "tripod":
+        return tripod_pressure(outline, com, rng=rng or np.random.default_rng(0))
     raise InputError("pressure", kind, f"one of {', '.join(PRESSURE_KINDS)}")
 
