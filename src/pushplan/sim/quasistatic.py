@@ -50,10 +50,22 @@ __all__ = [
     "simulate_batch",
     "initial_gaps",
     "CONTACT_MODES",
+    "STOP_REASONS",
 ]
 
 #: Contact modes in the order of their codes.
 CONTACT_MODES = ("none", "slide", "stick")
+#: Why a push ended, in the order of the codes of :attr:`BatchOutcome.stopped`: the tool
+#: travelled the whole push distance, the part had settled between both fingers or had
+#: escaped them (both only with ``stop_early``), or the simulator's step limit was reached.
+STOP_REASONS = ("distance", "settled", "escaped", "step_limit")
+#: With ``stop_early``, a settled push stops once the bound on its remaining turn is below
+#: this fraction of the settle tolerance.
+TAIL_FRACTION = 0.25
+#: Contact normals (sine of their angle) at least this far from parallel fix the part.
+NONPARALLEL = math.sin(math.radians(1.0))
+#: Clearance (× L) by which both finger paths must miss the part for it to have escaped.
+ESCAPE_MARGIN = 1e-6
 #: Newton stops when the dimensionless squared residual falls below this.
 MERIT_TOLERANCE = 1e-14
 #: Newton evaluates all rows while more than this fraction is unconverged, else a subset.
@@ -162,6 +174,10 @@ class BatchOutcome:
         Per push: tool travel and orientation at each sample (the start included).
     poses, modes : list of ndarray or None
         Per push, with ``record``: poses (n, 3) and contact-mode codes (n, 2).
+    stopped : ndarray of int8, shape (M,)
+        Why each push ended, a code into :data:`STOP_REASONS`: ``0`` the whole push
+        distance, ``1`` settled and ``2`` escaped (only with ``stop_early``), ``3`` the step
+        limit ``SimSettings.max_steps``.
     """
 
     final_pose: FloatArray
@@ -173,6 +189,7 @@ class BatchOutcome:
     theta: list[FloatArray] = field(default_factory=list)
     poses: list[FloatArray] | None = None
     modes: list[np.ndarray] | None = None
+    stopped: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int8))
 
 
 class _Batch:
@@ -707,8 +724,145 @@ def _wiggle_z(b: _Batch, idx: np.ndarray, t0: FloatArray, h: FloatArray, n: int,
     return np.asarray(np.where(a > 0, vz * dt, 0.0))
 
 
+class _EarlyStop:
+    """The stop tests of ``stop_early`` (see ``docs/simulator.md``), per push.
+
+    *Settled.* From the moment both fingers touch, with contact normals at least 1° from
+    parallel (so that the orientation fixes the part's place; on one facet it could still
+    slide along the fingers), the orientation is sampled at checkpoints every L/4 of tool
+    travel (interpolated inside the step that passes one); a finger that leaves starts
+    them afresh. With the last five, and the turns a₁, a₂ over the last two quarters:
+    stage 3 approaches its rest as e^(−ks), so a₂/a₁ = ρ = e^(−kL/4) and the turn still to
+    come is the geometric tail |a₂| ρ/(1 − ρ); and while the turning rate does not grow
+    again it is at most |a₂| × (the rest of the travel)/(L/4). The push stops once it
+    has turned less than the settle tolerance over the last L and the smaller of these
+    bounds (the first only where a₁, a₂ turn the same way and ρ < 1) is below
+    ``TAIL_FRACTION`` × the tolerance.
+
+    *Escaped.* No finger in contact, and the straight path of each finger from where it
+    is (a ray along the push) stays farther than its radius from the part, which does
+    not move without contact: no polygon edge crosses the ray, no vertex lies within the
+    radius of it, and the finger lies farther than the radius from every edge.
+    """
+
+    def __init__(self, b: _Batch, cfg: SimSettings) -> None:
+        self.b = b
+        self.tol = cfg.settle_tolerance
+        self.quarter = 0.25 * b.size
+        self.next = np.full(b.m, np.inf)  # travel of the next checkpoint
+        self.theta = np.zeros((b.m, 5))  # the orientation at the last five checkpoints
+        self.count = np.zeros(b.m, dtype=int)  # checkpoints since both fingers touch
+        self.still = b.amp <= 0  # wiggling parts oscillate: never settled early
+
+    def update(self, acc: np.ndarray, c: FloatArray, th0: FloatArray, th: FloatArray,
+               travel: FloatArray, h: FloatArray, mode: np.ndarray, normal: FloatArray,
+               ) -> np.ndarray:
+        """After an accepted step of the pushes ``acc`` (orientation ``th0`` before it,
+        state ``c``, ``th``, ``travel``, ``mode`` and contact normals (r, 2, 2) after it,
+        length ``h``): the stop code of each (0 to go on, 1 settled, 2 escaped)."""
+        code = np.zeros(acc.size, dtype=np.int8)
+        cross = normal[:, 0, 0] * normal[:, 1, 1] - normal[:, 0, 1] * normal[:, 1, 0]
+        both = np.all(mode != _OFF, axis=1) & self.still[acc] & \
+            (np.abs(cross) >= NONPARALLEL)
+        off = acc[~both]
+        self.count[off] = 0
+        self.next[off] = np.inf
+        new = both & (self.count[acc] == 0)
+        rows = acc[new]
+        self.theta[rows, -1] = th[new]
+        self.count[rows] = 1
+        self.next[rows] = travel[new] + self.quarter[rows]
+        passed = both & ~new & (travel >= self.next[acc])
+        if passed.any():
+            rows = acc[passed]
+            s1 = travel[passed]
+            s0 = s1 - h[passed]
+            mark = self.next[rows]
+            f = np.clip((mark - s0) / np.maximum(s1 - s0, 1e-300), 0.0, 1.0)
+            t_mark = th0[passed] + f * (th[passed] - th0[passed])
+            cp = self.theta[rows]
+            cp[:, :-1] = cp[:, 1:]
+            cp[:, -1] = t_mark
+            self.theta[rows] = cp
+            self.count[rows] += 1
+            self.next[rows] = mark + self.quarter[rows]
+            a1 = cp[:, 3] - cp[:, 2]
+            a2 = cp[:, 4] - cp[:, 3]
+            left = np.maximum(self.b.dist[rows] - s1, 0.0) / self.quarter[rows]
+            decay = (a1 * a2 > 0) & (np.abs(a2) < np.abs(a1))
+            with np.errstate(divide="ignore", invalid="ignore"):
+                rho = np.where(decay, a2 / a1, 0.0)
+                geo = np.where(decay, rho / (1.0 - rho), np.inf)
+            tail = np.abs(a2) * np.minimum(geo, left)
+            settled = (self.count[rows] >= 5) & (np.abs(cp[:, 4] - cp[:, 0]) < self.tol) & \
+                (tail <= TAIL_FRACTION * self.tol)
+            code[np.flatnonzero(passed)[settled]] = 1
+        loose = np.all(mode == _OFF, axis=1)
+        if loose.any():
+            sub = np.flatnonzero(loose)
+            code[sub[self._escaped(acc[sub], c[sub], th[sub], travel[sub])]] = 2
+        return code
+
+    def _escaped(self, rows: np.ndarray, c: FloatArray, th: FloatArray, travel: FloatArray,
+                 ) -> np.ndarray:
+        """Whether neither finger's path along the push meets the part any more."""
+        b = self.b
+        ed = b.edges
+        v = c[:, None, :] + _rot(ed.start[rows] - b.com_b[rows, None, :], th[:, None])
+        e = _rot(ed.vec[rows], th[:, None])  # (r, E, 2)
+        f = _fingers_world(b, rows, travel)  # (r, 2, 2)
+        ux, uy = b.u[rows, 0, None, None], b.u[rows, 1, None, None]
+        d = v[:, None] - f[:, :, None]  # (r, 2, E, 2): vertices from each finger
+        a0 = d[..., 0] * ux + d[..., 1] * uy  # along the push
+        p0 = -d[..., 0] * uy + d[..., 1] * ux  # across it
+        ea = (e[..., 0] * b.u[rows, 0, None] + e[..., 1] * b.u[rows, 1, None])[:, None]
+        ep = (-e[..., 0] * b.u[rows, 1, None] + e[..., 1] * b.u[rows, 0, None])[:, None]
+        a1, p1 = a0 + ea, p0 + ep
+        rad = (b.radius_geom[rows] + ESCAPE_MARGIN * b.size[rows])[:, None, None]
+        vert = np.where(a0 < 0, np.hypot(a0, p0), np.abs(p0)) > rad
+        with np.errstate(divide="ignore", invalid="ignore"):
+            at = a0 + (a1 - a0) * p0 / (p0 - p1)
+            len2 = ea * ea + ep * ep
+            t = np.where(len2 > 0, np.clip(-(a0 * ea + p0 * ep) / len2, 0.0, 1.0), 0.0)
+        crossing = (p0 * p1 < 0) & (at >= 0)
+        near = np.hypot(a0 + t * ea, p0 + t * ep) > rad
+        return np.asarray(np.all(vert & ~crossing & near, axis=(1, 2)))
+
+
+class _Records:
+    """The samples of M pushes (travel, orientation and, with ``record``, CoM and contact
+    modes), one row per push, grown as needed."""
+
+    def __init__(self, m: int, record: bool, cap: int = 64) -> None:
+        self.s = np.full((m, cap), np.nan)
+        self.th = np.full((m, cap), np.nan)
+        self.c = np.full((m, cap, 2), np.nan) if record else None
+        self.mode = np.zeros((m, cap, 2), dtype=np.int8) if record else None
+        self.count = np.zeros(m, dtype=int)
+
+    def append(self, rows: np.ndarray, travel: FloatArray, th: FloatArray, c: FloatArray,
+               mode: np.ndarray) -> None:
+        """One sample more for each of ``rows`` (the state arrays are over all pushes)."""
+        cap = self.s.shape[1]
+        if np.max(self.count[rows]) >= cap:
+            m = self.s.shape[0]
+            self.s = np.concatenate([self.s, np.full((m, cap), np.nan)], axis=1)
+            self.th = np.concatenate([self.th, np.full((m, cap), np.nan)], axis=1)
+            if self.c is not None and self.mode is not None:
+                self.c = np.concatenate([self.c, np.full((m, cap, 2), np.nan)], axis=1)
+                self.mode = np.concatenate([self.mode, np.zeros((m, cap, 2), np.int8)],
+                                           axis=1)
+        k = self.count[rows]
+        self.s[rows, k] = travel[rows]
+        self.th[rows, k] = th[rows]
+        if self.c is not None and self.mode is not None:
+            self.c[rows, k] = c[rows]
+            self.mode[rows, k] = mode[rows]
+        self.count[rows] += 1
+
+
 def simulate_batch(scenes: Sequence[PushScene], settings: SimSettings | None = None, *,
-                   record: bool = True) -> BatchOutcome:
+                   record: bool = True, stop_early: bool = False) -> BatchOutcome:
     """Simulate M pushes at once; the array form of :func:`simulate_pushes`.
 
     Every step of the loop advances all unfinished pushes with numpy operations over the
@@ -720,17 +874,45 @@ def simulate_batch(scenes: Sequence[PushScene], settings: SimSettings | None = N
     settings : SimSettings, optional
     record : bool
         Keep each push's poses and contact modes at every step.
+    stop_early : bool
+        Stop each push as soon as its outcome can no longer change (see
+        ``docs/simulator.md``): *settled* — both fingers in contact, the part turned less
+        than ``settings.settle_tolerance`` over the last L of travel, and the bound on its
+        remaining turn (the geometric tail of the last two half-L turns) is below a quarter
+        of that tolerance (not for wiggling fingers); *escaped* — no finger in contact and
+        neither finger's straight path meets the part any more. A stopped push's final pose
+        is its pose carried on to the push distance (a settled part translated with the
+        tool, an escaped one left where it is), and its records end with that pose at the
+        push distance; ``success`` and ``settle_distance`` keep their meaning. Also with
+        it, a step that ends with no finger in contact does not move the part (without it,
+        the second-order step can carry a part on after a finger leaves it).
 
     Returns
     -------
     BatchOutcome
+
+    Examples
+    --------
+    >>> from pushplan.sim.corner_scene import corner_scene
+    >>> from pushplan import Corner, Tool
+    >>> sc = corner_scene(Corner(math.radians(90), (39.6, 30.2)),
+    ...                   Tool((-28.5, -2.5), (29.4, -2.5), math.radians(14.8)),
+    ...                   theta0=math.radians(40.0), push_distance=300.0)
+    >>> full = simulate_batch([sc], record=False)
+    >>> fast = simulate_batch([sc], record=False, stop_early=True)
+    >>> [STOP_REASONS[k] for k in fast.stopped], bool(fast.success[0])
+    (['settled'], True)
+    >>> bool(fast.steps[0] < full.steps[0])
+    True
+    >>> abs(math.degrees(fast.final_pose[0, 2] - full.final_pose[0, 2])) < 0.05
+    True
     """
     cfg = settings or SimSettings()
     if len(scenes) == 0:
         e = np.zeros((0,))
         return BatchOutcome(np.zeros((0, 3)), np.zeros((0, 2)), np.zeros(0, bool), e,
                             np.zeros(0, int), [], [], [] if record else None,
-                            [] if record else None)
+                            [] if record else None, np.zeros(0, dtype=np.int8))
     b = _Batch(scenes, cfg)
     m = b.m
     c = b.c0.copy()
@@ -745,28 +927,22 @@ def simulate_batch(scenes: Sequence[PushScene], settings: SimSettings | None = N
     h_prev = np.zeros(m)
     smooth = np.zeros(m, dtype=bool)  # the last two steps had the same contact modes
     steps = np.zeros(m, dtype=int)
-    cap = 64
-    rec_s = np.full((m, cap), np.nan)
-    rec_th = np.full((m, cap), np.nan)
-    rec_s[:, 0] = 0.0
-    rec_th[:, 0] = th
-    rec_c = np.full((m, cap, 2), np.nan) if record else None
-    rec_mode = np.zeros((m, cap, 2), dtype=np.int8) if record else None
-    count = np.ones(m, dtype=int)
-    if record:
-        assert rec_c is not None
-        rec_c[:, 0] = c
+    rec = _Records(m, record)
+    rec.append(np.arange(m), travel, th, c, mode)
     tiny = 1e-9 * b.size
     h_max = cfg.max_step * b.size
     h_min = cfg.min_step * b.size
     wig_h = np.where(b.amp > 0, b.speed / (cfg.wiggle_steps_per_cycle *
                                            np.maximum(b.freq, 1e-300)), np.inf)
     retry = np.zeros(m, dtype=bool)
+    stopped = np.zeros(m, dtype=np.int8)
+    early = _EarlyStop(b, cfg) if stop_early else None
     active = np.flatnonzero(travel < b.dist - tiny)
     guard = 0
     while active.size:
         guard += 1
         if guard > cfg.max_steps:
+            stopped[active] = 3
             break
         idx = active
         now = _contacts(b, idx, c[idx], th[idx], travel[idx])
@@ -836,6 +1012,16 @@ def simulate_batch(scenes: Sequence[PushScene], settings: SimSettings | None = N
             changed = np.any(new != mt, axis=1)
             md[todo] = new
             todo = todo[changed]
+        if early is not None:
+            # No finger in contact: no force, so the part's velocity is zero. Where Newton's
+            # method stalled on the kink of D at zero velocity at the shortest step (which
+            # would be taken all the same), take that exact solution instead.
+            loose = np.all(md == _OFF, axis=1) & (merit > FAILED_MERIT) & \
+                (hh <= h_min[idx] * 1.0001)
+            if loose.any():
+                xx[loose] = 0.0
+                xx[loose, :3] = (st.cb / st.ca)[loose, None] * dprev[loose]
+                merit[loose] = 0.0
         q = xx[:, :3]
         dth = q[:, 2] / b.size[idx]
         # The turn of a contact normal (large only at a rounded vertex) counts like a turn of
@@ -851,6 +1037,7 @@ def simulate_batch(scenes: Sequence[PushScene], settings: SimSettings | None = N
         reject = ((turn > 2 * lim) | failed) & (hh > h_min[idx] * 1.0001)
         ok = ~reject
         acc = idx[ok]
+        th_before = th[acc]
         c[acc] += q[ok, :2]
         th[acc] += dth[ok]
         travel[acc] += hh[ok]
@@ -890,26 +1077,26 @@ def simulate_batch(scenes: Sequence[PushScene], settings: SimSettings | None = N
         # Record the accepted steps.
         if acc.size:
             steps[acc] += 1
-            if np.max(count[acc]) >= cap:
-                grow = cap
-                rec_s = np.concatenate([rec_s, np.full((m, grow), np.nan)], axis=1)
-                rec_th = np.concatenate([rec_th, np.full((m, grow), np.nan)], axis=1)
-                if record:
-                    assert rec_c is not None and rec_mode is not None
-                    rec_c = np.concatenate([rec_c, np.full((m, grow, 2), np.nan)], axis=1)
-                    rec_mode = np.concatenate([rec_mode, np.zeros((m, grow, 2), np.int8)],
-                                              axis=1)
-                cap += grow
-            k = count[acc]
-            rec_s[acc, k] = travel[acc]
-            rec_th[acc, k] = th[acc]
-            if record:
-                assert rec_c is not None and rec_mode is not None
-                rec_c[acc, k] = c[acc]
-                rec_mode[acc, k] = mode[acc]
-            count[acc] += 1
-        active = np.flatnonzero(travel < b.dist - tiny)
-    return _finish(b, cfg, c, th, travel, count, rec_s, rec_th, rec_c, rec_mode, steps)
+            rec.append(acc, travel, th, c, mode)
+        if early is not None and acc.size:
+            code = early.update(acc, c[acc], th_before, th[acc], travel[acc], hh[ok],
+                                mode[acc], n_end[ok])
+            stop = acc[code > 0]
+            stopped[stop] = code[code > 0]
+        active = np.flatnonzero((travel < b.dist - tiny) & (stopped == 0))
+    if early is not None:
+        # Carry the stopped pushes on to the push distance: a settled part moves with the
+        # tool, an escaped one stays; the records end with that pose.
+        done = np.flatnonzero((stopped == 1) | (stopped == 2))
+        if done.size:
+            rest = b.dist[done] - travel[done]
+            moved = np.where(stopped[done] == 1, rest, 0.0)
+            c[done] += moved[:, None] * b.u[done]
+            travel[done] = b.dist[done]
+            rec.append(done, travel, th, c, mode)
+    out = _finish(b, cfg, c, th, travel, rec.count, rec.s, rec.th, rec.c, rec.mode, steps)
+    out.stopped = stopped
+    return out
 
 
 def _finish(b: _Batch, cfg: SimSettings, c: FloatArray, th: FloatArray, travel: FloatArray,
@@ -1020,7 +1207,7 @@ def _mode_label(code: np.ndarray) -> str:
 
 
 def simulate_pushes(scenes: Sequence[PushScene], settings: SimSettings | None = None, *,
-                    record: bool = True) -> list[PushOutcome]:
+                    record: bool = True, stop_early: bool = False) -> list[PushOutcome]:
     """Simulate several pushes at once (vectorised over the pushes) and return outcomes.
 
     Parameters
@@ -1029,6 +1216,8 @@ def simulate_pushes(scenes: Sequence[PushScene], settings: SimSettings | None = 
     settings : SimSettings, optional
     record : bool
         Keep the trajectory (travel, poses, contact modes) in each outcome.
+    stop_early : bool
+        Stop each push once its outcome is decided (see :func:`simulate_batch`).
 
     Returns
     -------
@@ -1036,7 +1225,7 @@ def simulate_pushes(scenes: Sequence[PushScene], settings: SimSettings | None = 
         ``engine`` is ``"quasistatic"``.
     """
     cfg = settings or SimSettings()
-    out = simulate_batch(scenes, cfg, record=record)
+    out = simulate_batch(scenes, cfg, record=record, stop_early=stop_early)
     results = []
     for i in range(len(scenes)):
         fp = out.final_pose[i]
