@@ -39,6 +39,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._serialize import SCHEMA_VERSION, from_dict, to_dict
+from .capture_set import REST_MARGIN, CaptureSet, rest_contacts_clear
 from .corner import Corner
 from .errors import InputError
 from .geometry import FloatArray, Pose, check_finite, first_hits, rotate, unit, wrap_angle
@@ -52,11 +53,18 @@ from .mechanics.stage2 import (
 )
 from .mechanics.stage3 import (
     Stage3Result,
+    analyze_stage3_many,
     com_path,
     trig_coefficients,
     vertex_position,
 )
-from .mechanics.symmetry import RotationStatus, ToolRotationResult, best_tool_rotations
+from .mechanics.symmetry import (
+    MIN_DOMAIN,
+    RotationStatus,
+    ToolRotationResult,
+    best_tool_rotations,
+    signed_symmetry,
+)
 from .part import Part, PartCorner
 from .tool import Tool
 
@@ -64,6 +72,7 @@ __all__ = [
     "PlanStatus",
     "CornerRank",
     "PushPlan",
+    "Verification",
     "plan_push",
     "push_distance_bound",
     "stage2_distance",
@@ -74,6 +83,12 @@ __all__ = [
 
 #: The largest uncertainty scale the planner reports (the set fits SCALE_MAX times over).
 SCALE_MAX = 20.0
+#: How the tiers rank when two corners both hold the set (the proven one first).
+_TIER_RANK = {"analytic": 3, "guaranteed": 2, "simulated": 1}
+#: The push distance from a capture set: its worst settle distance over the uncertainty
+#: band, plus this fraction of it, plus this fraction of the part's radius ρ.
+DISTANCE_MARGIN_FRACTION = 0.10
+DISTANCE_MARGIN_RADIUS = 0.10
 #: Orientation tolerance (radians) to which the push distance bound settles the part.
 SETTLE_TOLERANCE = math.radians(0.1)
 _GAMMA_SAMPLES = 1801
@@ -118,6 +133,36 @@ class CornerRank:
     theta_f: float
     psi: float
     guarantee: str
+
+
+@dataclass(frozen=True)
+class Verification:
+    """A plan pushed in the simulator before it is handed out.
+
+    Attributes
+    ----------
+    pushes, succeeded : int
+        Pushes simulated (the uncertainty box's corners and a seeded sample from inside,
+        under every model of ``pressure_models``) and how many ended as planned.
+    worst_error : float
+        The largest deviation of a final orientation from the plan's (radians; inf when a
+        push did not end with the corner between the fingers).
+    pressure_models : tuple of str
+    tolerance : float
+        The deviation a push may have and still count as planned.
+    seed : int
+    """
+
+    pushes: int
+    succeeded: int
+    worst_error: float
+    pressure_models: tuple[str, ...]
+    tolerance: float
+    seed: int
+
+    @property
+    def passed(self) -> bool:
+        return self.succeeded == self.pushes
 
 
 @dataclass(frozen=True)
@@ -178,6 +223,22 @@ class PushPlan:
     warnings : tuple of str
     ranking : tuple of CornerRank
         Every convex corner, best first.
+    capture : str
+        What the plan rests on (``docs/planning.md``): ``guaranteed`` (proven for every
+        support pressure centred at the CoM and every start in the set), ``simulated``
+        (the set lies in the capture set's simulated tier: captured under every model of
+        ``pressure_models``, not proven), ``analytic`` (planned without capture sets: the
+        set lies in eqs. 2–7's region, but stage 3 is not proven) or ``none`` (no-plan).
+    tier_scales : tuple of (str, float)
+        The largest uncertainty scale each tier holds for this corner.
+    push_distance_bound : float
+        The analytic bound of :func:`push_distance_bound` (approach + stage 2 + stage 3);
+        ``push_distance`` is this bound only when planned without capture sets.
+    pressure_models : tuple of str
+        The pressure family of the simulated tier (empty without capture sets).
+    verified : Verification or None
+        The check of the plan in the simulator (:func:`pushplan.sim.verify.verify_plan`),
+        None when not checked.
     """
 
     status: PlanStatus
@@ -211,6 +272,11 @@ class PushPlan:
     recommended_spread: float
     warnings: tuple[str, ...]
     ranking: tuple[CornerRank, ...]
+    capture: str = "analytic"
+    tier_scales: tuple[tuple[str, float], ...] = ()
+    push_distance_bound: float = math.nan
+    pressure_models: tuple[str, ...] = ()
+    verified: Verification | None = None
     schema_version: int = SCHEMA_VERSION
 
     @property
@@ -397,12 +463,12 @@ class _Candidate:
     generated methods, which cost start-up time)."""
 
     __slots__ = ("pc", "rot", "s3", "status", "scale", "margin", "margin_theta", "psi",
-                 "shift", "region")
+                 "shift", "region", "tier", "tier_scales", "analytic", "cset")
 
     def __init__(self, pc: PartCorner, rot: ToolRotationResult, s3: Stage3Result | None,
                  status: str, scale: float = 0.0, margin: float = -math.inf,
                  margin_theta: float = -math.inf, psi: float = math.nan,
-                 shift: float = math.nan, region: CaptureRegion | None = None) -> None:
+                 shift: float = math.nan, region: Any = None) -> None:
         self.pc = pc
         self.rot = rot
         self.s3 = s3
@@ -412,7 +478,12 @@ class _Candidate:
         self.margin_theta = margin_theta
         self.psi = psi
         self.shift = shift  # A: C_x = c(θ) + lateral + A
-        self.region = region
+        self.region = region  # the tier the placement used (analytic: eqs. 2–7)
+        self.tier = "none"
+        self.tier_scales: tuple[tuple[str, float], ...] = ()
+        self.analytic: CaptureRegion | None = region if isinstance(region, CaptureRegion) \
+            else None
+        self.cset: CaptureSet | None = None
 
 
 def _near_range(theta: ArrayLike, region: CaptureRegion) -> FloatArray:
@@ -507,7 +578,7 @@ def _box_samples(pose: Pose, unc: tuple[float, float, float], num: int = 21) -> 
 
 def _stage_entry(region: CaptureRegion, s3: Stage3Result, cx: FloatArray, th: FloatArray,
                  gap_m: FloatArray, gap_n: FloatArray,
-                 ) -> tuple[np.ndarray, FloatArray, FloatArray]:
+                 ) -> tuple[np.ndarray, FloatArray, FloatArray, np.ndarray]:
     """First finger, stage-2 rotation and the stage-3 entry bound for sample starts.
 
     During stage 2 a contact only slides away from the vertex (or sticks), so for M first
@@ -520,6 +591,9 @@ def _stage_entry(region: CaptureRegion, s3: Stage3Result, cx: FloatArray, th: Fl
     m_first : bool array
     entry : the entry-orientation bound per sample
     lam0 : the first contact's distance from C'
+    beyond : bool array
+        Where the bound lies outside the stage-3 domain: the entry is then cut to the
+        domain's end, and the part may turn past it before the second finger strikes.
     """
     a = region.alpha
     n = np.asarray(region.finger_n)
@@ -533,18 +607,20 @@ def _stage_entry(region: CaptureRegion, s3: Stage3Result, cx: FloatArray, th: Fl
     lam_n0 = (n[0] - cx) / np.cos(th + a)
     q_m = np.clip(lam_m0 * math.sin(a) / dd, -1.0, 1.0)
     q_n = np.clip(lam_n0 * math.sin(a) / dd, -1.0, 1.0)
-    ent_m = np.clip(np.maximum(th, np.pi - np.arcsin(q_m) - a + beta), lo, hi)
-    ent_n = np.clip(np.minimum(th, beta + np.arcsin(q_n)), lo, hi)
-    entry = np.where(m_first, ent_m, ent_n)
+    raw_m = np.maximum(th, np.pi - np.arcsin(q_m) - a + beta)
+    raw_n = np.minimum(th, beta + np.arcsin(q_n))
+    raw = np.where(m_first, raw_m, raw_n)
+    entry = np.clip(raw, lo, hi)
     lam0 = np.where(m_first, lam_m0, lam_n0)
-    return m_first, entry, lam0
+    return m_first, entry, lam0, np.asarray((raw < lo) | (raw > hi))
 
 
 def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
               uncertainty: tuple[float, float, float], *, mu_contact: float = 0.0,
               target: float | None = None, corner: int | None = None,
               clearance: float = 5.0, settle_tolerance: float = SETTLE_TOLERANCE,
-              psi_samples: int = 181) -> PushPlan:
+              psi_samples: int = 181,
+              capture: Callable[[int], CaptureSet] | None = None) -> PushPlan:
     """Plan a push of ``part`` from ``pose`` (± ``uncertainty``) with ``tool``.
 
     Parameters
@@ -571,6 +647,13 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
         The push distance bound settles ϑ to within this of ϑ_f.
     psi_samples : int
         ψ candidates per corner when ``target`` is None.
+    capture : callable, optional
+        ``capture(corner_index)`` gives the corner's :class:`~pushplan.capture_set.CaptureSet`
+        (for this tool and μ_c; e.g. :class:`pushplan.sim.capture.CaptureCache`). The set
+        is then placed in its ``guaranteed`` tier if it fits, else in its ``simulated``
+        tier, and the push distance comes from the tier's settle distances. Without it,
+        the planner uses the paper's region (eqs. 2–7), ``capture`` is ``analytic`` and
+        the push distance is the bound of :func:`push_distance_bound`.
 
     Returns
     -------
@@ -628,27 +711,55 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
             st = rot.stage3.status.value if not rot.stage3.stable else "no-minimum"
             cands.append(_Candidate(pc, rot, None, st))
             continue
+        if not bool(rest_contacts_clear(pc, base.rotated(rot.gamma), rot.stage3.theta_f,
+                                        REST_MARGIN)):
+            rot = _clear_rotation(pc, base, rot)
         s3 = rot.stage3
+        tool_g = base.rotated(rot.gamma)
         lam_m, lam_n = two_contact_positions(s3.theta_f, pc.alpha, s3.finger_n, s3.finger_m)
         if not (pc.reach_m[0] <= lam_m <= pc.reach_m[1] and
                 pc.reach_n[0] <= lam_n <= pc.reach_n[1]):
             cands.append(_Candidate(pc, rot, s3, "facet-too-short"))
             continue
-        reg = capture_region(pc, base.rotated(rot.gamma), mu)
-        lo, hi = reg.theta_range
+        if not bool(rest_contacts_clear(pc, tool_g, s3.theta_f, REST_MARGIN)):
+            # A rest on (or next to) a facet's end hangs on a vertex (docs/planning.md).
+            cands.append(_Candidate(pc, rot, s3, "rest-at-facet-end"))
+            continue
+        reg = capture_region(pc, tool_g, mu)
         phi = pc.frame.theta
-        if omega is not None:
-            # x_P must end at the world angle ω + φ (B at ω): ψ = ω + φ − ϑ_f + π/2 (§III).
-            psis = np.array([omega + phi - s3.theta_f + np.pi / 2])
-        else:
-            th0 = np.linspace(lo, hi, psi_samples + 2)[1:-1]
-            psis = pose.theta + phi - th0 + np.pi / 2
         vb = np.asarray(pc.effective_vertex)
-        scale, shift, margin, mth = _placement(reg, vb, phi, pose, unc, psis)
-        best = int(np.lexsort((margin, scale))[-1])
-        cand = _Candidate(pc, rot, s3, "ok" if scale[best] >= 1.0 else "no-plan",
-                          float(scale[best]), float(margin[best]), float(mth[best]),
-                          float(wrap_angle(psis[best])), float(shift[best]), reg)
+        tiers: dict[str, Any] = {"analytic": reg}
+        cset = None
+        if capture is not None:
+            cset = capture(pc.source_index)
+            tiers["guaranteed"] = cset.region("guaranteed", part)
+            tiers["simulated"] = cset.region("simulated", part)
+        fits: dict[str, tuple[float, float, float, float, float]] = {}
+        for name, treg in tiers.items():
+            if getattr(treg, "empty", False):
+                fits[name] = (0.0, -math.inf, -math.inf, math.nan, math.nan)
+                continue
+            lo, hi = treg.theta_range
+            if omega is not None:
+                # x_P must end at the world angle ω + φ (B at ω): ψ = ω + φ − ϑ_f + π/2 (§III).
+                psis = np.array([omega + phi - s3.theta_f + np.pi / 2])
+            else:
+                th0 = np.linspace(lo, hi, psi_samples + 2)[1:-1]
+                psis = pose.theta + phi - th0 + np.pi / 2
+            scale, shift, margin, mth = _placement(treg, vb, phi, pose, unc, psis)
+            best = int(np.lexsort((margin, scale))[-1])
+            fits[name] = (float(scale[best]), float(margin[best]), float(mth[best]),
+                          float(wrap_angle(psis[best])), float(shift[best]))
+        # The tier the plan rests on: the strongest that holds the set, else the largest.
+        names = ("analytic",) if cset is None else ("guaranteed", "simulated")
+        used = next((t for t in names if fits[t][0] >= 1.0), names[-1])
+        sc, mg, mt, ps, sh = fits[used]
+        cand = _Candidate(pc, rot, s3, "ok" if sc >= 1.0 else "no-plan", sc, mg, mt, ps, sh,
+                          tiers[used])
+        cand.tier = used if sc >= 1.0 else "none"
+        cand.tier_scales = tuple((t, fits[t][0]) for t in tiers)
+        cand.analytic = reg
+        cand.cset = cset
         if cand.scale <= 0.0:
             cand.status = "no-region"
         cands.append(cand)
@@ -656,8 +767,9 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
     results = [(c, _finish(part, c, base, pose, unc, mu, omega, clearance, settle_tolerance,
                            rho)) if c.region is not None else (c, None) for c in order]
     # An approach check (another edge struck first) may demote a corner: re-rank.
-    results.sort(key=lambda cr: (cr[1] is not None, cr[0].status == "ok", cr[0].scale,
-                                 cr[0].margin), reverse=True)
+    results.sort(key=lambda cr: (cr[1] is not None, cr[0].status == "ok",
+                                 _TIER_RANK.get(cr[0].tier, 0), cr[0].scale, cr[0].margin),
+                 reverse=True)
     ranking = tuple(
         CornerRank(c.pc.source_index, c.pc.alpha, c.status, c.scale, c.margin,
                    c.rot.gamma if c.s3 else math.nan, c.s3.theta_f if c.s3 else math.nan,
@@ -688,6 +800,34 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
     )
 
 
+def _clear_rotation(pc: PartCorner, base: Tool, rot: ToolRotationResult,
+                    samples: int = _GAMMA_SAMPLES // 2) -> ToolRotationResult:
+    """Eq. (16) under the constraint that the rest stays clear of the facets' ends.
+
+    Where the most symmetric γ puts a rest contact within REST_MARGIN of a facet's end
+    (there the part hangs on a vertex: gap (a) of docs/planning.md), the γ with the
+    smallest |d| among those whose stable rest keeps both contacts clear, on a grid of
+    ``samples`` rotations over (−π/2, π/2); ``rot`` itself when there is none.
+    """
+    g = np.linspace(-math.pi / 2, math.pi / 2, samples + 2)[1:-1]
+    corner = pc.corner
+    d, width = signed_symmetry(g, corner.alpha, corner.com, base.n, base.m)
+    order = np.argsort(np.abs(d))
+    tried = 0
+    for k in order:
+        if width[k] < MIN_DOMAIN or not np.isfinite(d[k]):
+            continue
+        tried += 1
+        if tried > 200:
+            break
+        tool_g = base.rotated(float(g[k]))
+        s3 = analyze_stage3_many([corner], [tool_g])[0]
+        if s3.stable and bool(rest_contacts_clear(pc, tool_g, s3.theta_f, REST_MARGIN)):
+            return ToolRotationResult(RotationStatus.UNBALANCED, float(g[k]), float(d[k]),
+                                      s3.theta_f, s3, (), MIN_DOMAIN, "symmetry-facet-clear")
+    return rot
+
+
 class _Finished:
     """A candidate's guarantee after the approach check (which, with it, ranks the
     candidate), and how to work out the rest of its plan: push distance, final pose and
@@ -705,7 +845,7 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
             clearance: float, tol: float, rho: float) -> _Finished:
     """Start pose, approach check and guarantee of a candidate; its push distance and final
     pose when asked (``_Finished.fields``)."""
-    assert c.region is not None and c.s3 is not None
+    assert c.region is not None and c.s3 is not None and c.analytic is not None
     pc, s3, reg = c.pc, c.s3, c.region
     psi = c.psi
     tool = base.rotated(c.rot.gamma)
@@ -745,7 +885,9 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
     hit_m = edge[:, 3:]
     bad_n = np.any((hit_n >= 0) & (hit_n != own_n) & (hit_n != own_m), axis=1)
     bad_m = np.any((hit_m >= 0) & (hit_m != own_m) & (hit_m != own_n), axis=1)
-    if np.any(bad_n | bad_m):
+    if np.any(bad_n | bad_m) and c.tier != "simulated":
+        # (A simulated tier pushed the real outline: a finger that meets another edge
+        # there has been simulated.)
         frac = float(np.mean(bad_n | bad_m))
         warnings.append(f"in {100 * frac:.0f}% of the sampled start poses a finger meets "
                         "another edge of the outline before the corner's facets")
@@ -758,9 +900,29 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
     # First finger and the stage-3 entry range.
     gap_m = np.min(yhit[:, 3:], axis=1) - (m[1])
     gap_n = np.min(yhit[:, :3], axis=1) - (n[1])
-    m_first, entry, lam0 = _stage_entry(reg, s3, cx, th, gap_m, gap_n)
+    m_first, entry, lam0, beyond = _stage_entry(c.analytic, s3, cx, th, gap_m, gap_n)
     interval = (float(min(np.min(entry), s3.theta_f)), float(max(np.max(entry), s3.theta_f)))
     gres = guaranteed_class(pc.corner, n, m, interval)
+    # What the stage-3 proof rests on besides Fig. 11: the entry bound inside the domain
+    # (else the part may turn past it first) and both contacts on their facets at every
+    # orientation between entry and rest (gaps (b) and (c) of docs/planning.md).
+    proof_gaps: list[str] = []
+    if np.any(beyond):
+        lo_d, hi_d = s3.domain
+        proof_gaps.append(f"in {100 * float(np.mean(beyond)):.0f}% of the sampled start poses "
+                          "the stage-2 turn may pass the end of the stage-3 domain "
+                          f"({math.degrees(lo_d):.1f} to {math.degrees(hi_d):.1f} deg) before "
+                          "the second finger strikes")
+    passing = np.linspace(interval[0], interval[1], 181)
+    on = rest_contacts_clear(pc, tool, passing, 0.0)
+    if not np.all(on):
+        off = passing[~on]
+        proof_gaps.append("a finger leaves its facet in stage 3 between ϑ = "
+                          f"{math.degrees(float(off.min())):.1f} and "
+                          f"{math.degrees(float(off.max())):.1f} deg")
+    proven = (c.tier == "guaranteed" or
+              (c.tier == "analytic" and gres.status is Guarantee.GUARANTEED and not proof_gaps))
+    verdict = "guaranteed" if proven else c.tier
 
     def details() -> dict[str, Any]:
         # Push distance: approach + stage 2 + stage 3 (docs/planning.md).
@@ -781,7 +943,16 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
         stage2 = float(np.max(stage2_distance(lam0 - lam_b, tilt, np.abs(entry - th), height,
                                               rho, mu)))
         stage3 = push_distance_bound(pc.corner, n, m, s3.theta_f, interval, rho, tolerance=tol)
-        distance = approach + stage2 + stage3
+        bound = approach + stage2 + stage3
+        distance = bound
+        if c.cset is not None and c.tier != "none":
+            from_set = _set_distance(c.cset, pc, samples, th, g, u, reach, rho)
+            if math.isfinite(from_set):
+                distance = from_set
+            else:
+                warnings.append("the capture set holds no settle distance for some sampled "
+                                "start poses: the push distance is the bound")
+        warnings.extend(proof_gaps if c.tier in ("analytic", "guaranteed") else ())
         end = g + distance * v
         # Final pose: P' at rest in G, then in W, then B = P' ∘ (P' in B)^-1.
         vert = vertex_position(s3.theta_f, pc.alpha, n, m)
@@ -811,10 +982,42 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
             "scale": c.scale, "tolerated": tolerated, "guarantee": gres.status,
             "guarantee_interval": gres.interval, "guarantee_leaves": gres.leaves,
             "recommended_spread": spread.recommended, "warnings": tuple(warnings),
+            "capture": verdict, "tier_scales": c.tier_scales, "push_distance_bound": bound,
+            "pressure_models": c.cset.pressure_models if c.cset is not None else (),
         }
         return fields
 
     return _Finished(gres.status, details)
+
+
+def _set_distance(cset: CaptureSet, pc: PartCorner, samples: FloatArray, th: FloatArray,
+                  g: FloatArray, u: FloatArray, reach: FloatArray, rho: float) -> float:
+    """The push distance from a capture set's settle distances over the sampled starts.
+
+    Each sample's start (C_x of the real vertex, and ϑ0 = ``th``) takes the worst settle
+    distance of the grid points around it (NaN ones ignored), less the set's approach
+    clearance, plus its own approach; the worst sample, with DISTANCE_MARGIN_FRACTION of
+    the settle distance and DISTANCE_MARGIN_RADIUS ρ added, is the distance (NaN when a
+    sample has none).
+    """
+    d = cset.distances()
+    vx = np.asarray(cset.vertex_x)
+    tg = np.asarray(cset.theta)
+    cv = rotate(np.asarray(pc.vertex), samples[:, 2]) + samples[:, :2] - g
+    cx = cv @ u
+    i0 = np.clip(np.searchsorted(tg, th, side="right") - 1, 0, len(tg) - 1)
+    j0 = np.clip(np.searchsorted(vx, cx, side="right") - 1, 0, len(vx) - 1)
+    i1 = np.clip(i0 + 1, 0, len(tg) - 1)
+    j1 = np.clip(j0 + 1, 0, len(vx) - 1)
+    near = np.stack([d[i0, j0], d[i0, j1], d[i1, j0], d[i1, j1]], axis=1)
+    if np.any(np.all(np.isnan(near), axis=1)):
+        return math.nan
+    settle = np.nanmax(near, axis=1)
+    travel = reach - cset.clearance + settle * (1 + DISTANCE_MARGIN_FRACTION)
+    meets = np.isfinite(travel)
+    if not np.any(meets):
+        return math.nan
+    return float(np.max(travel[meets]) + DISTANCE_MARGIN_RADIUS * rho)
 
 
 def _finite(x: float) -> float | None:
@@ -856,6 +1059,19 @@ def plan_to_json(plan: PushPlan) -> dict[str, Any]:
         "recommended_spread_mm": plan.recommended_spread,
         "mu_contact": plan.mu_contact,
         "warnings": list(plan.warnings),
+        "capture": plan.capture,
+        "tiers": {name: {"scale": sc,
+                         "tolerated_uncertainty": {"x_mm": plan.uncertainty[0] * sc,
+                                                   "y_mm": plan.uncertainty[1] * sc,
+                                                   "theta_deg": deg(plan.uncertainty[2] * sc)}}
+                  for name, sc in plan.tier_scales},
+        "push_distance_bound_mm": _finite(plan.push_distance_bound),
+        "pressure_models": list(plan.pressure_models),
+        "verified": None if plan.verified is None else {
+            "pushes": plan.verified.pushes, "succeeded": plan.verified.succeeded,
+            "worst_error_deg": _finite(deg(plan.verified.worst_error)),
+            "pressure_models": list(plan.verified.pressure_models),
+            "tolerance_deg": deg(plan.verified.tolerance), "seed": plan.verified.seed},
         "corners": [
             {"corner_index": r.corner_index, "alpha_deg": deg(r.alpha), "status": r.status,
              "scale": r.scale, "margin": _finite(r.margin), "gamma_deg": _finite(deg(r.gamma)),

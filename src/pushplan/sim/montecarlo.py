@@ -249,6 +249,42 @@ def _chunks(items: list[PushScene], size: int) -> Iterator[list[PushScene]]:
         yield items[i: i + size]
 
 
+def simulate_parallel(scenes: list[PushScene], settings: SimSettings, *, workers: int = 1,
+                      chunk_size: int | None = None, bar: Progress | None = None,
+                      ) -> dict[str, FloatArray]:
+    """Simulate pushes in chunks on ``workers`` processes; per push arrays.
+
+    Returns a dict of ``pose`` (M, 3), ``com`` (M, 2), ``success``, ``settle`` and
+    ``valid`` (M,) — ``valid`` is False where a finger starts inside the part (such a push
+    is not simulated; its other entries are NaN or False).
+    """
+    n = len(scenes)
+    if n == 0:
+        return {"pose": np.zeros((0, 3)), "com": np.zeros((0, 2)),
+                "success": np.zeros(0, dtype=bool), "settle": np.zeros(0),
+                "valid": np.zeros(0, dtype=bool)}
+    size = chunk_size or int(min(5000, max(16, math.ceil(n / (2 * workers)))))
+    if size < 1:
+        raise InputError("chunk_size", chunk_size, "a chunk size >= 1")
+    parts = list(_chunks(scenes, size))
+    results: list[dict[str, FloatArray]] = []
+    if workers == 1 or len(parts) == 1:
+        for p in parts:
+            results.append(_run_chunk((p, settings)))
+            if bar is not None:
+                bar.advance(len(p))
+    else:
+        ctx = multiprocessing.get_context("fork" if "fork" in
+                                          multiprocessing.get_all_start_methods()
+                                          else "spawn")
+        with ctx.Pool(min(workers, len(parts))) as pool:
+            for r in pool.imap(_run_chunk, [(p, settings) for p in parts]):
+                results.append(r)
+                if bar is not None:
+                    bar.advance(len(r["valid"]))
+    return {k: np.concatenate([r[k] for r in results]) for k in results[0]}
+
+
 def _spread(x: FloatArray) -> Spread:
     if x.size == 0:
         return Spread(math.nan, math.nan, math.nan)
@@ -302,26 +338,9 @@ def monte_carlo(scene: PushScene, uncertainty: Uncertainty | Sequence[float], *,
         raise InputError("workers", workers, "a number of workers >= 1")
     kind = _pressure_key(pressure)
     scenes = sample_scenes(scene, unc, trials, seed, pressure=kind, wiggle=wiggle)
-    n = len(scenes)
-    size = chunk_size or int(min(5000, max(16, math.ceil(n / (2 * n_workers)))))
-    if size < 1:
-        raise InputError("chunk_size", chunk_size, "a chunk size >= 1")
-    parts = list(_chunks(scenes, size))
-    results: list[dict[str, FloatArray]] = []
-    with Progress(n, "simulate", enabled=progress) as bar:
-        if n_workers == 1 or len(parts) == 1:
-            for p in parts:
-                results.append(_run_chunk((p, cfg)))
-                bar.advance(len(p))
-        else:
-            ctx = multiprocessing.get_context("fork" if "fork" in
-                                              multiprocessing.get_all_start_methods()
-                                              else "spawn")
-            with ctx.Pool(min(n_workers, len(parts))) as pool:
-                for r in pool.imap(_run_chunk, [(p, cfg) for p in parts]):
-                    results.append(r)
-                    bar.advance(len(r["valid"]))
-    cat = {k: np.concatenate([r[k] for r in results]) for k in results[0]}
+    with Progress(len(scenes), "simulate", enabled=progress) as bar:
+        cat = simulate_parallel(scenes, cfg, workers=n_workers, chunk_size=chunk_size,
+                                bar=bar)
     return summarise(cat, unc, res_cells, seed=int(seed), pressure=kind,
                      wiggle=scene.wiggle if wiggle == _SCENE else wiggle,
                      settle_tolerance=cfg.settle_tolerance)

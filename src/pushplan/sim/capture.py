@@ -1,0 +1,266 @@
+"""Computing a corner's capture set (``docs/capture.md``), with an on-disk cache.
+
+:func:`capture_set` lays the grid of starts of :func:`pushplan.capture_set.start_grid` over
+the paper's (C_x, ϑ) plane for one corner of a part and the tool at its eq. (16) rotation γ,
+and fills the three tiers of :class:`~pushplan.capture_set.CaptureSet`:
+
+* ``analytic``: eqs. (2)–(7) (:func:`pushplan.mechanics.stage2.capture_region`);
+* ``guaranteed``: :func:`pushplan.mechanics.robust.guaranteed_capture`;
+* ``simulated``: every start whose first contact falls on one of the corner's facets is
+  pushed by the own quasi-static simulator, the real outline, under each model of the
+  pressure family in turn (a start that fails one model is not pushed under the next). It
+  is captured when every push ends with that corner between the fingers, settled at the
+  stage-3 rest (ϑ_f to within :data:`ORIENTATION_TOLERANCE`; with finger friction, in the
+  rest interval of eq. 17), and both rest contacts at least the rest margin from their
+  facets' ends. The worst settle distance over the models is kept per start.
+
+:class:`CaptureCache` stores sets on disk keyed by the part, the tool, μ_c, the settings
+and :data:`CAPTURE_VERSION`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..capture_set import (
+    REST_MARGIN,
+    CaptureSet,
+    first_contact,
+    rest_contacts_clear,
+    start_grid,
+    start_poses,
+)
+from ..errors import InputError
+from ..geometry import Pose, wrap_angle
+from ..mechanics.friction import friction_ambiguity
+from ..mechanics.robust import guaranteed_capture
+from ..mechanics.stage2 import capture_region, check_friction
+from ..mechanics.symmetry import best_tool_rotations
+from ..part import Part, PartCorner
+from ..progress import Progress
+from ..tool import Tool
+from .montecarlo import simulate_parallel
+from .pressure import PRESSURE_FAMILY, pressure_family
+from .quasistatic import SimSettings
+from .scene import PushScene
+
+__all__ = [
+    "CAPTURE_VERSION",
+    "ORIENTATION_TOLERANCE",
+    "DEFAULT_RESOLUTION",
+    "capture_set",
+    "default_corner",
+    "CaptureCache",
+]
+
+#: Bumped whenever what a capture set holds changes (a cached set of another version is
+#: computed again).
+CAPTURE_VERSION = 1
+#: A simulated push ends at the plan's rest when its orientation is within this of ϑ_f.
+ORIENTATION_TOLERANCE = math.radians(0.5)
+#: The default grid spacing: 5 (mm) across the push, 5 degrees.
+DEFAULT_RESOLUTION = (5.0, math.radians(5.0))
+
+
+def default_corner(part: Part, tool: Tool, mu_contact: float = 0.0) -> int:
+    """The corner ``plan`` ranks first for the part at rest and known exactly."""
+    from ..planning import plan_push
+
+    return plan_push(part, tool, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0),
+                     mu_contact=mu_contact).corner_index
+
+
+def _rest_window(pc: PartCorner, tool_g: Tool, theta_f: float,
+                 mu: float) -> tuple[float, float]:
+    """The orientations the part may come to rest at: ϑ_f, or eq. (17)'s interval."""
+    tol = ORIENTATION_TOLERANCE
+    if mu <= 0:
+        return (theta_f - tol, theta_f + tol)
+    n, m = tool_g.n, tool_g.m
+    amb = friction_ambiguity(pc.corner, Tool((float(n[0]), float(n[1])),
+                                             (float(m[0]), float(m[1]))), mu)
+    lo, hi = amb.interval
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        return (theta_f - tol, theta_f + tol)
+    return (min(lo, theta_f) - tol, max(hi, theta_f) + tol)
+
+
+def capture_set(part: Part, tool: Tool, *, corner: int | None = None,
+                mu_contact: float = 0.0,
+                resolution: tuple[float, float] = DEFAULT_RESOLUTION,
+                clearance: float = 5.0,
+                pressure_models: tuple[str, ...] = PRESSURE_FAMILY,
+                rest_margin: float = REST_MARGIN, push_distance: float | None = None,
+                settings: SimSettings | None = None, workers: int | None = None,
+                progress: bool | None = None) -> CaptureSet:
+    """The capture set of one corner of ``part`` for ``tool`` (``docs/capture.md``).
+
+    Parameters
+    ----------
+    part : Part
+    tool : Tool
+        Fingers at γ = 0 and the finger radius; γ is chosen by eq. (16) as ``plan`` does.
+    corner : int, optional
+        The vertex (index in the outline as given); default :func:`default_corner`.
+    mu_contact : float
+        Finger friction μ_c.
+    resolution : (float, float)
+        Largest grid spacing (ΔC_x in the part's unit, Δϑ in radians).
+    clearance : float
+        The gap between the nearer finger and the part at each start.
+    pressure_models : tuple of str
+        The pressure family (:func:`pushplan.sim.pressure.pressure_family`).
+    rest_margin : float
+        See :data:`pushplan.capture_set.REST_MARGIN`.
+    push_distance : float, optional
+        The simulated tool travel (default 4 (ρ + spread), ρ the part's radius).
+    settings : SimSettings, optional
+    workers : int, optional
+        Processes (default: every core).
+    progress : bool, optional
+        A progress bar on a terminal (default: when stderr is a terminal).
+
+    Returns
+    -------
+    CaptureSet
+    """
+    mu = check_friction("mu_contact", mu_contact)
+    r = tool.finger_radius
+    k = default_corner(part, tool, mu) if corner is None else int(corner)
+    pc = part.corner(k, r, source=True)
+    base = tool.rotated(0.0)
+    rot = best_tool_rotations([pc.corner], base)[0]
+    if not rot.stage3.stable:
+        raise InputError("corner", k, "a corner with a stable rest between the fingers "
+                         f"(stage 3 of this one: {rot.stage3.status.value})")
+    tool_g = base.rotated(rot.gamma)
+    theta_f = float(rot.stage3.theta_f)
+    vx, th = start_grid(pc, tool_g, resolution)
+    cx, tt = np.meshgrid(vx, th)  # (I, J)
+    # The analytic tier: eqs. (2)–(7) at the effective vertex C'.
+    reg = capture_region(pc, tool_g, mu)
+    off = pc.frame.inverse_apply(np.asarray(pc.effective_vertex))  # C' in P
+    cx_eff = cx + off[0] * np.cos(tt) - off[1] * np.sin(tt)
+    analytic = reg.contains(cx_eff, tt)
+    # (The guaranteed tier takes the margin as a length: the shorter facet's share.)
+    guaranteed = guaranteed_capture(part, k, tool_g, mu, cx, tt,
+                                    rest_margin=rest_margin * min(pc.length_m, pc.length_n))
+    # The simulated tier.
+    cfg = settings or SimSettings()
+    spread = float(np.hypot(*(tool_g.m - tool_g.n)))
+    dist = 4.0 * (part.radius() + spread) if push_distance is None else float(push_distance)
+    fc = first_contact(part, pc, tool_g, cx, tt)
+    todo = np.flatnonzero((fc == 1).ravel())
+    poses = start_poses(part, pc, tool_g, cx, tt, clearance).reshape(-1, 3)
+    models = pressure_family(tuple(pressure_models), part.outline, part.com)
+    window = _rest_window(pc, tool_g, theta_f, mu)
+    clear_at = rest_contacts_clear(pc, tool_g, np.array([theta_f]), rest_margin)
+    worst = np.zeros(cx.size)
+    alive = todo if bool(clear_at[0]) else todo[:0]
+    n_workers = int(workers) if workers is not None else (os.cpu_count() or 1)
+    pushes = 0
+    template = PushScene(
+        outline=part.outline, com=part.com, part_pose=Pose(0.0, 0.0, 0.0),
+        finger_n=(float(tool_g.n[0]), float(tool_g.n[1])),
+        finger_m=(float(tool_g.m[0]), float(tool_g.m[1])), tool_start=Pose(0.0, 0.0, 0.0),
+        push_distance=dist, finger_radius=r, mu_contact=mu, corner_index=pc.index)
+    total = len(alive) * len(models)
+    with Progress(max(total, 1), "capture", enabled=progress) as bar:
+        for model in models:
+            if alive.size == 0:
+                break
+            scenes = [replace(template, pressure=model,
+                              part_pose=Pose(float(poses[i, 0]), float(poses[i, 1]),
+                                             float(poses[i, 2])))
+                      for i in alive]
+            out = simulate_parallel(scenes, cfg, workers=n_workers, bar=bar)
+            pushes += len(scenes)
+            vt = out["pose"][:, 2] + pc.frame.theta
+            vt = theta_f + wrap_angle(vt - theta_f)
+            ok = np.asarray(out["valid"], dtype=bool) & np.asarray(out["success"], dtype=bool)
+            ok &= np.isfinite(out["settle"]) & (vt >= window[0]) & (vt <= window[1])
+            ok &= rest_contacts_clear(pc, tool_g, vt, rest_margin)
+            worst[alive[ok]] = np.maximum(worst[alive[ok]], out["settle"][ok])
+            bar.advance(len(alive) - int(np.count_nonzero(ok)))  # skipped later models
+            alive = alive[ok]
+    simulated = np.zeros(cx.size, dtype=bool)
+    simulated[alive] = True
+    simulated = simulated.reshape(cx.shape)
+    dmap = np.where(simulated, worst.reshape(cx.shape), np.nan)
+
+    def grid(a: np.ndarray) -> tuple[tuple[bool, ...], ...]:
+        return tuple(tuple(bool(v) for v in row) for row in a)
+
+    return CaptureSet(
+        part_name=part.name, corner_index=k, alpha=pc.alpha, gamma=float(rot.gamma),
+        finger_n=(float(tool_g.n[0]), float(tool_g.n[1])),
+        finger_m=(float(tool_g.m[0]), float(tool_g.m[1])), finger_radius=r, mu_contact=mu,
+        clearance=float(clearance), theta_f=theta_f,
+        vertex_x=tuple(float(v) for v in vx), theta=tuple(float(v) for v in th),
+        analytic=grid(analytic), guaranteed=grid(guaranteed), simulated=grid(simulated),
+        push_distance=tuple(tuple(float(v) for v in row) for row in dmap),
+        pressure_models=tuple(pressure_models), rest_margin=rest_margin,
+        settle_tolerance=cfg.settle_tolerance, pushes=pushes)
+
+
+def _cache_dir() -> Path:
+    env = os.environ.get("PUSHPLAN_CACHE")
+    if env:
+        return Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "pushplan"
+
+
+class CaptureCache:
+    """Capture sets on disk, one JSON file each, keyed by everything they depend on.
+
+    The folder is ``$PUSHPLAN_CACHE``, else ``$XDG_CACHE_HOME/pushplan``, else
+    ``~/.cache/pushplan``. A file that cannot be read is computed again.
+    """
+
+    def __init__(self, folder: str | os.PathLike[str] | None = None, *,
+                 enabled: bool = True) -> None:
+        self.folder = Path(folder) if folder is not None else _cache_dir()
+        self.enabled = enabled
+        self.hits = 0
+        self.misses = 0
+
+    @staticmethod
+    def key(part: Part, tool: Tool, options: dict[str, Any]) -> str:
+        doc = {"version": CAPTURE_VERSION, "outline": part.outline, "com": part.com,
+               "name": part.name, "finger_n": tool.rotated(0.0).n.tolist(),
+               "finger_m": tool.rotated(0.0).m.tolist(), "radius": tool.finger_radius,
+               "options": options}
+        return hashlib.sha256(json.dumps(doc, sort_keys=True, default=repr).encode()
+                              ).hexdigest()[:32]
+
+    def get(self, part: Part, tool: Tool, **options: Any) -> CaptureSet:
+        """The capture set of :func:`capture_set` with ``options``, from disk if there."""
+        opts = {k: v for k, v in options.items() if k not in ("progress", "workers")}
+        path = self.folder / f"capture-{self.key(part, tool, opts)}.json"
+        if self.enabled and path.is_file():
+            try:
+                cs = CaptureSet.from_dict(json.loads(path.read_text()))
+                self.hits += 1
+                return cs
+            except (OSError, ValueError, InputError):
+                pass
+        self.misses += 1
+        cs = capture_set(part, tool, **options)
+        if self.enabled:
+            try:
+                self.folder.mkdir(parents=True, exist_ok=True)
+                tmp = path.with_suffix(f".{os.getpid()}.tmp")
+                tmp.write_text(json.dumps(cs.to_dict()))
+                os.replace(tmp, path)
+            except OSError:
+                pass
+        return cs
