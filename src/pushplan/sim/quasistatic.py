@@ -72,8 +72,10 @@ MERIT_TOLERANCE = 1e-14
 SUBSET_FRACTION = 0.2
 #: Below this merit Newton's last step needs no further evaluation.
 NEWTON_FINAL = 1e-8
-#: Step lengths tried at once by the line search (2^-1 … 2^-LINE_SEARCH).
+#: Step lengths tried by the line search (2^-1 … 2^-LINE_SEARCH).
 LINE_SEARCH = 12
+#: The last exponent of each group of step lengths the line search tries in one call.
+LINE_GROUPS = (3, LINE_SEARCH)
 #: A step whose merit stays above this after Newton's method is repeated shorter.
 FAILED_MERIT = 1e-8
 #: Radius (× L) to which the simulator rounds the part's convex vertices.
@@ -654,21 +656,30 @@ class _Step:
             take(todo[ok], sel[ok], vals)
             pend = np.flatnonzero(~ok)
             if pend.size:
-                # Backtrack the rest: the step lengths 2^-1 … 2^-LINE_SEARCH in one call; each
-                # row takes the longest that lowers its merit enough.
-                rows = todo[pend]
-                nt_ = LINE_SEARCH
-                ts = 0.5 ** np.arange(1, nt_ + 1)
-                rr = np.tile(rows, nt_)
-                tt = np.repeat(ts, rows.size)
-                xs = x[rr] + tt[:, None] * np.tile(dx[pend], (nt_, 1))
-                vals = (xs, *self._subset(rr).evaluate(xs, mode[rr], sigma[rr]))
-                good = (vals[3] <= (1.0 - 1e-4 * tt) * f[rr]).reshape(nt_, rows.size)
-                first = np.argmax(good, axis=0)
-                found = good[first, np.arange(rows.size)]
-                pick = first * rows.size + np.arange(rows.size)
-                take(rows[found], pick[found], vals)
-                t[pend] = np.where(found, ts[first], 0.0)
+                # Backtrack the rest: each row takes the longest of the step lengths
+                # 2^-1 … 2^-LINE_SEARCH that lowers its merit enough. They are tried in
+                # groups (one call per group, for the rows still without one): most rows
+                # find theirs in the first.
+                t[pend] = 0.0
+                lo = 1
+                for hi in LINE_GROUPS:
+                    if pend.size == 0:
+                        break
+                    rows = todo[pend]
+                    nt_ = hi - lo + 1
+                    ts = 0.5 ** np.arange(lo, hi + 1)
+                    rr = np.tile(rows, nt_)
+                    tt = np.repeat(ts, rows.size)
+                    xs = x[rr] + tt[:, None] * np.tile(dx[pend], (nt_, 1))
+                    vals = (xs, *self._subset(rr).evaluate(xs, mode[rr], sigma[rr]))
+                    good = (vals[3] <= (1.0 - 1e-4 * tt) * f[rr]).reshape(nt_, rows.size)
+                    first = np.argmax(good, axis=0)
+                    found = good[first, np.arange(rows.size)]
+                    pick = first * rows.size + np.arange(rows.size)
+                    take(rows[found], pick[found], vals)
+                    t[pend[found]] = ts[first[found]]
+                    pend = pend[~found]
+                    lo = hi + 1
             small = np.max(np.abs(t[:, None] * dx[:, :3]), axis=1) < 1e-12 * self.h[todo]
             todo = todo[(f[todo] > MERIT_TOLERANCE) & ~small]
         return x, gap, slip, nrm, f
