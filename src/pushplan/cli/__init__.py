@@ -22,6 +22,7 @@ __all__ = ["main", "entry"]
 
 #: Every subcommand and the module (in this package) that registers it, in help order.
 COMMANDS = {"analyze": "analyze", "tool-rotation": "analyze", "reproduce": "reproduce",
+            "capture": "capture",
             "plan": "plan", "simulate": "simulate", "validate": "simulate",
             "figures": "figures", "report": "report"}
 

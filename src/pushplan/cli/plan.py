@@ -32,6 +32,15 @@ def add_plan_arguments(p: argparse.ArgumentParser) -> None:
                         "degrees (default: the planner chooses ψ)")
     p.add_argument("--corner", metavar="K",
                    help="push only vertex K (0-based, as in the part file)")
+    p.add_argument("--analytic", action="store_true",
+                   help="plan in the paper's stage-2 region only (eqs. 2-7): no capture sets, "
+                        "no simulation; the push distance is the bound")
+    p.add_argument("--resolution", metavar="MM,DEG", default="5,5",
+                   help="grid spacing of the capture sets: mm, degrees (default 5,5)")
+    p.add_argument("--no-cache", action="store_true",
+                   help="compute the capture sets even when stored ones exist")
+    p.add_argument("--no-verify", action="store_true",
+                   help="skip the check of the plan in the simulator")
 
 
 def register(sub: Any) -> None:
@@ -77,14 +86,17 @@ def _table(plan: PushPlan) -> str:
         ("push direction ψ", f"{fmt(d['push_direction_deg'])} deg"),
         ("tool start", f"({fmt(d['tool_start_mm'][0])}, {fmt(d['tool_start_mm'][1])}) mm"),
         ("tool end", f"({fmt(d['tool_end_mm'][0])}, {fmt(d['tool_end_mm'][1])}) mm"),
-        ("push distance (bound)", f"{fmt(d['push_distance_mm'] or math.inf, 1)} mm"),
+        ("push distance", f"{fmt(d['push_distance_mm'] or math.inf, 1)} mm "
+                          f"({_distance_source(plan)})"),
         ("final orientation ϑ_f", f"{fmt(d['theta_f_deg'])} deg"),
         ("final pose", f"({fmt(fp['x_mm'])}, {fmt(fp['y_mm'])}) mm, "
                        f"{fmt(fp['theta_deg'])} deg"),
         ("lateral margin", f"{fmt(d['margin'] if d['margin'] is not None else math.nan)} mm"),
         ("uncertainty scale", f"{fmt(plan.scale, 2)} (tolerates ±{fmt(tol['x_mm'], 2)} mm, "
                               f"±{fmt(tol['y_mm'], 2)} mm, ±{fmt(tol['theta_deg'], 2)} deg)"),
-        ("guarantee (Fig. 11)", d["guarantee"]),
+        ("capture", _capture_line(plan)),
+        ("verified", _verified_line(plan)),
+        ("stage 3 (Fig. 11)", d["guarantee"]),
         ("recommended spread", f"{fmt(d['recommended_spread_mm'], 1)} mm"),
     ]
     w = max(len(k) for k, _ in rows)
@@ -99,6 +111,27 @@ def _table(plan: PushPlan) -> str:
     for wmsg in plan.warnings:
         out += f"warning: {wmsg}\n"
     return out
+
+
+def _distance_source(plan: PushPlan) -> str:
+    if plan.capture in ("guaranteed", "simulated") and plan.pressure_models:
+        return (f"simulated settle distance + 10 %; bound "
+                f"{fmt(plan.push_distance_bound, 1)} mm")
+    return "bound"
+
+
+def _capture_line(plan: PushPlan) -> str:
+    scales = ", ".join(f"{name} {fmt(sc, 2)}" for name, sc in plan.tier_scales)
+    return f"{plan.capture}" + (f"  (scale per tier: {scales})" if scales else "")
+
+
+def _verified_line(plan: PushPlan) -> str:
+    v = plan.verified
+    if v is None:
+        return "not checked"
+    worst = fmt(math.degrees(v.worst_error), 2) if math.isfinite(v.worst_error) else "-"
+    return (f"{v.succeeded} of {v.pushes} simulated pushes as planned (worst "
+            f"{worst} deg; {', '.join(v.pressure_models)})")
 
 
 def _path_options(args: argparse.Namespace) -> dict[str, Any] | None:
@@ -183,10 +216,27 @@ def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any,
         plan_figure_paths(args.plot, force=args.force)
     if check is not None:
         check()
+    dx, dth = parse_numbers("--resolution", getattr(args, "resolution", "5,5"), 2, "mm,deg")
+    if dx <= 0 or dth <= 0:
+        raise InputError("--resolution", args.resolution, "two grid spacings > 0 (mm,deg)")
+    pose, unc = (x, y, math.radians(th)), (ex, ey, math.radians(et))
     try:
-        plan = plan_push(spec.part, tool.tool, (x, y, math.radians(th)),
-                         (ex, ey, math.radians(et)), mu_contact=mu, target=target,
-                         corner=corner)
+        if getattr(args, "analytic", False):
+            plan = plan_push(spec.part, tool.tool, pose, unc, mu_contact=mu, target=target,
+                             corner=corner)
+            if not getattr(args, "no_verify", False):
+                from ..sim.verify import verify_plan
+
+                plan = verify_plan(plan, spec.part)
+        else:
+            from ..sim.capture import CaptureCache
+            from ..sim.verify import plan_checked
+
+            plan = plan_checked(spec.part, tool.tool, pose, unc, mu_contact=mu, target=target,
+                                corner=corner, resolution=(dx, math.radians(dth)),
+                                cache=CaptureCache(enabled=not getattr(args, "no_cache", False)),
+                                verify=not getattr(args, "no_verify", False),
+                                progress=False if getattr(args, "json", False) else None)
     except InputError as exc:
         if exc.field != "finger_radius":
             raise
@@ -220,14 +270,14 @@ def run(args: argparse.Namespace) -> int:
     if args.simulate_distance:
         trials = parse_count("--distance-trials", args.distance_trials, 1, 100_000)
     spec, tool, plan = plan_from_args(args, check=check)
-    extra: dict[str, Any] = {"push_distance_source": "bound"}
+    extra: dict[str, Any] = {"push_distance_source": "capture-set" if plan.capture in (
+        "guaranteed", "simulated") and plan.pressure_models else "bound"}
     if trials:
         from ..sim.plan_scene import simulated_push_distance
 
-        bound = plan.push_distance
         plan, worst = simulated_push_distance(plan, spec.part, trials=trials,
                                               progress=False if args.json else None)
-        extra = {"push_distance_source": "simulation", "push_distance_bound_mm": bound,
+        extra = {"push_distance_source": "monte-carlo",
                  "simulated_worst_mm": worst, "distance_trials": trials}
     data = plan_to_json(plan)
     data.update(extra)

@@ -181,7 +181,8 @@ def capture_set(part: Part, tool: Tool, *, corner: int | None = None,
                               part_pose=Pose(float(poses[i, 0]), float(poses[i, 1]),
                                              float(poses[i, 2])))
                       for i in alive]
-            out = simulate_parallel(scenes, cfg, workers=n_workers, bar=bar)
+            out = simulate_parallel(scenes, cfg, workers=n_workers, bar=bar,
+                                    stop_early=True)
             pushes += len(scenes)
             vt = out["pose"][:, 2] + pc.frame.theta
             vt = theta_f + wrap_angle(vt - theta_f)

@@ -223,8 +223,8 @@ def part_entropy(poses: ArrayLike, resolution: ArrayLike) -> float:
     return float(-np.sum(q * np.log2(q)))
 
 
-def _run_chunk(args: tuple[list[PushScene], SimSettings]) -> dict[str, FloatArray]:
-    scenes, settings = args
+def _run_chunk(args: tuple[list[PushScene], SimSettings, bool]) -> dict[str, FloatArray]:
+    scenes, settings, stop_early = args
     gaps = initial_gaps(scenes, settings)
     valid = np.all(gaps >= 0.0, axis=1)
     out = {
@@ -236,7 +236,7 @@ def _run_chunk(args: tuple[list[PushScene], SimSettings]) -> dict[str, FloatArra
     }
     run = [sc for sc, ok in zip(scenes, valid, strict=True) if ok]
     if run:
-        res = simulate_batch(run, settings, record=False)
+        res = simulate_batch(run, settings, record=False, stop_early=stop_early)
         out["pose"][valid] = res.final_pose
         out["com"][valid] = res.final_com
         out["success"][valid] = res.success
@@ -251,8 +251,11 @@ def _chunks(items: list[PushScene], size: int) -> Iterator[list[PushScene]]:
 
 def simulate_parallel(scenes: list[PushScene], settings: SimSettings, *, workers: int = 1,
                       chunk_size: int | None = None, bar: Progress | None = None,
-                      ) -> dict[str, FloatArray]:
+                      stop_early: bool = False) -> dict[str, FloatArray]:
     """Simulate pushes in chunks on ``workers`` processes; per push arrays.
+
+    ``stop_early`` stops each push once its outcome is decided
+    (:func:`~pushplan.sim.quasistatic.simulate_batch`).
 
     Returns a dict of ``pose`` (M, 3), ``com`` (M, 2), ``success``, ``settle`` and
     ``valid`` (M,) — ``valid`` is False where a finger starts inside the part (such a push
@@ -270,7 +273,7 @@ def simulate_parallel(scenes: list[PushScene], settings: SimSettings, *, workers
     results: list[dict[str, FloatArray]] = []
     if workers == 1 or len(parts) == 1:
         for p in parts:
-            results.append(_run_chunk((p, settings)))
+            results.append(_run_chunk((p, settings, stop_early)))
             if bar is not None:
                 bar.advance(len(p))
     else:
@@ -278,7 +281,7 @@ def simulate_parallel(scenes: list[PushScene], settings: SimSettings, *, workers
                                           multiprocessing.get_all_start_methods()
                                           else "spawn")
         with ctx.Pool(min(workers, len(parts))) as pool:
-            for r in pool.imap(_run_chunk, [(p, settings) for p in parts]):
+            for r in pool.imap(_run_chunk, [(p, settings, stop_early) for p in parts]):
                 results.append(r)
                 if bar is not None:
                     bar.advance(len(r["valid"]))

@@ -1,0 +1,161 @@
+"""Each plan checked in the simulator before it is handed out (``docs/planning.md``).
+
+:func:`verify_plan` pushes the plan's part from the corners of its uncertainty box and from
+a seeded sample inside it, under every model of a pressure family, with the plan's own tool
+path and push distance, in the own quasi-static simulator. A push ends as planned when the
+planned corner lies between the fingers, the part has settled, and its orientation is the
+plan's (ϑ_f to within the tolerance; with finger friction, within the rest interval of
+eq. 17). One push that does not turns an ``ok`` plan into ``no-plan``, with the reason.
+
+:func:`plan_checked` is the whole job of ``pushplan plan``: the capture sets (cached), the
+plan placed in them, and the check.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from ..errors import InputError
+from ..geometry import Pose, wrap_angle
+from ..mechanics.friction import friction_ambiguity
+from ..part import Part
+from ..planning import PlanStatus, PushPlan, Verification, plan_push
+from ..tool import Tool
+from .capture import DEFAULT_RESOLUTION, ORIENTATION_TOLERANCE, CaptureCache
+from .montecarlo import simulate_parallel
+from .plan_scene import scene_from_plan
+from .pressure import PRESSURE_FAMILY, pressure_family
+from .quasistatic import SimSettings
+
+__all__ = ["verify_plan", "verification_poses", "plan_checked", "VERIFY_SAMPLES"]
+
+#: Poses drawn from inside the uncertainty box besides its eight corners.
+VERIFY_SAMPLES = 8
+
+
+def verification_poses(plan: PushPlan, samples: int = VERIFY_SAMPLES, seed: int = 0,
+                       ) -> np.ndarray:
+    """The start poses of the check: the box's 8 corners, then ``samples`` seeded draws
+    from inside it, shape (8 + samples, 3)."""
+    ex, ey, et = plan.uncertainty
+    p = plan.pose
+    signs = np.array([[sx, sy, st] for sx in (-1, 1) for sy in (-1, 1) for st in (-1, 1)],
+                     dtype=float)
+    rng = np.random.default_rng(seed)
+    inner = rng.uniform(-1.0, 1.0, size=(samples, 3))
+    u = np.vstack([signs, inner]) * np.array([ex, ey, et])
+    return np.asarray(np.array([p.x, p.y, p.theta]) + u)
+
+
+def _allowed(plan: PushPlan, part: Part, tol: float) -> tuple[float, float]:
+    """The deviations of the final orientation from the plan's that count as planned."""
+    if plan.mu_contact <= 0:
+        return (-tol, tol)
+    pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
+    amb = friction_ambiguity(pc.corner, Tool(plan.finger_n, plan.finger_m), plan.mu_contact)
+    lo, hi = amb.interval
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        return (-tol, tol)
+    return (min(lo - plan.theta_f, 0.0) - tol, max(hi - plan.theta_f, 0.0) + tol)
+
+
+def verify_plan(plan: PushPlan, part: Part, *,
+                pressure_models: tuple[str, ...] = PRESSURE_FAMILY,
+                samples: int = VERIFY_SAMPLES, seed: int = 0,
+                tolerance: float = ORIENTATION_TOLERANCE,
+                settings: SimSettings | None = None, workers: int = 1) -> PushPlan:
+    """The plan with its check in the simulator (:class:`~pushplan.planning.Verification`).
+
+    Parameters
+    ----------
+    plan : PushPlan
+    part : Part
+        The part the plan is for.
+    pressure_models : tuple of str
+        The pressure family (:func:`pushplan.sim.pressure.pressure_family`).
+    samples : int
+        Poses drawn from inside the box besides its 8 corners.
+    seed : int
+    tolerance : float
+        How far (radians) a final orientation may lie from the plan's.
+    settings : SimSettings, optional
+    workers : int
+
+    Returns
+    -------
+    PushPlan
+        With ``verified`` set; an ``ok`` plan whose check failed is ``no-plan``, with a
+        warning that says how many pushes failed and by how much.
+    """
+    if samples < 0:
+        raise InputError("samples", samples, "a number of samples >= 0")
+    if not plan.ok:
+        return plan  # nothing is handed out to protect
+    distance = plan.push_distance
+    if not (math.isfinite(distance) and distance > 0):
+        raise InputError("push_distance", distance, "a plan with a finite push distance")
+    pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
+    base = replace(scene_from_plan(plan, part), corner_index=pc.index)
+    poses = verification_poses(plan, samples, seed)
+    models = pressure_family(tuple(pressure_models), part.outline, part.com)
+    scenes = [replace(base, pressure=model, part_pose=Pose(float(q[0]), float(q[1]),
+                                                           float(q[2])))
+              for model in models for q in poses]
+    cfg = settings or SimSettings()
+    out = simulate_parallel(scenes, cfg, workers=workers, stop_early=True)
+    err = np.asarray(wrap_angle(out["pose"][:, 2] - plan.final_pose.theta))
+    lo, hi = _allowed(plan, part, tolerance)
+    landed = np.asarray(out["valid"], dtype=bool) & np.asarray(out["success"], dtype=bool)
+    good = landed & np.isfinite(out["settle"]) & (err >= lo) & (err <= hi)
+    worst = float(np.max(np.abs(err))) if np.all(landed) else math.inf
+    ver = Verification(pushes=len(scenes), succeeded=int(np.count_nonzero(good)),
+                       worst_error=worst, pressure_models=tuple(pressure_models),
+                       tolerance=tolerance, seed=seed)
+    if ver.passed:
+        return replace(plan, verified=ver)
+    bad = len(scenes) - ver.succeeded
+    unsettled = int(np.count_nonzero(landed & ~np.isfinite(out["settle"])))
+    why = (f"the check in the simulator failed: {bad} of {len(scenes)} pushes (the "
+           f"uncertainty box's corners and {samples} poses inside it, pressures "
+           f"{', '.join(pressure_models)}) did not end as planned")
+    if math.isfinite(worst):
+        why += f" (worst orientation {math.degrees(worst):.2f} deg off"
+        why += f", {unsettled} not settled within the push distance)" if unsettled else ")"
+    else:
+        why += " (some ended without the corner between the fingers)"
+    return replace(plan, verified=ver, status=PlanStatus.NO_PLAN,
+                   warnings=plan.warnings + (why,))
+
+
+def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
+                 uncertainty: tuple[float, float, float], *, mu_contact: float = 0.0,
+                 target: float | None = None, corner: int | None = None,
+                 clearance: float = 5.0,
+                 resolution: tuple[float, float] = DEFAULT_RESOLUTION,
+                 cache: CaptureCache | None = None, capture: bool = True,
+                 verify: bool = True, progress: bool | None = None,
+                 **options: Any) -> PushPlan:
+    """Plan a push in the capture sets and check it in the simulator.
+
+    The capture set of each candidate corner comes from ``cache`` (computed and stored
+    when missing; default :class:`~pushplan.sim.capture.CaptureCache` in its default
+    folder). ``capture=False`` plans in the paper's region only (eqs. 2–7);
+    ``verify=False`` skips :func:`verify_plan`. Other keywords go to
+    :func:`~pushplan.planning.plan_push`.
+    """
+    store = cache if cache is not None else CaptureCache()
+
+    def provider(k: int) -> Any:
+        return store.get(part, tool, corner=k, mu_contact=mu_contact, resolution=resolution,
+                         clearance=clearance, progress=progress)
+
+    plan = plan_push(part, tool, pose, uncertainty, mu_contact=mu_contact, target=target,
+                     corner=corner, clearance=clearance,
+                     capture=provider if capture else None, **options)
+    if verify:
+        plan = verify_plan(plan, part, pressure_models=plan.pressure_models or PRESSURE_FAMILY)
+    return plan
