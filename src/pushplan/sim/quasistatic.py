@@ -904,18 +904,21 @@ def simulate_batch(scenes: Sequence[PushScene], settings: SimSettings | None = N
 
     Examples
     --------
+    Table I row 5 started with its vertex at two places (x_G 0 and 35 mm): the first is
+    captured, the second slips past finger M.
+
     >>> from pushplan.sim.corner_scene import corner_scene
     >>> from pushplan import Corner, Tool
-    >>> sc = corner_scene(Corner(math.radians(90), (39.6, 30.2)),
-    ...                   Tool((-28.5, -2.5), (29.4, -2.5), math.radians(14.8)),
-    ...                   theta0=math.radians(40.0), push_distance=300.0)
-    >>> full = simulate_batch([sc], record=False)
-    >>> fast = simulate_batch([sc], record=False, stop_early=True)
-    >>> [STOP_REASONS[k] for k in fast.stopped], bool(fast.success[0])
-    (['settled'], True)
-    >>> bool(fast.steps[0] < full.steps[0])
-    True
-    >>> abs(math.degrees(fast.final_pose[0, 2] - full.final_pose[0, 2])) < 0.05
+    >>> corner, tool = Corner(math.radians(90), (39.6, 30.2)), Tool((-28.5, -2.5), (29.4, -2.5))
+    >>> scenes = [corner_scene(corner, tool.rotated(math.radians(14.8)), math.radians(40.0),
+    ...                        push_distance=300.0, vertex_x=x) for x in (0.0, 35.0)]
+    >>> full = simulate_batch(scenes, record=False)
+    >>> fast = simulate_batch(scenes, record=False, stop_early=True)
+    >>> [STOP_REASONS[k] for k in fast.stopped], fast.success.tolist()
+    (['settled', 'escaped'], [True, False])
+    >>> bool(np.all(fast.steps < full.steps)), full.success.tolist()
+    (True, [True, False])
+    >>> bool(np.degrees(np.abs(fast.final_pose[:, 2] - full.final_pose[:, 2])).max() < 0.05)
     True
     """
     cfg = settings or SimSettings()
