@@ -997,7 +997,8 @@ def simulate_batch(scenes: Sequence[PushScene], settings: SimSettings | None = N
         for _ in range(cfg.mode_iterations):
             if todo.size == 0:
                 break
-            sub = st._subset(todo)
+            # (The first round solves every row: no copy of the step's data for that.)
+            sub = st if todo.size == idx.size else st._subset(todo)
             xs, after, slip, nrm, fm = sub.newton(xx[todo], md[todo], sg[todo],
                                                   cfg.newton_iterations)
             xx[todo] = xs
