@@ -12,8 +12,6 @@ import math
 import numpy as np
 import pytest
 
-from pushplan.part import Part, point_in_polygon
-from pushplan.tool import Tool
 from pushplan.capture_set import (
     REST_MARGIN,
     GridRegion,
@@ -24,6 +22,8 @@ from pushplan.capture_set import (
 )
 from pushplan.geometry import Pose, rotate
 from pushplan.mechanics.stage3 import vertex_position
+from pushplan.part import Part, point_in_polygon
+from pushplan.tool import Tool
 
 PLATE = Part([(0, 0), (90, 0), (110, 40), (20, 70), (-10, 30)], (40, 30), name="plate")
 TOOL = Tool((-25.0, -2.0), (31.0, 1.5), rotation=0.2)

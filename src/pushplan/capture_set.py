@@ -59,13 +59,16 @@ REST_MARGIN = 0.05
 
 
 def start_grid(pc: PartCorner, tool: Tool, resolution: tuple[float, float],
+               theta_window: tuple[float, float] | None = None,
                ) -> tuple[FloatArray, FloatArray]:
     """The grid of starts from which a finger can strike one of the corner's facets.
 
     ϑ0 spans the orientations at which at least one facet faces the tool (the M facet for
     |ϑ| < π/2, the N facet for π/2 < ϑ + α < 3π/2), C_x every position at which a finger's
     straight path crosses a facet at some ϑ0 of the grid. Points are at most
-    ``resolution`` = (ΔC_x, Δϑ) apart, the ends included.
+    ``resolution`` = (ΔC_x, Δϑ) apart, the ends included. ``theta_window`` keeps the
+    rows of that lattice within it (and one more on each side), so that windows of one
+    corner share their grid points.
 
     Returns
     -------
@@ -81,6 +84,14 @@ def start_grid(pc: PartCorner, tool: Tool, resolution: tuple[float, float],
     # Open ends: exactly edge-on, a facet is struck nowhere.
     k = max(2, math.ceil((hi - lo) / dth))
     theta = np.linspace(lo, hi, k + 1)[1:-1]
+    if theta_window is not None:
+        step = (hi - lo) / k
+        w0, w1 = theta_window
+        theta = theta[(theta >= w0 - step) & (theta <= w1 + step)]
+        if theta.size == 0:
+            raise InputError("theta_window", [math.degrees(w0), math.degrees(w1)],
+                             "orientations at which a facet of the corner faces the tool "
+                             f"({math.degrees(lo):.1f} to {math.degrees(hi):.1f} deg)")
     r = tool.finger_radius
     fx = np.array([tool.n[0], tool.m[0]])
     reach_m = pc.length_m * np.cos(theta)

@@ -85,6 +85,9 @@ __all__ = [
 SCALE_MAX = 20.0
 #: How the tiers rank when two corners both hold the set (the proven one first).
 _TIER_RANK = {"analytic": 3, "guaranteed": 2, "simulated": 1}
+#: With a target, capture sets are computed over the band's orientations widened by twice
+#: ε_θ and this much (radians) on each side: the tolerated scale is measured within it.
+CAPTURE_WINDOW = math.radians(10.0)
 #: The push distance from a capture set: its worst settle distance over the uncertainty
 #: band, plus this fraction of it, plus this fraction of the part's radius ρ.
 DISTANCE_MARGIN_FRACTION = 0.10
@@ -620,7 +623,8 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
               target: float | None = None, corner: int | None = None,
               clearance: float = 5.0, settle_tolerance: float = SETTLE_TOLERANCE,
               psi_samples: int = 181,
-              capture: Callable[[int], CaptureSet] | None = None) -> PushPlan:
+              capture: Callable[[int, tuple[float, float] | None], CaptureSet] | None = None,
+              ) -> PushPlan:
     """Plan a push of ``part`` from ``pose`` (± ``uncertainty``) with ``tool``.
 
     Parameters
@@ -648,11 +652,14 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
     psi_samples : int
         ψ candidates per corner when ``target`` is None.
     capture : callable, optional
-        ``capture(corner_index)`` gives the corner's :class:`~pushplan.capture_set.CaptureSet`
-        (for this tool and μ_c; e.g. :class:`pushplan.sim.capture.CaptureCache`). The set
-        is then placed in its ``guaranteed`` tier if it fits, else in its ``simulated``
-        tier, and the push distance comes from the tier's settle distances. Without it,
-        the planner uses the paper's region (eqs. 2–7), ``capture`` is ``analytic`` and
+        ``capture(corner_index, theta_window)`` gives the corner's
+        :class:`~pushplan.capture_set.CaptureSet` (for this tool and μ_c; e.g. through
+        :class:`pushplan.sim.capture.CaptureCache`), over the orientations ϑ0 of
+        ``theta_window`` (None: all; with ``target`` the band ±(2ε_θ + CAPTURE_WINDOW)).
+        The set is then placed in its ``guaranteed`` tier if it fits, else in its
+        ``simulated`` tier, and the push distance comes from the tier's settle
+        distances. Corners are evaluated in the order of their analytic fit until one
+        holds the set. Without it, the planner uses the paper's region (eqs. 2–7), ``capture`` is ``analytic`` and
         the push distance is the bound of :func:`push_distance_bound`.
 
     Returns
@@ -726,43 +733,33 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
             cands.append(_Candidate(pc, rot, s3, "rest-at-facet-end"))
             continue
         reg = capture_region(pc, tool_g, mu)
-        phi = pc.frame.theta
-        vb = np.asarray(pc.effective_vertex)
-        tiers: dict[str, Any] = {"analytic": reg}
-        cset = None
-        if capture is not None:
-            cset = capture(pc.source_index)
-            tiers["guaranteed"] = cset.region("guaranteed", part)
-            tiers["simulated"] = cset.region("simulated", part)
-        fits: dict[str, tuple[float, float, float, float, float]] = {}
-        for name, treg in tiers.items():
-            if getattr(treg, "empty", False):
-                fits[name] = (0.0, -math.inf, -math.inf, math.nan, math.nan)
-                continue
-            lo, hi = treg.theta_range
-            if omega is not None:
-                # x_P must end at the world angle ω + φ (B at ω): ψ = ω + φ − ϑ_f + π/2 (§III).
-                psis = np.array([omega + phi - s3.theta_f + np.pi / 2])
-            else:
-                th0 = np.linspace(lo, hi, psi_samples + 2)[1:-1]
-                psis = pose.theta + phi - th0 + np.pi / 2
-            scale, shift, margin, mth = _placement(treg, vb, phi, pose, unc, psis)
-            best = int(np.lexsort((margin, scale))[-1])
-            fits[name] = (float(scale[best]), float(margin[best]), float(mth[best]),
-                          float(wrap_angle(psis[best])), float(shift[best]))
-        # The tier the plan rests on: the strongest that holds the set, else the largest.
-        names = ("analytic",) if cset is None else ("guaranteed", "simulated")
-        used = next((t for t in names if fits[t][0] >= 1.0), names[-1])
-        sc, mg, mt, ps, sh = fits[used]
-        cand = _Candidate(pc, rot, s3, "ok" if sc >= 1.0 else "no-plan", sc, mg, mt, ps, sh,
-                          tiers[used])
-        cand.tier = used if sc >= 1.0 else "none"
-        cand.tier_scales = tuple((t, fits[t][0]) for t in tiers)
+        cand = _Candidate(pc, rot, s3, "no-plan")
         cand.analytic = reg
-        cand.cset = cset
-        if cand.scale <= 0.0:
-            cand.status = "no-region"
+        _place(cand, {"analytic": reg}, None, pose, unc, omega, psi_samples)
         cands.append(cand)
+    if capture is not None:
+        # Capture sets cost simulation: evaluate the corners in the order of their
+        # analytic fit and stage-3 depth until one holds the set; the rest are not
+        # evaluated (docs/planning.md).
+        pending = sorted((c for c in cands if c.analytic is not None),
+                         key=lambda c: (c.scale, c.s3.depth if c.s3 else 0.0), reverse=True)
+        found = False
+        for cand in pending:
+            if found:
+                cand.status, cand.region, cand.tier = "not-evaluated", None, "none"
+                continue
+            assert cand.s3 is not None and cand.analytic is not None
+            window = None
+            if omega is not None:
+                th0 = cand.s3.theta_f - float(wrap_angle(omega - pose.theta))
+                wide = 2.0 * unc[2] + CAPTURE_WINDOW
+                window = (th0 - wide, th0 + wide)
+            cset = capture(cand.pc.source_index, window)
+            _place(cand, {"analytic": cand.analytic,
+                          "guaranteed": cset.region("guaranteed", part),
+                          "simulated": cset.region("simulated", part)},
+                   cset, pose, unc, omega, psi_samples)
+            found = cand.status == "ok"
     order = sorted(cands, key=lambda c: (c.region is not None, c.scale, c.margin), reverse=True)
     results = [(c, _finish(part, c, base, pose, unc, mu, omega, clearance, settle_tolerance,
                            rho)) if c.region is not None else (c, None) for c in order]
@@ -798,6 +795,41 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
         ranking=ranking, pose=world_pose, uncertainty=unc, mu_contact=mu,
         settle_tolerance=settle_tolerance, **fields,
     )
+
+
+def _place(cand: _Candidate, tiers: dict[str, Any], cset: CaptureSet | None, pose: Pose,
+           unc: tuple[float, float, float], omega: float | None, psi_samples: int) -> None:
+    """Place the uncertainty set in each tier of a corner and keep the tier the plan rests
+    on: the strongest that holds the set (scale >= 1), else the largest."""
+    pc, s3 = cand.pc, cand.s3
+    assert s3 is not None
+    phi = pc.frame.theta
+    vb = np.asarray(pc.effective_vertex)
+    fits: dict[str, tuple[float, float, float, float, float]] = {}
+    for name, treg in tiers.items():
+        if getattr(treg, "empty", False):
+            fits[name] = (0.0, -math.inf, -math.inf, math.nan, math.nan)
+            continue
+        lo, hi = treg.theta_range
+        if omega is not None:
+            # x_P must end at the world angle ω + φ (B at ω): ψ = ω + φ − ϑ_f + π/2 (§III).
+            psis = np.array([omega + phi - s3.theta_f + np.pi / 2])
+        else:
+            th0 = np.linspace(lo, hi, psi_samples + 2)[1:-1]
+            psis = pose.theta + phi - th0 + np.pi / 2
+        scale, shift, margin, mth = _placement(treg, vb, phi, pose, unc, psis)
+        best = int(np.lexsort((margin, scale))[-1])
+        fits[name] = (float(scale[best]), float(margin[best]), float(mth[best]),
+                      float(wrap_angle(psis[best])), float(shift[best]))
+    names = ("analytic",) if cset is None else ("guaranteed", "simulated")
+    used = next((t for t in names if fits[t][0] >= 1.0), names[-1])
+    sc, mg, mt, ps, sh = fits[used]
+    cand.status = "ok" if sc >= 1.0 else ("no-plan" if sc > 0.0 else "no-region")
+    cand.scale, cand.margin, cand.margin_theta, cand.psi, cand.shift = sc, mg, mt, ps, sh
+    cand.region = tiers[used]
+    cand.tier = used if sc >= 1.0 else "none"
+    cand.tier_scales = tuple((t, fits[t][0]) for t in tiers)
+    cand.cset = cset
 
 
 def _clear_rotation(pc: PartCorner, base: Tool, rot: ToolRotationResult,

@@ -99,6 +99,7 @@ def capture_set(part: Part, tool: Tool, *, corner: int | None = None,
                 clearance: float = 5.0,
                 pressure_models: tuple[str, ...] = PRESSURE_FAMILY,
                 rest_margin: float = REST_MARGIN, push_distance: float | None = None,
+                theta_window: tuple[float, float] | None = None,
                 settings: SimSettings | None = None, workers: int | None = None,
                 progress: bool | None = None) -> CaptureSet:
     """The capture set of one corner of ``part`` for ``tool`` (``docs/capture.md``).
@@ -122,6 +123,8 @@ def capture_set(part: Part, tool: Tool, *, corner: int | None = None,
         See :data:`pushplan.capture_set.REST_MARGIN`.
     push_distance : float, optional
         The simulated tool travel (default 4 (ρ + spread), ρ the part's radius).
+    theta_window : (float, float), optional
+        Only the grid's orientations ϑ0 within this window (and one row beyond each end).
     settings : SimSettings, optional
     workers : int, optional
         Processes (default: every core).
@@ -143,7 +146,7 @@ def capture_set(part: Part, tool: Tool, *, corner: int | None = None,
                          f"(stage 3 of this one: {rot.stage3.status.value})")
     tool_g = base.rotated(rot.gamma)
     theta_f = float(rot.stage3.theta_f)
-    vx, th = start_grid(pc, tool_g, resolution)
+    vx, th = start_grid(pc, tool_g, resolution, theta_window)
     cx, tt = np.meshgrid(vx, th)  # (I, J)
     # The analytic tier: eqs. (2)–(7) at the effective vertex C'.
     reg = capture_region(pc, tool_g, mu)

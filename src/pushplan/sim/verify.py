@@ -149,9 +149,9 @@ def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float]
     """
     store = cache if cache is not None else CaptureCache()
 
-    def provider(k: int) -> Any:
+    def provider(k: int, window: tuple[float, float] | None) -> Any:
         return store.get(part, tool, corner=k, mu_contact=mu_contact, resolution=resolution,
-                         clearance=clearance, progress=progress)
+                         clearance=clearance, theta_window=window, progress=progress)
 
     plan = plan_push(part, tool, pose, uncertainty, mu_contact=mu_contact, target=target,
                      corner=corner, clearance=clearance,
