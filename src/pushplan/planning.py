@@ -659,8 +659,9 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
         The set is then placed in its ``guaranteed`` tier if it fits, else in its
         ``simulated`` tier, and the push distance comes from the tier's settle
         distances. Corners are evaluated in the order of their analytic fit until one
-        holds the set. Without it, the planner uses the paper's region (eqs. 2–7), ``capture`` is ``analytic`` and
-        the push distance is the bound of :func:`push_distance_bound`.
+        holds the set. Without it, the planner uses the paper's region (eqs. 2–7),
+        ``capture`` is ``analytic`` and the push distance is the bound of
+        :func:`push_distance_bound`.
 
     Returns
     -------
