@@ -20,7 +20,7 @@ KEYS = {"corner_index", "alpha_deg", "gamma_deg", "push_direction_deg", "tool_st
 
 
 def test_json_keys(capsys):
-    assert main(["plan", PART, "--tool", TOOL, "--pose", "100,50,10", "--uncertainty", "2,2,5",
+    assert main(["plan", "--analytic", "--no-verify", PART, "--tool", TOOL, "--pose", "100,50,10", "--uncertainty", "2,2,5",
                  "--target-deg", "0", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert KEYS <= set(data)
@@ -33,14 +33,14 @@ def test_json_keys(capsys):
 
 def test_table_and_plots(tmp_path, capsys):
     out = tmp_path / "plots"
-    assert main(["plan", PART, "--tool", TOOL, "--pose", "0,0,0", "--uncertainty", "1,1,3",
+    assert main(["plan", "--analytic", "--no-verify", PART, "--tool", TOOL, "--pose", "0,0,0", "--uncertainty", "1,1,3",
                  "--plot", str(out)]) == 0
     assert "push direction" in capsys.readouterr().out
     names = sorted(p.name for p in out.iterdir())
     assert names == ["fig4-capture-region.png", "fig8-stage3.png", "push-world.png"]
     assert all((out / n).read_bytes()[:4] == b"\x89PNG" for n in names)
     # Refuses to overwrite without --force.
-    assert main(["plan", PART, "--tool", TOOL, "--pose", "0,0,0", "--uncertainty", "1,1,3",
+    assert main(["plan", "--analytic", "--no-verify", PART, "--tool", TOOL, "--pose", "0,0,0", "--uncertainty", "1,1,3",
                  "--plot", str(out)]) == 2
     assert "--force" in capsys.readouterr().err
 
@@ -69,7 +69,7 @@ def test_bad_files_exit_2_without_traceback(bad):
 def test_bad_options(args, field, capsys):
     base = {"--pose": "0,0,0", "--uncertainty": "1,1,1"}
     opts = dict(zip(args[::2], args[1::2], strict=True))
-    argv = ["plan", PART, "--tool", TOOL]
+    argv = ["plan", "--analytic", "--no-verify", PART, "--tool", TOOL]
     for k, v in {**base, **opts}.items():
         argv += [f"{k}={v}"]
     assert main(argv) == 2

@@ -994,7 +994,8 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
         b_world = p_world.compose(pc.effective_frame.inverse())
         final = Pose(b_world.x, b_world.y, float(wrap_angle(b_world.theta)))
         spread = recommended_spread(part, pc, tool, mu, lateral_uncertainty=unc[0] + unc[1])
-        warnings.extend(spread.warnings)
+        if c.tier not in ("guaranteed", "simulated"):
+            warnings.extend(spread.warnings)  # (advice on eqs. 2–7's region)
         if gres.status is Guarantee.MAY_FAIL:
             leaves = ", ".join(f"{math.degrees(a0):.1f} to {math.degrees(b0):.1f} deg"
                                for a0, b0 in gres.leaves)

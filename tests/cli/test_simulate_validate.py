@@ -9,7 +9,8 @@ import pytest
 from pushplan.cli import main
 from tests.conftest import EXAMPLES
 
-BASE = [str(EXAMPLES / "parts" / "paper-alpha90-row5.yaml"), "--tool",
+BASE = ["--analytic", "--no-verify", str(EXAMPLES / "parts" / "paper-alpha90-row5.yaml"),
+        "--tool",
         str(EXAMPLES / "tools" / "paper-tool.yaml"), "--pose", "200,100,10",
         "--uncertainty", "2,2,5", "--target-deg", "0", "--mu-contact", "0"]
 

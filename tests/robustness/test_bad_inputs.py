@@ -44,7 +44,8 @@ ANALYZE = ("analyze", "--alpha-deg", "90", "--com", "39.6,30.2", "--finger-n=-28
            "--finger-m=29.4,-2.5")
 ROTATION = ("tool-rotation", *ANALYZE[1:])
 # argparse keeps the last of a repeated option: a row overrides one by appending it.
-PLAN = ("plan", "{part}", "--tool", "{tool}", "--pose", "0,0,0", "--uncertainty", "1,1,3")
+PLAN = ("plan", "{part}", "--tool", "{tool}", "--pose", "0,0,0", "--uncertainty", "1,1,3",
+        "--analytic", "--no-verify")
 PLAN_PART = ("plan", "{file}", *PLAN[2:])
 REPORT = ("report", *PLAN[1:], "-o", "{dir}/report.html", "--mujoco-trials", "0")
 SIMULATE = ("simulate", *PLAN[1:])

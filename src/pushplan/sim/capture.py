@@ -260,11 +260,11 @@ class CaptureCache:
         self.misses += 1
         cs = capture_set(part, tool, **options)
         if self.enabled:
+            from ..output import write_atomic
+
             try:
                 self.folder.mkdir(parents=True, exist_ok=True)
-                tmp = path.with_suffix(f".{os.getpid()}.tmp")
-                tmp.write_text(json.dumps(cs.to_dict()))
-                os.replace(tmp, path)
-            except OSError:
-                pass
+                write_atomic(path, json.dumps(cs.to_dict()), force=True, field="cache")
+            except (OSError, InputError):
+                pass  # a cache that cannot be written only costs time
         return cs

@@ -31,7 +31,8 @@ from .plan_scene import scene_from_plan
 from .pressure import PRESSURE_FAMILY, pressure_family
 from .quasistatic import SimSettings
 
-__all__ = ["verify_plan", "verification_poses", "plan_checked", "VERIFY_SAMPLES"]
+__all__ = ["verify_plan", "verification_poses", "final_configuration", "plan_checked",
+           "VERIFY_SAMPLES"]
 
 #: Poses drawn from inside the uncertainty box besides its eight corners.
 VERIFY_SAMPLES = 8
@@ -61,6 +62,36 @@ def _allowed(plan: PushPlan, part: Part, tol: float) -> tuple[float, float]:
     if not (math.isfinite(lo) and math.isfinite(hi)):
         return (-tol, tol)
     return (min(lo - plan.theta_f, 0.0) - tol, max(hi - plan.theta_f, 0.0) + tol)
+
+
+def final_configuration(plan: PushPlan, part: Part, final_pose: np.ndarray,
+                        travelled: float) -> str:
+    """Where a push ended, in words: which corner lies between the fingers, or which facet
+    lies flat against both, read from the fingers' nearest edges at the end."""
+    from ._convex import edge_distances
+
+    fingers = plan.fingers_world(travelled)
+    body = Pose(float(final_pose[0]), float(final_pose[1]), float(final_pose[2]))
+    local = body.inverse_apply(fingers)
+    outline = part.vertices
+    size = part.radius()
+    near = []
+    for f in local:
+        d = edge_distances(outline, f)
+        k = int(np.argmin(d))
+        near.append(k if d[k] <= plan.finger_radius + 1e-3 * size else -1)
+    n_edge, m_edge = near
+    nv = len(outline)
+    src = part.source_index
+    if n_edge < 0 or m_edge < 0:
+        return "a finger off the part"
+    if n_edge == m_edge:
+        return (f"the facet from vertex {src[n_edge]} to {src[(n_edge + 1) % nv]} flat against "
+                "both fingers")
+    if m_edge == (n_edge + 1) % nv:
+        return f"corner {src[m_edge]} between the fingers"
+    return f"the fingers on edges {src[n_edge]}-{src[(n_edge + 1) % nv]} and " \
+           f"{src[m_edge]}-{src[(m_edge + 1) % nv]}"
 
 
 def verify_plan(plan: PushPlan, part: Part, *,
@@ -126,7 +157,12 @@ def verify_plan(plan: PushPlan, part: Part, *,
         why += f" (worst orientation {math.degrees(worst):.2f} deg off"
         why += f", {unsettled} not settled within the push distance)" if unsettled else ")"
     else:
-        why += " (some ended without the corner between the fingers)"
+        ends: dict[str, int] = {}
+        for i in np.flatnonzero(~landed & np.asarray(out["valid"], dtype=bool)):
+            where = final_configuration(plan, part, out["pose"][i], distance)
+            ends[where] = ends.get(where, 0) + 1
+        rests = "; ".join(f"{k} ({v})" for k, v in sorted(ends.items(), key=lambda kv: -kv[1]))
+        why += f" (competing rests: {rests})" if rests else ""
     return replace(plan, verified=ver, status=PlanStatus.NO_PLAN,
                    warnings=plan.warnings + (why,))
 
