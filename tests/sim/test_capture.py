@@ -1,0 +1,163 @@
+"""Capture sets (pushplan.sim.capture) and the plans placed in them.
+
+References: eqs. 2-7 (the analytic tier must lie inside what the simulator captures), the
+proven tier (likewise), pushes under pressure models outside the family the set was built
+with, and pushes twice as long as the plan's (the push distance must settle the part).
+Grids are coarse (10 mm x 10 deg) and windowed to keep the tests short; the full figures
+are printed by benchmarks/capture_coverage.py (docs/capture.md).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from pushplan.capture_set import CaptureSet, start_poses
+from pushplan.cli import main
+from pushplan.geometry import Pose
+from pushplan.io import load_part, load_tool
+from pushplan.planning import PlanStatus
+from pushplan.sim.capture import CaptureCache, capture_set
+from pushplan.sim.montecarlo import simulate_parallel
+from pushplan.sim.plan_scene import scene_from_plan
+from pushplan.sim.pressure import pressure_family
+from pushplan.sim.quasistatic import SimSettings
+from pushplan.sim.scene import PushScene
+from pushplan.sim.verify import plan_checked
+from tests.conftest import EXAMPLES
+
+ROW5 = EXAMPLES / "parts" / "paper-alpha90-row5.yaml"
+ROW1 = EXAMPLES / "parts" / "paper-alpha60-row1.yaml"
+TOOL = EXAMPLES / "tools" / "paper-tool.yaml"
+COARSE = (10.0, math.radians(10.0))
+
+
+@pytest.fixture(scope="module")
+def row5_set() -> CaptureSet:
+    part = load_part(ROW5)
+    tool = load_tool(TOOL).tool
+    return CaptureCache().get(part, tool, corner=0, mu_contact=0.0, resolution=COARSE,
+                              theta_window=(math.radians(10), math.radians(80)),
+                              progress=False)
+
+
+def test_tiers_nest(row5_set):
+    a, g, s = (row5_set.tier(t) for t in ("analytic", "guaranteed", "simulated"))
+    assert a.any() and s.sum() > a.sum()  # the paper's region holds a part of what works
+    assert not np.any(a & ~s), "a start of eqs. 2-7 that the simulator does not capture"
+    assert not np.any(g & ~s), "a proven start that the simulator does not capture"
+    d = row5_set.distances()
+    assert np.all(np.isfinite(d[s])) and np.all(np.isnan(d[~s]))
+
+
+def test_simulated_starts_hold_under_other_pressures(row5_set):
+    # Independent: full-length pushes (no early stop) under two models outside the family.
+    part = load_part(ROW5)
+    pc = part.corner(0, source=True)
+    tool = row5_set.tool
+    s = row5_set.tier("simulated")
+    ii, jj = np.nonzero(s)
+    pick = np.random.default_rng(3).choice(len(ii), size=min(10, len(ii)), replace=False)
+    cx = np.asarray(row5_set.vertex_x)[jj[pick]]
+    th = np.asarray(row5_set.theta)[ii[pick]]
+    poses = start_poses(part, pc, tool, cx, th, row5_set.clearance)
+    base = PushScene(outline=part.outline, com=part.com, part_pose=Pose(0, 0, 0),
+                     finger_n=row5_set.finger_n, finger_m=row5_set.finger_m,
+                     tool_start=Pose(0, 0, 0), push_distance=400.0, corner_index=pc.index)
+    scenes = [replace(base, pressure=m, part_pose=Pose(*map(float, q)))
+              for m in pressure_family(("random-5", "tripod-21"), part.outline, part.com)
+              for q in poses]
+    out = simulate_parallel(scenes, SimSettings())
+    assert out["success"].all()
+    rest = np.degrees(out["pose"][:, 2] + pc.frame.theta - row5_set.theta_f)
+    assert np.abs(rest).max() <= 0.5
+
+
+def test_push_distance_settles_the_part():
+    # A plan placed in the capture set: every drawn start is within 0.1 deg of where a push
+    # twice as long leaves it.
+    part = load_part(ROW5)
+    tool = load_tool(TOOL).tool
+    plan = plan_checked(part, tool, (0, 0, 0), (1.0, 1.0, math.radians(3.0)), target=0.0,
+                        resolution=COARSE, progress=False)
+    assert plan.status is PlanStatus.OK and plan.capture in ("guaranteed", "simulated")
+    assert plan.verified is not None and plan.verified.passed
+    assert plan.push_distance < plan.push_distance_bound
+    rng = np.random.default_rng(11)
+    u = rng.uniform(-1, 1, (12, 3)) * np.array(plan.uncertainty)
+    pc = part.corner(plan.corner_index, source=True)
+    base = replace(scene_from_plan(plan, part), corner_index=pc.index,
+                   pressure=pressure_family(("random-9",), part.outline, part.com)[0])
+    starts = [Pose(float(d[0]), float(d[1]), float(d[2])) for d in u]
+    once = simulate_parallel([replace(base, part_pose=p) for p in starts], SimSettings())
+    twice = simulate_parallel([replace(base, part_pose=p, push_distance=2 * plan.push_distance)
+                               for p in starts], SimSettings())
+    assert once["success"].all() and twice["success"].all()
+    assert np.degrees(np.abs(once["pose"][:, 2] - twice["pose"][:, 2])).max() <= 0.1
+
+
+def test_cache_returns_the_stored_set(tmp_path):
+    part = load_part(ROW5)
+    tool = load_tool(TOOL).tool
+    cache = CaptureCache(tmp_path)
+    opts = dict(corner=0, mu_contact=0.0, resolution=(20.0, math.radians(20.0)),
+                theta_window=(math.radians(40), math.radians(60)), progress=False)
+    first = cache.get(part, tool, **opts)
+    again = cache.get(part, tool, **opts)
+    assert (cache.misses, cache.hits) == (1, 1)
+    assert json.dumps(again.to_dict()) == json.dumps(first.to_dict())
+    # The stored set is the computed one (an independent computation, no cache).
+    assert capture_set(part, tool, **opts).simulated == first.simulated
+
+
+def test_capture_command_json(capsys):
+    assert main(["capture", str(ROW5), "--tool", str(TOOL), "--mu-contact", "0",
+                 "--resolution", "20,20", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    keys = {"corner_index", "alpha_deg", "gamma_deg", "finger_n_mm", "finger_m_mm",
+            "mu_contact", "clearance_mm", "vertex_x_mm", "theta_deg", "captured",
+            "guaranteed", "analytic", "push_distance_mm", "pressure_models"}
+    assert keys <= set(d)
+    rows, cols = len(d["theta_deg"]), len(d["vertex_x_mm"])
+    for k in ("captured", "guaranteed", "analytic", "push_distance_mm"):
+        assert len(d[k]) == rows and all(len(r) == cols for r in d[k])
+    assert max(np.diff(d["vertex_x_mm"])) <= 20 + 1e-9
+    assert max(np.diff(d["theta_deg"])) <= 20 + 1e-9
+    # gamma as plan's (eq. 16) and the fingers after it.
+    assert d["gamma_deg"] == pytest.approx(15.34, abs=0.01)
+    n = np.array([-28.5, -2.5])
+    g = math.radians(d["gamma_deg"])
+    rot = np.array([[math.cos(g), -math.sin(g)], [math.sin(g), math.cos(g)]])
+    assert np.allclose(d["finger_n_mm"], rot @ n)
+    for row_c, row_d in zip(d["captured"], d["push_distance_mm"], strict=True):
+        assert all((v is not None) == c for c, v in zip(row_c, row_d, strict=True))
+
+
+@pytest.mark.parametrize("argv, field", [
+    (["--resolution", "0,5"], "--resolution"),
+    (["--resolution", "x"], "--resolution"),
+    (["--corner", "9"], "--corner"),
+    (["--mu-contact", "-1"], "--mu-contact"),
+    (["--clearance-mm", "0"], "--clearance-mm"),
+])
+def test_capture_bad_options(argv, field, capsys):
+    assert main(["capture", str(ROW5), "--tool", str(TOOL), *argv]) == 2
+    err = capsys.readouterr().err
+    assert field in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+
+
+@pytest.mark.slow
+def test_paper_row1_plan_is_ok(capsys):
+    # The capture issue: eqs. 2-7 hold nothing of this Table I corner, yet it is captured.
+    assert main(["plan", str(ROW1), "--tool", str(TOOL), "--pose", "0,0,0", "--uncertainty",
+                 "3,3,8", "--target-deg", "10", "--mu-contact", "0", "--resolution", "10,10",
+                 "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["status"] == "ok" and d["capture"] == "simulated"
+    assert d["tiers"]["analytic"]["scale"] == 0.0
+    assert d["verified"]["succeeded"] == d["verified"]["pushes"]
+    assert d["final_pose"]["theta_deg"] == pytest.approx(10.0, abs=1e-9)
