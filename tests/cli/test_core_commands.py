@@ -167,7 +167,8 @@ def test_plan_of_a_valid_part_file_imports_neither_pydantic_nor_scipy(tmp_path):
     # Issue 6: a whole `pushplan plan` within 0.2 s leaves no room for pydantic's set-up
     # (about 0.14 s; the fast path of pushplan.io accepts valid files) nor for scipy.
     code = ("import sys; from pushplan.cli import main\n"
-            f"assert main(['plan', '--analytic', '--no-verify', {str(EXAMPLES / 'parts' / 'paper-alpha90-row5.yaml')!r},"
+            "assert main(['plan', '--analytic', '--no-verify',"
+            f" {str(EXAMPLES / 'parts' / 'paper-alpha90-row5.yaml')!r},"
             f" '--tool', {str(EXAMPLES / 'tools' / 'paper-tool.yaml')!r},"
             " '--pose', '100,50,10', '--uncertainty', '2,2,5', '--json']) == 0\n"
             "bad = [m for m in ('pydantic', 'scipy', 'matplotlib', 'mujoco') if m in sys.modules]\n"

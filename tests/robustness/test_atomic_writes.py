@@ -115,8 +115,8 @@ def test_cli_output_interrupted_by_the_file_system(tmp_path, monkeypatch, capsys
         raise OSError(30, "Read-only file system")
 
     monkeypatch.setattr("pushplan.output.os.replace", fail)
-    argv = ["plan", "--analytic", "--no-verify", str(EXAMPLES / "parts" / "paper-alpha90-row5.yaml"),
-            "--tool",
+    argv = ["plan", "--analytic", "--no-verify",
+            str(EXAMPLES / "parts" / "paper-alpha90-row5.yaml"), "--tool",
             str(EXAMPLES / "tools" / "paper-tool.yaml"), "--pose", "0,0,0", "--uncertainty",
             "1,1,3", "--json", "-o", str(out), "--force"]
     assert main(argv) == 2
