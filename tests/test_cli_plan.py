@@ -20,7 +20,8 @@ KEYS = {"corner_index", "alpha_deg", "gamma_deg", "push_direction_deg", "tool_st
 
 
 def test_json_keys(capsys):
-    assert main(["plan", "--analytic", "--no-verify", PART, "--tool", TOOL, "--pose", "100,50,10", "--uncertainty", "2,2,5",
+    assert main(["plan", "--analytic", "--no-verify",
+                 PART, "--tool", TOOL, "--pose", "100,50,10", "--uncertainty", "2,2,5",
                  "--target-deg", "0", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert KEYS <= set(data)
@@ -33,14 +34,16 @@ def test_json_keys(capsys):
 
 def test_table_and_plots(tmp_path, capsys):
     out = tmp_path / "plots"
-    assert main(["plan", "--analytic", "--no-verify", PART, "--tool", TOOL, "--pose", "0,0,0", "--uncertainty", "1,1,3",
+    assert main(["plan", "--analytic", "--no-verify",
+                 PART, "--tool", TOOL, "--pose", "0,0,0", "--uncertainty", "1,1,3",
                  "--plot", str(out)]) == 0
     assert "push direction" in capsys.readouterr().out
     names = sorted(p.name for p in out.iterdir())
     assert names == ["fig4-capture-region.png", "fig8-stage3.png", "push-world.png"]
     assert all((out / n).read_bytes()[:4] == b"\x89PNG" for n in names)
     # Refuses to overwrite without --force.
-    assert main(["plan", "--analytic", "--no-verify", PART, "--tool", TOOL, "--pose", "0,0,0", "--uncertainty", "1,1,3",
+    assert main(["plan", "--analytic", "--no-verify",
+                 PART, "--tool", TOOL, "--pose", "0,0,0", "--uncertainty", "1,1,3",
                  "--plot", str(out)]) == 2
     assert "--force" in capsys.readouterr().err
 

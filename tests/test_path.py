@@ -109,7 +109,8 @@ def _run(folder, case, fmt="json", extra=()):
     part, tool, pose, unc, opts = case
     out = folder / f"path.{fmt}"
     plan = folder / f"plan-{fmt}.json"
-    argv = ["plan", "--analytic", "--no-verify", str(PARTS / part), "--tool", str(TOOLS / tool), "--pose", pose,
+    argv = ["plan", "--analytic", "--no-verify",
+            str(PARTS / part), "--tool", str(TOOLS / tool), "--pose", pose,
             "--uncertainty", unc, *opts, "--path", str(out), "--json", "-o", str(plan),
             *extra]
     assert main(argv) == 0
@@ -261,7 +262,8 @@ def test_csv_matches_json_and_wiggle_profile(tmp_path):
 def test_bad_path_options(tmp_path, monkeypatch, capsys, extra, field):
     monkeypatch.chdir(tmp_path)
     part, tool, pose, unc, _ = CASES[0]
-    assert main(["plan", "--analytic", "--no-verify", str(PARTS / part), "--tool", str(TOOLS / tool), "--pose", pose,
+    assert main(["plan", "--analytic", "--no-verify",
+            str(PARTS / part), "--tool", str(TOOLS / tool), "--pose", pose,
                  "--uncertainty", unc, *extra]) == 2
     err = capsys.readouterr().err
     assert field in err and len(err.strip().splitlines()) == 1
@@ -272,7 +274,8 @@ def test_path_refuses_to_overwrite(tmp_path, capsys):
     out = tmp_path / "p.json"
     out.write_text("mine")
     part, tool, pose, unc, _ = CASES[0]
-    argv = ["plan", "--analytic", "--no-verify", str(PARTS / part), "--tool", str(TOOLS / tool), "--pose", pose,
+    argv = ["plan", "--analytic", "--no-verify",
+            str(PARTS / part), "--tool", str(TOOLS / tool), "--pose", pose,
             "--uncertainty", unc, "--path", str(out)]
     assert main(argv) == 2
     assert "--force" in capsys.readouterr().err and out.read_text() == "mine"

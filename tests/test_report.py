@@ -56,7 +56,8 @@ class _Refs(HTMLParser):
 
 def _report(tmp_path: Path, part: Path, tool: Path = TOOL, extra=()) -> Path:
     out = tmp_path / f"{part.stem}.html"
-    assert main(["report", "--analytic", "--no-verify", str(part), "--tool", str(tool), "--pose", "100,50,0",
+    assert main(["report", "--analytic", "--no-verify",
+                 str(part), "--tool", str(tool), "--pose", "100,50,0",
                  "--uncertainty", "1,1,2", "--trials", "4", "--mujoco-trials", "1",
                  "-o", str(out), *extra]) == 0
     return out
@@ -113,7 +114,8 @@ def test_report_renders_in_chromium(tmp_path, browser, part):
 def test_report_with_round_fingers_and_no_plan(tmp_path, browser):
     """A part whose uncertainty does not fit still gets its page, saying so."""
     out = tmp_path / "r.html"
-    assert main(["report", "--analytic", "--no-verify", str(EXAMPLES / "parts" / "l-bracket.yaml"), "--tool", str(ROUND),
+    assert main(["report", "--analytic", "--no-verify",
+                 str(EXAMPLES / "parts" / "l-bracket.yaml"), "--tool", str(ROUND),
                  "--pose", "0,0,0", "--uncertainty", "20,20,40", "--trials", "4",
                  "--mujoco-trials", "1", "-o", str(out)]) == 0
     browser.load(out.resolve().as_uri())
@@ -127,7 +129,8 @@ def test_report_refuses_to_overwrite_and_bad_options(tmp_path, capsys):
     out = tmp_path / "r.html"
     out.write_text("mine")
     part = EXAMPLES / "parts" / "paper-alpha90-row5.yaml"
-    base = ["report", "--analytic", "--no-verify", str(part), "--tool", str(TOOL), "--pose", "0,0,0", "--uncertainty",
+    base = ["report", "--analytic", "--no-verify",
+            str(part), "--tool", str(TOOL), "--pose", "0,0,0", "--uncertainty",
             "1,1,2"]
     assert main([*base, "-o", str(out)]) == 2
     assert "--force" in capsys.readouterr().err and out.read_text() == "mine"

@@ -15,6 +15,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from tests.conftest import EXAMPLES
 
 from pushplan.capture_set import CaptureSet, start_poses
 from pushplan.cli import main
@@ -28,7 +29,6 @@ from pushplan.sim.pressure import pressure_family
 from pushplan.sim.quasistatic import SimSettings
 from pushplan.sim.scene import PushScene
 from pushplan.sim.verify import plan_checked
-from tests.conftest import EXAMPLES
 
 ROW5 = EXAMPLES / "parts" / "paper-alpha90-row5.yaml"
 ROW1 = EXAMPLES / "parts" / "paper-alpha60-row1.yaml"

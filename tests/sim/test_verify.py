@@ -13,6 +13,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from tests.conftest import EXAMPLES
 
 from pushplan.geometry import Pose
 from pushplan.io import load_part, load_tool
@@ -24,7 +25,6 @@ from pushplan.sim.pressure import pressure_family
 from pushplan.sim.quasistatic import SimSettings
 from pushplan.sim.verify import final_configuration, verification_poses, verify_plan
 from pushplan.tool import Tool
-from tests.conftest import EXAMPLES
 
 # A random convex part of the soundness issue's kind: its analytic plan is `ok` (the band
 # inside eqs. 2-7's region, stage 3 in Fig. 11's class at rest), but the part slips past.
