@@ -263,7 +263,7 @@ def test_bad_path_options(tmp_path, monkeypatch, capsys, extra, field):
     monkeypatch.chdir(tmp_path)
     part, tool, pose, unc, _ = CASES[0]
     assert main(["plan", "--analytic", "--no-verify",
-            str(PARTS / part), "--tool", str(TOOLS / tool), "--pose", pose,
+                 str(PARTS / part), "--tool", str(TOOLS / tool), "--pose", pose,
                  "--uncertainty", unc, *extra]) == 2
     err = capsys.readouterr().err
     assert field in err and len(err.strip().splitlines()) == 1
