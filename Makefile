@@ -25,7 +25,10 @@ demo: $(STAMP)
 		--pose 200,100,10 --uncertainty 2,2,5 --target-deg 0 --plot out/plan --json --force \
 		-o out/plan.json
 	$(BIN)/pushplan plan examples/parts/l-bracket.yaml --tool examples/tools/paper-tool.yaml \
-		--pose 200,100,10 --uncertainty 1,1,3 | tee out/plan-l-bracket.txt
+		--pose 200,100,10 --uncertainty 1,1,3 --resolution 10,10 | tee out/plan-l-bracket.txt
+	$(BIN)/pushplan capture examples/parts/paper-alpha90-row5.yaml --tool examples/tools/paper-tool.yaml \
+		--mu-contact 0 --resolution 10,10 --plot out/capture-row5.png --json --force \
+		-o out/capture-row5.json
 	$(BIN)/pushplan plan examples/parts/trapezoid-plate.yaml --tool examples/tools/round-fingers.json \
 		--pose 250,120,15 --uncertainty 2,2,5 --target-deg 0 --path out/path.json --force > /dev/null
 	$(BIN)/pushplan report examples/parts/trapezoid-plate.yaml --tool examples/tools/round-fingers.json \

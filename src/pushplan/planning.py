@@ -46,6 +46,7 @@ from .geometry import FloatArray, Pose, check_finite, first_hits, rotate, unit, 
 from .mechanics.guarantee import Guarantee, guaranteed_class, two_contact_positions
 from .mechanics.stage2 import (
     CaptureRegion,
+    SpreadStatus,
     capture_region,
     check_friction,
     contact_bound,
@@ -85,8 +86,9 @@ __all__ = [
 SCALE_MAX = 20.0
 #: How the tiers rank when two corners both hold the set (the proven one first).
 _TIER_RANK = {"analytic": 3, "guaranteed": 2, "simulated": 1}
-#: With a target, capture sets are computed over the band's orientations widened by twice
-#: ε_θ and this much (radians) on each side: the tolerated scale is measured within it.
+#: With a target, capture sets are computed over the band's orientations ϑ0 ± ε_θ widened
+#: by this much (radians) on each side: the tolerated scale is measured within it (at most
+#: 1 + CAPTURE_WINDOW / ε_θ).
 CAPTURE_WINDOW = math.radians(10.0)
 #: The push distance from a capture set: its worst settle distance over the uncertainty
 #: band, plus this fraction of it, plus this fraction of the part's radius ρ.
@@ -655,7 +657,7 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
         ``capture(corner_index, theta_window)`` gives the corner's
         :class:`~pushplan.capture_set.CaptureSet` (for this tool and μ_c; e.g. through
         :class:`pushplan.sim.capture.CaptureCache`), over the orientations ϑ0 of
-        ``theta_window`` (None: all; with ``target`` the band ±(2ε_θ + CAPTURE_WINDOW)).
+        ``theta_window`` (None: all; with ``target`` the band widened by CAPTURE_WINDOW).
         The set is then placed in its ``guaranteed`` tier if it fits, else in its
         ``simulated`` tier, and the push distance comes from the tier's settle
         distances. Corners are evaluated in the order of their analytic fit until one
@@ -753,7 +755,7 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
             window = None
             if omega is not None:
                 th0 = cand.s3.theta_f - float(wrap_angle(omega - pose.theta))
-                wide = 2.0 * unc[2] + CAPTURE_WINDOW
+                wide = unc[2] + CAPTURE_WINDOW
                 window = (th0 - wide, th0 + wide)
             cset = capture(cand.pc.source_index, window)
             _place(cand, {"analytic": cand.analytic,
@@ -1016,7 +1018,11 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
             "scale": c.scale, "tolerated": tolerated, "guarantee": gres.status,
             "guarantee_interval": gres.interval, "guarantee_leaves": gres.leaves,
             "recommended_spread": spread.recommended, "warnings": tuple(warnings),
-            "capture": verdict, "tier_scales": c.tier_scales, "push_distance_bound": bound,
+            # A tool wider than the part's smallest cross-section may let it slip through:
+            # eqs. 2–7 do not cover that, so the paper's method proves nothing then.
+            "capture": verdict if not (verdict == "guaranteed" and c.tier == "analytic" and
+                                       spread.status is SpreadStatus.TOO_WIDE) else c.tier,
+            "tier_scales": c.tier_scales, "push_distance_bound": bound,
             "pressure_models": c.cset.pressure_models if c.cset is not None else (),
         }
         return fields
