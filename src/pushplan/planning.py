@@ -79,6 +79,7 @@ __all__ = [
     "stage2_distance",
     "check_uncertainty",
     "plan_to_json",
+    "clear_rest_rotation",
     "SCALE_MAX",
 ]
 
@@ -723,7 +724,7 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
             continue
         if not bool(rest_contacts_clear(pc, base.rotated(rot.gamma), rot.stage3.theta_f,
                                         REST_MARGIN)):
-            rot = _clear_rotation(pc, base, rot)
+            rot = clear_rest_rotation(pc, base, rot)
         s3 = rot.stage3
         tool_g = base.rotated(rot.gamma)
         lam_m, lam_n = two_contact_positions(s3.theta_f, pc.alpha, s3.finger_n, s3.finger_m)
@@ -835,7 +836,7 @@ def _place(cand: _Candidate, tiers: dict[str, Any], cset: CaptureSet | None, pos
     cand.cset = cset
 
 
-def _clear_rotation(pc: PartCorner, base: Tool, rot: ToolRotationResult,
+def clear_rest_rotation(pc: PartCorner, base: Tool, rot: ToolRotationResult,
                     samples: int = _GAMMA_SAMPLES // 2) -> ToolRotationResult:
     """Eq. (16) under the constraint that the rest stays clear of the facets' ends.
 
@@ -955,9 +956,10 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
         proof_gaps.append("a finger leaves its facet in stage 3 between ϑ = "
                           f"{math.degrees(float(off.min())):.1f} and "
                           f"{math.degrees(float(off.max())):.1f} deg")
-    proven = (c.tier == "guaranteed" or
-              (c.tier == "analytic" and gres.status is Guarantee.GUARANTEED and not proof_gaps))
-    verdict = "guaranteed" if proven else c.tier
+    # Only the guaranteed tier proves a plan. The paper's method (eqs. 2–7 with Fig. 11 and
+    # the checks above) is not a proof: a drawn plan that passes all of them still failed
+    # in the simulator (docs/planning.md).
+    verdict = c.tier
 
     def details() -> dict[str, Any]:
         # Push distance: approach + stage 2 + stage 3 (docs/planning.md).

@@ -141,6 +141,11 @@ def capture_set(part: Part, tool: Tool, *, corner: int | None = None,
     pc = part.corner(k, r, source=True)
     base = tool.rotated(0.0)
     rot = best_tool_rotations([pc.corner], base)[0]
+    if rot.stage3.stable and not bool(rest_contacts_clear(pc, base.rotated(rot.gamma),
+                                                          rot.stage3.theta_f, REST_MARGIN)):
+        from ..planning import clear_rest_rotation
+
+        rot = clear_rest_rotation(pc, base, rot)  # γ as the planner chooses it
     if not rot.stage3.stable:
         raise InputError("corner", k, "a corner with a stable rest between the fingers "
                          f"(stage 3 of this one: {rot.stage3.status.value})")
