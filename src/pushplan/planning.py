@@ -848,16 +848,13 @@ def clear_rest_rotation(pc: PartCorner, base: Tool, rot: ToolRotationResult,
     g = np.linspace(-math.pi / 2, math.pi / 2, samples + 2)[1:-1]
     corner = pc.corner
     d, width = signed_symmetry(g, corner.alpha, corner.com, base.n, base.m)
-    order = np.argsort(np.abs(d))
-    tried = 0
-    for k in order:
-        if width[k] < MIN_DOMAIN or not np.isfinite(d[k]):
-            continue
-        tried += 1
-        if tried > 200:
-            break
-        tool_g = base.rotated(float(g[k]))
-        s3 = analyze_stage3_many([corner], [tool_g])[0]
+    ok = (width >= MIN_DOMAIN) & np.isfinite(d)
+    order = np.flatnonzero(ok)[np.argsort(np.abs(d[ok]))][:200]
+    if order.size == 0:
+        return rot
+    tools = [base.rotated(float(g[k])) for k in order]
+    results = analyze_stage3_many([corner] * len(tools), tools)  # one closed-form call
+    for k, tool_g, s3 in zip(order, tools, results, strict=True):
         if s3.stable and bool(rest_contacts_clear(pc, tool_g, s3.theta_f, REST_MARGIN)):
             return ToolRotationResult(RotationStatus.UNBALANCED, float(g[k]), float(d[k]),
                                       s3.theta_f, s3, (), MIN_DOMAIN, "symmetry-facet-clear")
