@@ -58,7 +58,8 @@ on whether a run meets another gap of the planner; set ``PUSHPLAN_PROPERTY_RANDO
 fresh ones.
 
 Cost: 400 plans and 2,000 pushes per run (the test counts them; 1,000 before the planner's
-own checks made planning slower), in two test items of 200 with their own seeds, so that the two workers of ``make test`` run them side by side;
+own checks made planning slower), in two test items of 200 with their own seeds,
+so that the two workers of ``make test`` run them side by side;
 up to 10 plans per hypothesis example and one simulator call per example for all its
 pushes (vectorised; the simulator's time goes mostly into per-step overhead, so pushes are
 cheap in bulk). Some 2,800 plans are made to find the 1,000; about 190 s on one core in
