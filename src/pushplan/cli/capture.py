@@ -8,7 +8,6 @@ import sys
 from typing import Any
 
 from ..errors import InputError
-from ..mechanics.stage2 import check_friction
 from ..output import check_output_path
 from ._common import emit, fmt, parse_number, parse_numbers
 
@@ -104,7 +103,7 @@ def _table(cs: Any) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..io import load_part_spec, load_tool
+    from .plan import load_part_and_tool
 
     dx, dth = parse_numbers("--resolution", args.resolution, 2, "mm,deg")
     if dx <= 0 or dth <= 0:
@@ -112,21 +111,7 @@ def run(args: argparse.Namespace) -> int:
     clearance = parse_number("--clearance-mm", args.clearance_mm)
     if clearance <= 0:
         raise InputError("--clearance-mm", args.clearance_mm, "a clearance > 0")
-    spec = load_part_spec(args.part)
-    tool = load_tool(args.tool)
-    mu = tool.mu_contact if tool.mu_contact is not None else 0.0
-    if args.mu_contact is not None:
-        mu = check_friction("--mu-contact", parse_number("--mu-contact", args.mu_contact))
-    corner = spec.corner
-    if args.corner is not None:
-        try:
-            corner = int(args.corner)
-        except ValueError:
-            raise InputError("--corner", args.corner, "a vertex index (an integer)") from None
-        try:
-            spec.part.corner(corner, source=True)
-        except InputError as exc:
-            raise InputError("--corner", args.corner, exc.expected) from None
+    spec, tool, mu, corner = load_part_and_tool(args)
     if args.output:
         check_output_path(args.output, force=args.force, field="--output")
     if args.plot:

@@ -172,31 +172,16 @@ def _path_options(args: argparse.Namespace) -> dict[str, Any] | None:
     return {"speed": speed, "clearance": clearance, "wiggle": wiggle}
 
 
-def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any, Any, PushPlan]:
-    """Read the part and tool files and plan the push the options describe.
-
-    ``check()`` runs after the inputs are validated and before the (longer) planning, to
-    refuse bad output options early. Returns the part file's spec, the tool file's spec and
-    the plan.
-    """
+def load_part_and_tool(args: argparse.Namespace) -> tuple[Any, Any, float, int | None]:
+    """The part and tool files, μ_c (--mu-contact, else the tool file's, else 0) and the
+    corner (--corner, else the part file's), each checked (shared with ``capture``)."""
     from ..io import load_part_spec, load_tool
 
-    x, y, th = parse_numbers("--pose", args.pose, 3, "x,y,theta_deg")
-    ex, ey, et = parse_numbers("--uncertainty", args.uncertainty, 3, "ex,ey,etheta_deg")
-    for name, v in (("--uncertainty", ex), ("--uncertainty", ey), ("--uncertainty", et)):
-        if v < 0:
-            raise InputError(name, args.uncertainty, "three half-widths >= 0")
-    if et >= 90:
-        raise InputError("--uncertainty", args.uncertainty,
-                         "an orientation uncertainty below 90 degrees")
     spec = load_part_spec(args.part)
     tool = load_tool(args.tool)
     mu = tool.mu_contact if tool.mu_contact is not None else 0.0
     if args.mu_contact is not None:
         mu = check_friction("--mu-contact", parse_number("--mu-contact", args.mu_contact))
-    target = None
-    if args.target_deg is not None:
-        target = math.radians(parse_number("--target-deg", args.target_deg))
     corner = spec.corner
     if args.corner is not None:
         try:
@@ -207,6 +192,29 @@ def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any,
             spec.part.corner(corner, source=True)
         except InputError as exc:
             raise InputError("--corner", args.corner, exc.expected) from None
+    return spec, tool, mu, corner
+
+
+def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any, Any, PushPlan]:
+    """Read the part and tool files and plan the push the options describe.
+
+    ``check()`` runs after the inputs are validated and before the (longer) planning, to
+    refuse bad output options early. Returns the part file's spec, the tool file's spec and
+    the plan.
+    """
+
+    x, y, th = parse_numbers("--pose", args.pose, 3, "x,y,theta_deg")
+    ex, ey, et = parse_numbers("--uncertainty", args.uncertainty, 3, "ex,ey,etheta_deg")
+    for name, v in (("--uncertainty", ex), ("--uncertainty", ey), ("--uncertainty", et)):
+        if v < 0:
+            raise InputError(name, args.uncertainty, "three half-widths >= 0")
+    if et >= 90:
+        raise InputError("--uncertainty", args.uncertainty,
+                         "an orientation uncertainty below 90 degrees")
+    spec, tool, mu, corner = load_part_and_tool(args)
+    target = None
+    if args.target_deg is not None:
+        target = math.radians(parse_number("--target-deg", args.target_deg))
     # Every output is checked before anything is computed or written.
     if getattr(args, "output", None):
         check_output_path(args.output, force=args.force, field="--output")
