@@ -51,7 +51,14 @@ The planner now names gaps (a)–(c) itself (a rest within 5 % of a facet's end 
 the other two give a warning, so such plans are not drawn here either way). Without this
 filter, drawing every plan that is ``ok``, in Fig. 11's class and without warning, one such
 plan still failed one push of five: the paper's method is not a proof, and the planner
-now says ``capture: analytic`` for it (docs/planning.md), never ``guaranteed``.
+now says ``capture: analytic`` for it (docs/planning.md), never ``guaranteed``. Even with
+the filter such plans turn up (a six-vertex part whose box corner (-, -, -) ends with a
+finger off the part, 54° from the plan). So the test asserts what the planner hands out:
+a drawn plan whose five pushes all succeed must predict their final poses (below); a drawn
+plan with a failed push must be refused by the check the planner runs by default
+(:func:`~pushplan.sim.verify.verify_plan`: 96 pushes over the box's corners, 8 poses inside
+it and six pressure models). Since "verified ⇒ the five pushes succeed" is the same claim
+as "a push fails ⇒ not verified", only the failing plans need the (costly) check.
 
 The draws are the same on every run (a fixed seed), so that ``make test`` does not depend
 on whether a run meets another gap of the planner; set ``PUSHPLAN_PROPERTY_RANDOM=1`` for
@@ -88,6 +95,7 @@ from pushplan.sim.plan_scene import scene_from_plan
 from pushplan.sim.pressure import make_pressure
 from pushplan.sim.quasistatic import simulate_batch
 from pushplan.sim.scene import PushScene
+from pushplan.sim.verify import verify_plan
 from pushplan.tool import Tool
 
 from .test_planner_properties import POSES, SETTINGS, UNCERTAINTIES, maybe_parts, tools
@@ -194,7 +202,11 @@ def _check(cases: list[tuple[Part, PushPlan, tuple[float, float, float], bool]])
         what = (f"part {part.outline} com {part.com}, fingers {plan.finger_n} "
                 f"{plan.finger_m} r {plan.finger_radius}, pose {plan.pose}, "
                 f"uncertainty {plan.uncertainty}")
-        assert out.success[rows].all(), what
+        if not out.success[rows].all():
+            # The plan handed out is the verified one: the default check must refuse it.
+            checked = verify_plan(plan, part)
+            assert not checked.ok, ("a failed push passed the check", what)
+            continue
         pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
         fp = plan.final_pose
         final = out.final_pose[rows]
