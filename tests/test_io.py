@@ -45,6 +45,8 @@ BAD_FILES = [
                                            "right of the left finger N"]),
     ("list-not-mapping.yaml", "part", ["expected a part description"]),
     ("tool-zero-spread.yaml", "tool", ["spread_mm: expected a number > 0"]),
+    ("closed-outline.yaml", "part", ["outline_mm[4]: expected a vertex different from "
+                                     "vertex 0", "[0.0, 0.0]"]),
 ]
 
 

@@ -56,10 +56,30 @@ def test_non_convex_outline_lists_only_convex_vertices():
     ([(0, 0), (10, 0)], "at least 3 vertices"),
     ([(0, 0), (10, 0), (20, 0)], "non-zero area"),
     ([(0, 0), (10, 0), (10, 0), (0, 10)], "different from the previous"),
+    ([(0, 0), (10, 0), (0, 10), (0, 0)], "different from vertex 0"),
 ])
 def test_bad_outlines(bad, match):
     with pytest.raises(InputError, match=match):
         Part(bad, (1, 1))
+
+
+@pytest.mark.parametrize("n", [3, 4, 7])
+@pytest.mark.parametrize("clockwise", [False, True])
+def test_a_closing_vertex_is_a_repeated_vertex_named_by_its_index(n, clockwise):
+    # docs/parts.md: "a repeated vertex is an error"; the outline closes by itself, so a
+    # last vertex equal to the first is vertex n of an n-gon, whatever the order.
+    ring = [(10 * math.cos(2 * math.pi * k / n), 10 * math.sin(2 * math.pi * k / n))
+            for k in range(n)]
+    ring = ring[::-1] if clockwise else ring
+    Part(ring, (0.5, 0.5))  # the same outline, not closed: fine
+    with pytest.raises(InputError) as info:
+        Part([*ring, ring[0]], (0.5, 0.5))
+    assert info.value.field == f"outline[{n}]"
+    assert info.value.value == pytest.approx(list(ring[0]))
+    # A vertex within rounding of the first (a CAD export's closing point) is the same.
+    near = (ring[0][0] + 1e-12, ring[0][1])
+    with pytest.raises(InputError, match=rf"^outline\[{n}\]: expected a vertex different"):
+        Part([*ring, near], (0.5, 0.5))
 
 
 def test_com_must_be_strictly_inside():

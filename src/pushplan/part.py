@@ -138,9 +138,10 @@ def check_outline(outline: Any, *, field: str = "outline",
                   ) -> tuple[FloatArray, tuple[int, ...]]:
     """Validate a polygon outline; return it counter-clockwise and each vertex's source index.
 
-    Consecutive repeated vertices are an error; vertices on a straight line between their
-    neighbours (interior angle 180°) are dropped, since they are no corner and would split a
-    facet. The polygon must be simple (no edge touches or crosses a non-adjacent edge).
+    Consecutive repeated vertices are an error, a last vertex repeating the first included
+    (the outline closes by itself); vertices on a straight line between their neighbours
+    (interior angle 180°) are dropped, since they are no corner and would split a facet. The
+    polygon must be simple (no edge touches or crosses a non-adjacent edge).
     """
     try:
         p = np.asarray(outline, dtype=float)
@@ -151,13 +152,17 @@ def check_outline(outline: Any, *, field: str = "outline",
     if not np.all(np.isfinite(p)):
         raise InputError(field, outline, "finite vertex coordinates")
     check_coordinates(field, p)
-    if len(p) >= 2 and np.allclose(p[0], p[-1]) and len(p) > 3:
-        p = p[:-1]  # an explicitly closed outline
     if len(p) < 3:
         raise InputError(field, len(p), "a polygon with at least 3 vertices")
     size = float(np.max(np.ptp(p, axis=0)))
     if size <= 0:
         raise InputError(field, outline, "a polygon with a non-zero area")
+    if np.hypot(*(p[-1] - p[0])) <= _REL_TOL * size:
+        # The outline closes by itself: a last vertex repeating the first is a repeated
+        # vertex like any other (docs/parts.md), named by its own index.
+        raise InputError(f"{field}[{len(p) - 1}]", p[-1].tolist(),
+                         "a vertex different from vertex 0 (the outline closes by itself: "
+                         "leave out the repeated first vertex)")
     centred = p - p.mean(axis=0)
     if np.linalg.svd(centred, compute_uv=False)[-1] <= _REL_TOL * size:
         raise InputError(field, outline, "a polygon with a non-zero area (the vertices lie on "
