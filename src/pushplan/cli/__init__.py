@@ -12,6 +12,7 @@ import argparse
 import gc
 import importlib
 import os
+import re
 import sys
 from collections.abc import Sequence
 from typing import Any
@@ -42,14 +43,46 @@ class _Formatter(argparse.HelpFormatter):
         super().__init__(prog, indent_increment, max_help_position, width)
 
 
+#: argparse's message for an option whose value is missing, e.g. ``argument -o/--output:
+#: expected one argument``; group 1 is the option's last (long) spelling.
+_MISSING_VALUE = re.compile(r"^argument (?:\S+/)*(--?[\w-]+): expected one argument$")
+#: A value that argparse takes for an option because it starts with '-': a negative number
+#: or a comma list starting with one (``-3,3,10``, ``-.5``, ``-1e-9``).
+_NEGATIVE = re.compile(r"^-\.?\d")
+
+
+def equals_hint(message: str, argv: Sequence[str]) -> str:
+    """argparse's ``message``, with a hint to write ``--option=VALUE`` when the option's
+    missing value is in ``argv`` right after it but starts with '-' (``--uncertainty
+    -3,3,10``: argparse reads ``-3,3,10`` as an option)."""
+    match = _MISSING_VALUE.match(message)
+    if match is None:
+        return message
+    spellings = message.split(":", 1)[0].removeprefix("argument ").split("/")
+    for k, arg in enumerate(argv[:-1]):
+        if arg in spellings and _NEGATIVE.match(argv[k + 1]):
+            return f"{message}; write {match.group(1)}={argv[k + 1]} for a value that " \
+                   "starts with '-'"
+    return message
+
+
 class _Parser(argparse.ArgumentParser):
     """An argument parser whose errors are one line and exit with status 2."""
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         kwargs.setdefault("formatter_class", _Formatter)
         super().__init__(*args, **kwargs)
+        self._argv: list[str] = []
+
+    def parse_known_args(self, args: Sequence[str] | None = None,  # type: ignore[override]
+                         namespace: argparse.Namespace | None = None,
+                         ) -> tuple[argparse.Namespace, list[str]]:
+        # The words this parser reads (a subcommand's parser gets its own), for error().
+        self._argv = list(sys.argv[1:] if args is None else args)
+        return super().parse_known_args(args, namespace)
 
     def error(self, message: str) -> None:  # type: ignore[override]
+        message = equals_hint(message, self._argv)
         sys.stderr.write(f"{self.prog}: error: {message}\n")
         raise SystemExit(2)
 
