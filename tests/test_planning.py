@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from pushplan.corner import Corner
+from pushplan.errors import InputError
 from pushplan.io import load_part_spec, load_tool
 from pushplan.mechanics.guarantee import Guarantee, guaranteed_class, inner_margin
 from pushplan.mechanics.symmetry import best_tool_rotation
@@ -152,3 +153,65 @@ def test_guarantee_by_icr_half_planes():
     assert res.status is Guarantee.MAY_FAIL and res.leaves
     inside = guaranteed_class(c, n, m, (math.radians(38), math.radians(41)))
     assert inside.status is Guarantee.GUARANTEED
+
+
+# A part in the wrong unit (issue 17): the paper's 90-degree part is a 100 x 80 mm rectangle
+# (docs/parts.md); the paper's fingers are 57.9 mm apart (Table I: N_x = -28.5, M_x = 29.4),
+# round-fingers.json's 60 mm (its spread_mm) with 4 mm fingers.
+ROW5 = EXAMPLES / "parts" / "paper-alpha90-row5.yaml"
+
+
+def _scaled(part, s):
+    from pushplan.part import Part
+
+    return Part([(s * x, s * y) for x, y in part.vertices], (s * part.com[0], s * part.com[1]))
+
+
+@pytest.mark.parametrize("tool_file, apart", [("paper-tool.yaml", "57.9"),
+                                              ("round-fingers.json", "60")])
+def test_a_part_in_metres_is_named_not_the_finger_radius(tool_file, apart):
+    part = _scaled(load_part_spec(ROW5).part, 1e-3)  # 100 mm written as 0.1
+    tool = load_tool(EXAMPLES / "tools" / tool_file).tool
+    with pytest.raises(InputError) as info:
+        plan_push(part, tool, (0, 0, 0), (1e-3, 1e-3, 0.05))
+    assert info.value.field == "part"
+    assert str(info.value) == (
+        "part: expected a part in millimetres like the tool (the part is 0.1 mm across, the "
+        f"fingers {apart} mm apart: metres? give millimetres), got '0.1 mm across'")
+
+
+def test_a_part_in_inches_gets_the_hint_too():
+    part = _scaled(load_part_spec(ROW5).part, 1 / 25.4)  # 100 mm = 3.94 in
+    with pytest.raises(InputError, match=r"the part is 3\.94 mm across, the fingers 57\.9 mm "
+                                         r"apart: centimetres or inches\? give millimetres"):
+        plan_push(part, TOOL, (0, 0, 0), (0.04, 0.04, 0.05))
+
+
+@pytest.mark.parametrize("side, hint", [(4.0, True), (5.7, False), (30.0, False)])
+def test_the_unit_hint_needs_a_part_a_tenth_of_the_finger_distance(side, hint):
+    # A square's bounding-box diagonal is side * sqrt(2): 5.66 mm for 4 mm, at most a tenth
+    # of 57.9 mm; 8.06 mm for 5.7 mm, more. Neither square can be held (both facets of a
+    # corner are shorter than the fingers are apart): the other message then says why.
+    from pushplan.part import Part
+
+    square = Part([(0, 0), (side, 0), (side, side), (0, side)], (side / 2, side / 3))
+    with pytest.raises(InputError) as info:
+        plan_push(square, TOOL, (0, 0, 0), (0.1, 0.1, 0.01))
+    assert ("give millimetres" in str(info.value)) is hint
+    if not hint:
+        assert "facet-too-short" in str(info.value)
+
+
+def test_a_small_part_with_a_tool_of_its_size_plans_as_in_millimetres():
+    # Quasi-static pushing is scale-free in length (docs/conventions.md): the hint must not
+    # refuse a part and a tool given both in metres, whose plan has the same angles.
+    mm = load_part_spec(ROW5).part
+    s = 1e-3
+    small = plan_push(_scaled(mm, s), Tool((-28.5 * s, -2.5 * s), (29.4 * s, -2.5 * s)),
+                      (0, 0, 0), (s, s, math.radians(3)), target=0.0, clearance=5 * s,
+                      settle_tolerance=1e-3)
+    big = plan_push(mm, TOOL, (0, 0, 0), (1, 1, math.radians(3)), target=0.0)
+    assert small.status is big.status is PlanStatus.OK
+    assert small.corner_index == big.corner_index
+    assert small.gamma == pytest.approx(big.gamma, abs=1e-9)
+    assert small.psi == pytest.approx(big.psi, abs=1e-9)

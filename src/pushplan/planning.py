@@ -42,7 +42,16 @@ from ._serialize import SCHEMA_VERSION, from_dict, to_dict
 from .capture_set import REST_MARGIN, CaptureSet, rest_contacts_clear
 from .corner import Corner
 from .errors import InputError
-from .geometry import FloatArray, Pose, check_finite, first_hits, rotate, unit, wrap_angle
+from .geometry import (
+    FloatArray,
+    Pose,
+    box_samples,
+    check_finite,
+    first_hits,
+    rotate,
+    unit,
+    wrap_angle,
+)
 from .mechanics.guarantee import Guarantee, guaranteed_class, two_contact_positions
 from .mechanics.stage2 import (
     CaptureRegion,
@@ -569,19 +578,6 @@ def _placement(region: CaptureRegion, vertex_b: FloatArray, phi: float, pose: Po
     return scale, shift, margin, margin_theta
 
 
-def _box_samples(pose: Pose, unc: tuple[float, float, float], num: int = 21) -> FloatArray:
-    """Poses (x, y, θ) spanning the uncertainty box: its lateral corners × an ε_θ grid."""
-    ex, ey, et = unc
-    th = pose.theta + np.linspace(-et, et, num if et > 0 else 1)
-    corners = np.array([[0, 0], [-ex, -ey], [-ex, ey], [ex, -ey], [ex, ey]], dtype=float)
-    xy = np.array([pose.x, pose.y]) + corners
-    out = np.empty((len(th), len(xy), 3))
-    out[..., 0] = xy[None, :, 0]
-    out[..., 1] = xy[None, :, 1]
-    out[..., 2] = th[:, None]
-    return out.reshape(-1, 3)
-
-
 def _stage_entry(region: CaptureRegion, s3: Stage3Result, cx: FloatArray, th: FloatArray,
                  gap_m: FloatArray, gap_n: FloatArray,
                  ) -> tuple[np.ndarray, FloatArray, FloatArray, np.ndarray]:
@@ -619,6 +615,34 @@ def _stage_entry(region: CaptureRegion, s3: Stage3Result, cx: FloatArray, th: Fl
     entry = np.clip(raw, lo, hi)
     lam0 = np.where(m_first, lam_m0, lam_n0)
     return m_first, entry, lam0, np.asarray((raw < lo) | (raw > hi))
+
+
+#: No plan for a part whose bounding-box diagonal (which bounds the distance of any two of
+#: its points) is this many times smaller than the fingers' distance: it was given in
+#: another unit than the tool.
+_SCALE_MISMATCH = 10.0
+
+
+def _check_part_scale(part: Part, tool: Tool) -> None:
+    """When no corner can be planned: refuse a part far smaller than the tool in words that
+    name the likely cause, a part in metres (or inches) with a tool in millimetres, as the
+    files expect (without it the message blames the finger radius or the facets).
+
+    Raises :class:`InputError` (field ``part``) saying how large the part is, or returns.
+    """
+    ext = np.ptp(part.vertices, axis=0)
+    apart = float(np.hypot(*(np.asarray(tool.m) - np.asarray(tool.n))))
+    if _SCALE_MISMATCH * float(np.hypot(*ext)) > apart:
+        return
+    def mm(x: float) -> str:  # 3 significant digits, no exponent (2000, 0.06)
+        return np.format_float_positional(x, precision=3, unique=False, fractional=False,
+                                          trim="-")
+
+    across = float(np.max(ext))
+    guess = "metres" if across * 200.0 <= apart else "centimetres or inches"
+    raise InputError("part", f"{mm(across)} mm across", f"a part in millimetres like the "
+                     f"tool (the part is {mm(across)} mm across, the fingers {mm(apart)} mm "
+                     f"apart: {guess}? give millimetres)")
 
 
 def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
@@ -781,6 +805,7 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
         for pc in pcs if pc.source_index in outside)
     best_c, best_info = results[0] if results else (None, None)
     if best_c is None or best_info is None:
+        _check_part_scale(part, base)
         every = ", ".join(f"{c.pc.source_index}: {c.status}" for c in cands)
         if r > 0 and all(c.status == "facet-too-short" for c in cands):
             raise InputError("finger_radius", r, "fingers small enough to touch both facets "
@@ -892,7 +917,7 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
     # rotation sense, and so any distance bound, is undefined).
     s_eval = 1.0 if c.scale >= 1.0 else 0.9 * c.scale
     unc_eval = (unc[0] * s_eval, unc[1] * s_eval, unc[2] * s_eval)
-    samples = _box_samples(pose, unc_eval)
+    samples = box_samples(pose, unc_eval)
     outline = part.vertices
     world = rotate(outline[None, :, :], samples[:, None, 2]) + samples[:, None, :2]
     # Start distance: the fingers behind every possible position by ``clearance``.

@@ -14,7 +14,7 @@ tool; ``{file}`` the row's own file; ``{dir}`` the folder; ``{out}`` ``{dir}/out
 the content ``precious``) before the run; they must stay as they were.
 
 Already covered elsewhere (not repeated here): ``tests/cli/test_core_commands.py`` (12 bad
-options of ``analyze``), ``tests/test_io.py`` with ``tests/data/bad`` (16 bad part and tool
+options of ``analyze``), ``tests/test_io.py`` with ``tests/data/bad`` (17 bad part and tool
 files) and ``tests/test_cli_plan.py`` (5 bad options of ``plan``).
 """
 
@@ -39,6 +39,7 @@ from tests.conftest import EXAMPLES
 
 PART = str(EXAMPLES / "parts" / "paper-alpha90-row5.yaml")
 TOOL = str(EXAMPLES / "tools" / "paper-tool.yaml")
+ROUND = str(EXAMPLES / "tools" / "round-fingers.json")  # 4 mm fingers, 60 mm apart
 
 ANALYZE = ("analyze", "--alpha-deg", "90", "--com", "39.6,30.2", "--finger-n=-28.5,-2.5",
            "--finger-m=29.4,-2.5")
@@ -135,11 +136,16 @@ CASES: list[Case] = [
     C("reproduce-unknown", ("reproduce", "table2"), "argument what: invalid choice: 'table2'"),
     C("reproduce-output-missing-folder", ("reproduce", "table1", "-o", "{missing}"), "--output: expected a path in an existing folder"),
     C("no-command", (), "the following arguments are required: COMMAND"),
+    C("analyze-negative-pair-needs-equals", (*ANALYZE, "--finger-n", "-28.5,-2.5"), "argument --finger-n: expected one argument; write --finger-n=-28.5,-2.5 for a value that starts with '-'"),
+    C("rotation-negative-number-is-a-value", (*ROTATION, "--min-domain-deg", "-1"), "--min-domain-deg: expected an angle in [0, 90) degrees"),
+    C("option-before-option-no-hint", (*PLAN, "--tool", "--json"), "argument --tool: expected one argument"),
     C("unknown-option", (*ANALYZE, "--bogus"), "unrecognized arguments: --bogus"),
     # ---- plan: options and outputs
     C("plan-pose-two-numbers", (*PLAN, "--pose", "1,2"), "--pose: expected 3 comma-separated numbers x,y,theta_deg"),
     C("plan-pose-text", (*PLAN, "--pose", "a,b,c"), "--pose: expected 3 comma-separated numbers x,y,theta_deg"),
     C("plan-pose-nan", (*PLAN, "--pose", "1,2,nan"), "--pose: expected 3 finite numbers x,y,theta_deg"),
+    C("plan-uncertainty-needs-equals", (*PLAN, "--uncertainty", "-3,3,10"), "argument --uncertainty: expected one argument; write --uncertainty=-3,3,10 for a value that starts with '-'"),
+    C("plan-pose-needs-equals", (*PLAN, "--pose", "-10,5,0"), "argument --pose: expected one argument; write --pose=-10,5,0 for a value that starts with '-'"),
     C("plan-uncertainty-negative-angle", (*PLAN, "--uncertainty", "1,1,-3"), "--uncertainty: expected three half-widths >= 0"),
     C("plan-uncertainty-90", (*PLAN, "--uncertainty", "1,1,90"), "--uncertainty: expected an orientation uncertainty below 90 degrees"),
     C("plan-uncertainty-inf", (*PLAN, "--uncertainty", "1,inf,3"), "--uncertainty: expected 3 finite numbers ex,ey,etheta_deg"),
@@ -154,6 +160,7 @@ CASES: list[Case] = [
     C("plan-part-missing", ("plan", "{missing}", *PLAN[2:]), "{missing}: expected an existing file"),
     C("plan-part-is-folder", ("plan", "{dir}", *PLAN[2:]), "{dir}: expected a file, not a folder"),
     C("plan-tool-is-a-part", (*PLAN, "--tool", "{part}"), "outline_mm: expected a known key (name, finger_n_mm, finger_m_mm"),
+    C("plan-output-needs-equals", (*PLAN, "-o", "-2.json"), "argument -o/--output: expected one argument; write --output=-2.json for a value that starts with '-'"),
     C("plan-output-missing-folder", (*PLAN, "-o", "{missing}"), "--output: expected a path in an existing folder"),
     C("plan-output-exists", (*PLAN, "--json", "-o", "{out}"), "--output: {out}: output file exists already", existing=("out.json",)),
     C("plan-plot-is-a-file", (*PLAN, "--plot", "{out}", "--force"), "--plot: expected a folder, got '", existing=("out.json",)),
@@ -180,6 +187,8 @@ CASES: list[Case] = [
     C("simulate-seed-negative", (*SIMULATE, "--seed=-1"), "--seed: expected an integer from 0 to 4294967295, got '-1'"),
     C("simulate-seed-huge", (*SIMULATE, "--seed", "4294967296"), "--seed: expected an integer from 0 to 4294967295, got '4294967296'"),
     C("simulate-seed-text", (*SIMULATE, "--seed", "lucky"), "--seed: expected an integer, got 'lucky'"),
+    C("simulate-pose-needs-equals", (*SIMULATE, "--pose", "-1,0,0"), "argument --pose: expected one argument; write --pose=-1,0,0 for a value that starts with '-'"),
+    C("validate-uncertainty-needs-equals", (*VALIDATE, "--uncertainty", "-1e-3,1,3"), "argument --uncertainty: expected one argument; write --uncertainty=-1e-3,1,3 for a value that starts with '-'"),
     C("simulate-output-missing-folder", (*SIMULATE, "-o", "{missing}"), "--output: expected a path in an existing folder"),
     C("simulate-output-exists", (*SIMULATE, "--json", "-o", "{out}"), "--output: {out}: output file exists already; pass --force", existing=("out.json",)),
     C("simulate-output-is-folder", (*SIMULATE, "-o", "{dir}"), "--output: expected a file path, not a folder"),
@@ -200,6 +209,8 @@ CASES: list[Case] = [
     C("report-mujoco-trials-nan", (*REPORT, "--mujoco-trials", "nan"), "--mujoco-trials: expected an integer, got 'nan'"),
     C("report-seed-negative", (*REPORT, "--seed=-2"), "--seed: expected an integer from 0 to 4294967295, got '-2'"),
     C("report-seed-huge", (*REPORT, "--seed", "99999999999"), "--seed: expected an integer from 0 to 4294967295, got '99999999999'"),
+    C("report-negative-number-is-a-value", (*REPORT, "--mu-contact", "-0.1"), "--mu-contact: expected a friction coefficient from 0 to 10"),
+    C("report-pose-needs-equals", (*REPORT, "--pose", "-5,-5,0"), "argument --pose: expected one argument; write --pose=-5,-5,0 for a value that starts with '-'"),
     C("report-output-is-folder", (*REPORT, "-o", "{dir}"), "--output: expected a file path, not a folder"),
     C("report-seed-text", (*REPORT, "--seed", "x"), "--seed: expected an integer, got 'x'"),
     C("report-output-missing-folder", (*REPORT, "-o", "{missing}.html"), "--output: expected a path in an existing folder"),
@@ -227,6 +238,11 @@ CASES: list[Case] = [
     C("part-duplicate-key", PLAN_PART, "line 4: expected each key once (a duplicate key), got 'com_mm'", SQUARE + "com_mm: [25, 20]\ncom_mm: [1, 1]\n"),
     C("part-duplicate-key-json", PLAN_PART, "expected each key once (a duplicate key), got 'com_mm'", '{"name": "p", "com_mm": [1, 1], "com_mm": [2, 2]}', ".json"),
     C("part-duplicate-vertex", PLAN_PART, "outline_mm[2]: expected a vertex different from the previous one", "name: p\noutline_mm: [[0, 0], [50, 0], [50, 0], [50, 40], [0, 40]]\ncom_mm: [25, 20]\n"),
+    C("part-closing-vertex", PLAN_PART, "outline_mm[4]: expected a vertex different from vertex 0 (the outline closes by itself: leave out the repeated first vertex), got [0.0, 0.0]", "name: p\noutline_mm: [[0, 0], [50, 0], [50, 40], [0, 40], [0, 0]]\ncom_mm: [25, 20]\n"),
+    C("part-closing-vertex-json", PLAN_PART, "outline_mm[3]: expected a vertex different from vertex 0", '{"name": "t", "outline_mm": [[0, 0], [50, 0], [0, 40], [0, 0]], "com_mm": [10, 10]}', ".json"),
+    C("part-in-metres", PLAN_PART, "part: expected a part in millimetres like the tool (the part is 0.05 mm across, the fingers 57.9 mm apart: metres? give millimetres), got '0.05 mm across'", "name: p\noutline_mm: [[0, 0], [0.05, 0], [0.05, 0.04], [0, 0.04]]\ncom_mm: [0.025, 0.02]\n"),
+    C("part-in-metres-round-fingers", (*PLAN_PART, "--tool", ROUND), "part: expected a part in millimetres like the tool (the part is 0.05 mm across, the fingers 60 mm apart: metres? give millimetres)", "name: p\noutline_mm: [[0, 0], [0.05, 0], [0.05, 0.04], [0, 0.04]]\ncom_mm: [0.025, 0.02]\n"),
+    C("part-in-inches", PLAN_PART, "(the part is 1.97 mm across, the fingers 57.9 mm apart: centimetres or inches? give millimetres)", "name: p\noutline_mm: [[0, 0], [1.97, 0], [1.97, 1.57], [0, 1.57]]\ncom_mm: [0.98, 0.79]\n"),
     C("part-folds-back", PLAN_PART, "outline_mm[1]: expected a vertex where the outline does not fold back on itself", "name: p\noutline_mm: [[0, 0], [10, 0], [5, 0], [5, 5]]\ncom_mm: [5, 1]\n"),
     C("part-collinear", PLAN_PART, "outline_mm: expected a polygon with a non-zero area (the vertices lie on one line)", "name: p\noutline_mm: [[0, 0], [10, 0], [20, 0], [30, 0]]\ncom_mm: [10, 10]\n"),
     C("part-zero-area", PLAN_PART, "outline_mm: expected a polygon with a non-zero area", "name: p\noutline_mm: [[5, 5], [5, 5], [5, 5]]\ncom_mm: [5, 5]\n"),
@@ -264,7 +280,8 @@ CASES: list[Case] = [
     C("tool-mu-absurd", PLAN_TOOL, "mu_contact: expected a number <= 10.0, got 50", "spread_mm: 50\nmu_contact: 50\n"),
     C("tool-mu-bool", PLAN_TOOL, "mu_contact: expected a number, got True", "spread_mm: 50\nmu_contact: true\n"),
     C("tool-radius-overlap", PLAN_TOOL, "finger_radius_mm: expected a radius of at most half the finger distance (25)", "spread_mm: 50\nfinger_radius_mm: 30\n"),
-    C("tool-radius-larger-than-part", PLAN_TOOL, "{file}: finger_radius_mm: expected fingers small enough to touch both facets of a corner", "spread_mm: 2000\nfinger_radius_mm: 500\n"),
+    C("tool-radius-larger-than-part", PLAN_TOOL, "{file}: finger_radius_mm: expected fingers small enough to touch both facets of a corner", "spread_mm: 1000\nfinger_radius_mm: 400\n"),
+    C("tool-far-wider-than-part", PLAN_TOOL, "part: expected a part in millimetres like the tool (the part is 100 mm across, the fingers 2000 mm apart: centimetres or inches? give millimetres)", "spread_mm: 2000\nfinger_radius_mm: 500\n"),
     C("tool-schema-version", PLAN_TOOL, "schema_version: expected schema version 1, got 3", "spread_mm: 50\nschema_version: 3\n"),
     C("tool-duplicate-key", PLAN_TOOL, "line 2: expected each key once (a duplicate key), got 'spread_mm'", "spread_mm: 50\nspread_mm: 60\n"),
     C("tool-empty", PLAN_TOOL, "{file}: expected a non-empty file", "# nothing\n"),
@@ -287,7 +304,8 @@ CASES: list[Case] = [
 
 #: Run also as a separate process (``python -m pushplan``): one of each kind.
 SUBPROCESS = ("analyze-plot-format", "plan-mu-absurd", "plan-plot-exists-output-new",
-              "part-duplicate-key", "part-non-utf8", "tool-radius-overlap")
+              "part-duplicate-key", "part-non-utf8", "tool-radius-overlap",
+              "plan-uncertainty-needs-equals", "part-in-metres")
 
 
 def _materialise(case: Case, tmp: Path) -> tuple[list[str], dict[str, str]]:
