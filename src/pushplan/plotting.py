@@ -578,6 +578,14 @@ def plot_capture_region(region: CaptureRegion, ax: Axes | None = None, *,
 
     The region for the region's μ_c is drawn solid and, with ``frictionless``, the region
     for μ_c = 0 dashed, as in the paper.
+
+    A part's facets are finite (the paper's are not), and the region then pinches to a
+    point where a facet lies along the push, at ϑ = 90° − α (N's facet) and ϑ = 90° (M's),
+    drawn as dash-dotted lines: on one side the facet faces away and its finger passes
+    beside the part; on the other the finger must land on the facet, whose width across
+    the push, L |cos|, shrinks to nothing there (a finger passing beyond the facet's end
+    would meet the outline, which eqs. 2–7 do not know). The pieces beyond those lines
+    look detached; they are the starts where one finger misses the part.
     """
     ax = _axes(ax)
     sets = [(region, "-", f"μ_c = {region.mu_contact:g}")]
@@ -587,6 +595,15 @@ def plot_capture_region(region: CaptureRegion, ax: Axes | None = None, *,
         for k, poly in enumerate(reg.polygons()):
             ax.plot(poly[:, 0], np.degrees(poly[:, 1]), style, color=color,
                     label=label if k == 0 else None)
+    lo, hi = region.theta_range
+    pinch = [(0.5 * math.pi - region.alpha, region.reach_n[1]),
+             (0.5 * math.pi, region.reach_m[1])]
+    shown = False
+    for th, length in pinch:
+        if math.isfinite(length) and lo < th < hi:
+            ax.axhline(math.degrees(th), color="0.5", lw=0.8, ls="-.",
+                       label=None if shown else "facet along the push (pinch)")
+            shown = True
     ax.axvline(region.finger_n[0], color="0.6", lw=0.8, ls=":")
     ax.axvline(region.finger_m[0], color="0.6", lw=0.8, ls=":")
     ax.set_xlabel("C_x [mm]")
@@ -744,6 +761,8 @@ def plot_push_world(plan: PushPlan, part: Part | None = None, ax: Axes | None = 
         end = plan.final_pose.apply(closed)
         ax.fill(start[:, 0], start[:, 1], color="C0", alpha=0.25, label="part at the start")
         ax.fill(end[:, 0], end[:, 1], color="C2", alpha=0.35, label="part at the end")
+        _holes(part, ax, plan.pose, color="C0")
+        _holes(part, ax, plan.final_pose, color="C2")
         for pose, col in ((plan.pose, "C0"), (plan.final_pose, "C2")):
             t = pose.apply(np.asarray(part.com))
             ax.plot(t[0], t[1], "*", color=col, ms=9)
@@ -762,9 +781,13 @@ def plot_push_world(plan: PushPlan, part: Part | None = None, ax: Axes | None = 
     for travelled, col in ((0.0, "C0"), (plan.push_distance, "C2")):
         if not math.isfinite(travelled):
             continue
-        for f in plan.fingers_world(travelled):
+        fingers = np.asarray(plan.fingers_world(travelled), dtype=float)
+        for f in fingers:
             ax.add_patch(_circle((float(f[0]), float(f[1])), r, col))
             ax.plot(float(f[0]), float(f[1]), "o", color=col, ms=5, mfc="none")
+        if travelled == 0.0:  # N and M at the start, each outside its disc
+            for f, name in zip(fingers, ("N", "M"), strict=True):
+                _finger_label(ax, f, r, name, fingers.mean(axis=0), color=col)
     s, e = np.asarray(plan.path_start), np.asarray(plan.path_end)
     if np.all(np.isfinite(e)):
         ax.annotate("", xy=(float(e[0]), float(e[1])), xytext=(float(s[0]), float(s[1])),
@@ -787,14 +810,48 @@ def _circle(centre: Any, radius: float, color: str, *, fill: bool = True) -> Any
     return Circle(_xy(centre), radius, color=color, fill=False, lw=1.5)
 
 
+def _holes(part: Part, ax: Any, pose: Pose | None = None, *, color: str = "C0",
+           label: str | None = None) -> list[Any]:
+    """The part's round holes (``Part.holes``, in B) as white discs with an edge, moved by
+    ``pose`` (B in the world) if given; returns the patches."""
+    out = []
+    for k, (centre, radius) in enumerate(part.holes):
+        c = np.asarray(centre, dtype=float) if pose is None else pose.apply(np.asarray(centre))
+        patch = _circle(_xy(c), radius, color, fill=False)
+        patch.set_facecolor("white")
+        patch.set_fill(True)
+        patch.set_zorder(2.5)
+        if k == 0 and label:
+            patch.set_label(label)
+        out.append(ax.add_patch(patch))
+    return out
+
+
+def _finger_label(ax: Any, centre: Any, radius: float, name: str, away: Any, *,
+                  color: str = "k", gap_points: float = 3.0) -> Any:
+    """Label a finger disc outside it: at the disc's edge on the side facing away from
+    ``away`` (the other finger, or the midpoint of both), ``gap_points`` further out, the
+    text's near edge there. Returns the Annotation."""
+    c = np.asarray(centre, dtype=float)
+    d = c - np.asarray(away, dtype=float)
+    n = float(np.hypot(*d))
+    d = d / n if n > 0 else np.array([0.0, 1.0])
+    ha = "left" if d[0] > 0.38 else "right" if d[0] < -0.38 else "center"
+    va = "bottom" if d[1] > 0.38 else "top" if d[1] < -0.38 else "center"
+    return ax.annotate(name, _xy(c + radius * d), textcoords="offset points",
+                       xytext=(float(gap_points * d[0]), float(gap_points * d[1])),
+                       ha=ha, va=va, color=color, fontweight="bold")
+
+
 def plot_part(part: Part, ax: Axes | None = None, *, pushed: int | None = None) -> Axes:
-    """The part in its body frame B: the outline with its vertex numbers (as in the file),
-    the centre of mass, and the pushed corner if given."""
+    """The part in its body frame B: the outline with its holes and its vertex numbers (as
+    in the file), the centre of mass, and the pushed corner if given."""
     ax = _axes(ax)
     v = part.vertices
     closed = np.vstack([v, v[:1]])
     ax.fill(closed[:, 0], closed[:, 1], color="C0", alpha=0.2)
     ax.plot(closed[:, 0], closed[:, 1], color="C0", lw=1.2)
+    _holes(part, ax, label=f"holes ({len(part.holes)})")
     centre = v.mean(axis=0)
     for k, p in enumerate(v):
         out = p - centre
@@ -822,10 +879,12 @@ def plot_tool(tool: Tool, ax: Axes | None = None, *, gamma: float | None = None)
     if gamma is not None:
         sets.append((tool.rotated(gamma), "C0", f"γ = {math.degrees(gamma):.1f}°"))
     for t, col, label in sets:
+        mid = 0.5 * (np.asarray(t.n, dtype=float) + np.asarray(t.m, dtype=float))
         for k, (f, name) in enumerate(((t.n, "N"), (t.m, "M"))):
             ax.add_patch(_circle(_xy(f), r, col))
-            ax.annotate(name, _xy(f), textcoords="offset points", xytext=(10, 8), color=col,
-                        fontweight="bold")
+            # Outside the disc, away from the other finger: a 5 mm disc hid a label put a
+            # fixed number of points from the centre.
+            _finger_label(ax, f, r, name, mid, color=col)
             if k == 0:
                 ax.plot([], [], "o", color=col, label=label)
     span = max(abs(float(base.m[0] - base.n[0])), 10.0)
