@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -133,3 +134,18 @@ def test_recommended_spread_and_warnings():
     assert wide.status is SpreadStatus.TOO_WIDE and "slip" in wide.warnings[0]
     narrow = recommended_spread(part, pc, TOOL, 0.0, lateral_uncertainty=30.0)
     assert narrow.status is SpreadStatus.TOO_NARROW
+
+
+def test_spread_warnings_give_their_lengths_in_millimetres():
+    # Issue 17: the warnings printed lengths without a unit. The same rectangle: its
+    # cross-section across the push is never below its height 80 (above); a 90 mm tool
+    # is wider; with ±30 mm across the push no region of the paper's tool is 60 mm wide.
+    part = Part([(0, 0), (100, 0), (100, 80), (0, 80)], (39.6, 30.2))
+    pc = part.corner(0)
+    (wide,) = recommended_spread(part, pc, Tool.from_spread(90.0), 0.3).warnings
+    assert wide.startswith("the fingers are 90.0 mm apart across the push, at least the "
+                           "part's smallest cross-section 80.0 mm (at ϑ = ")
+    (narrow,) = recommended_spread(part, pc, TOOL, 0.0, lateral_uncertainty=30.0).warnings
+    assert re.fullmatch(r"the capture region is at most \d+\.\d mm wide, less than the "
+                        r"lateral uncertainty ±30\.0 mm: a wider tool \(up to 80\.0 mm\) "
+                        r"tolerates more \(Fig\. 4\)", narrow), narrow

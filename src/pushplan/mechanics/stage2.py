@@ -347,6 +347,9 @@ def recommended_spread(part: Part, corner: PartCorner, tool: Tool, mu_contact: f
                        *, lateral_uncertainty: float = 0.0, num: int = 721) -> SpreadAdvice:
     """The recommended finger spread for a corner, with warnings for the given tool.
 
+    The warnings give lengths in millimetres, the unit of part and tool files (they are
+    printed by ``pushplan plan``); in the Python API read them in the part's own unit.
+
     The cross-section at orientation ϑ is the part's extent along x_G (the width the
     fingers must not exceed lest the part pass between them); the recommended spread is its
     minimum over eq. (7)'s range (Balorda & Bajd 1994, §II, end of the stage-2 discussion).
@@ -383,9 +386,9 @@ def recommended_spread(part: Part, corner: PartCorner, tool: Tool, mu_contact: f
     if tool_width >= rec:
         status = SpreadStatus.TOO_WIDE
         warnings.append(
-            f"the fingers are {tool_width:.1f} apart across the push, at least the part's "
-            f"smallest cross-section {rec:.1f} (at ϑ = {math.degrees(float(th[k])):.1f} deg): "
-            "the part may slip through between them")
+            f"the fingers are {tool_width:.1f} mm apart across the push, at least the part's "
+            f"smallest cross-section {rec:.1f} mm (at ϑ = {math.degrees(float(th[k])):.1f} "
+            "deg): the part may slip through between them")
     if region_width <= 2.0 * lateral_uncertainty:
         status = SpreadStatus.TOO_NARROW
         if region_width <= 0.0:
@@ -393,9 +396,9 @@ def recommended_spread(part: Part, corner: PartCorner, tool: Tool, mu_contact: f
                             "right way for this tool")
         else:
             warnings.append(
-                f"the capture region is at most {region_width:.1f} wide, less than the lateral "
-                f"uncertainty ±{lateral_uncertainty:.1f}: a wider tool (up to {rec:.1f}) "
-                "tolerates more (Fig. 4)")
+                f"the capture region is at most {region_width:.1f} mm wide, less than the "
+                f"lateral uncertainty ±{lateral_uncertainty:.1f} mm: a wider tool (up to "
+                f"{rec:.1f} mm) tolerates more (Fig. 4)")
     return SpreadAdvice(rec, float(th[k]), tool_width, region_width, status, tuple(warnings))
 
 
