@@ -136,7 +136,8 @@ def test_fingers_on_the_facets(written, case):
     n0, m0, r = _tool_fingers(case[1])
     assert data["finger_radius_mm"] == r
     wp = {w["name"]: w for w in data["waypoints"]}
-    assert list(wp) == ["approach", "first-contact", "end-of-push", "retreat", "pre-grasp",
+    assert list(wp) == ["transit-start", "above-approach", "approach", "first-contact",
+                        "end-of-push", "retreat", "lift", "above-pre-grasp", "pre-grasp",
                         "grasp"]
     facets = {"N": data["n_facet"], "M": data["m_facet"]}
     corner = data["corner_index"]
@@ -223,27 +224,39 @@ def test_csv_matches_json_and_wiggle_profile(tmp_path):
     c, _ = _run(tmp_path, case, "csv", wig)
     data = json.loads(j.read_text())
     with c.open() as fh:
-        rows = list(csv.DictReader(fh))
+        lines = fh.read().splitlines()
+    # The header names the part, the tool, the status and the version that wrote the file.
+    assert lines[0].startswith("# pushplan ") and "part: paper-alpha90-row5" in lines[0]
+    assert "tool: paper-tool" in lines[0] and "status: ok" in lines[0]
+    rows = list(csv.DictReader(line for line in lines if not line.startswith("#")))
     assert list(rows[0]) == ["kind", "name", "t_s", "travel_mm", "z_mm", "tool_x_mm",
-                             "tool_y_mm", "tool_theta_deg", "finger_n_x_mm", "finger_n_y_mm",
-                             "finger_m_x_mm", "finger_m_y_mm", "opening_mm"]
+                             "tool_y_mm", "tool_theta_deg", "qx", "qy", "qz", "qw",
+                             "finger_n_x_mm", "finger_n_y_mm", "finger_m_x_mm",
+                             "finger_m_y_mm", "opening_mm"]
     way = [r for r in rows if r["kind"] == "waypoint"]
     assert [r["name"] for r in way] == [w["name"] for w in data["waypoints"]]
     for r, w in zip(way, data["waypoints"], strict=True):
         assert float(r["tool_x_mm"]) == pytest.approx(w["tool"]["x_mm"])
         assert float(r["finger_m_y_mm"]) == pytest.approx(w["finger_m_mm"][1])
+        # The quaternion turns about z by the tool's angle: (0, 0, sin θ/2, cos θ/2).
+        half = math.radians(float(r["tool_theta_deg"])) / 2
+        q = [float(r[k]) for k in ("qx", "qy", "qz", "qw")]
+        assert q == pytest.approx([0.0, 0.0, math.sin(half), math.cos(half)], abs=1e-6)
     assert way[-1]["t_s"] == ""  # the grasp has no time on the push
-    # The profile: z = A sin(2π f t), the tool moving at the speed, >= 16 samples a period.
+    # The profile: z = A + A sin(2π f t) (the push height defaults to the amplitude, so the
+    # finger tips never go below the support), the tool moving at the speed, >= 16 samples
+    # a period.
     prof = [r for r in rows if r["kind"] == "profile"]
     assert len(prof) == len(data["profile"]) > 0
     t = np.array([float(r["t_s"]) for r in prof])
     z = np.array([float(r["z_mm"]) for r in prof])
     s = np.array([float(r["travel_mm"]) for r in prof])
     # (the CSV holds 6 decimals)
-    assert np.allclose(z, 0.5 * np.sin(2 * math.pi * 4 * t), atol=1e-5)
+    assert np.allclose(z, 0.5 + 0.5 * np.sin(2 * math.pi * 4 * t), atol=1e-5)
+    assert z.min() >= 0.0
     assert np.allclose(np.diff(s) / np.diff(t), 20.0, rtol=1e-3)
     pj = np.array([[p["t_s"], p["travel_mm"], p["z_mm"]] for p in data["profile"]])
-    assert np.allclose(pj[:, 2], 0.5 * np.sin(2 * math.pi * 4 * pj[:, 0]), atol=1e-12)
+    assert np.allclose(pj[:, 2], 0.5 + 0.5 * np.sin(2 * math.pi * 4 * pj[:, 0]), atol=1e-12)
     assert np.max(np.diff(t)) <= 1 / 4 / 16 + 1e-9
     end = next(w for w in data["waypoints"] if w["name"] == "end-of-push")
     assert t[-1] == pytest.approx(end["t_s"]) and s[-1] == pytest.approx(end["travel_mm"])

@@ -112,12 +112,14 @@ def test_report_renders_in_chromium(tmp_path, browser, part):
 
 @pytest.mark.browser
 def test_report_with_round_fingers_and_no_plan(tmp_path, browser):
-    """A part whose uncertainty does not fit still gets its page, saying so."""
+    """A part whose uncertainty does not fit still gets its page, saying so; the command
+    exits 1 (a no-plan) and the page has no robot path."""
     out = tmp_path / "r.html"
     assert main(["report", "--analytic", "--no-verify",
                  str(EXAMPLES / "parts" / "l-bracket.yaml"), "--tool", str(ROUND),
                  "--pose", "0,0,0", "--uncertainty", "20,20,40", "--trials", "4",
-                 "--mujoco-trials", "1", "-o", str(out)]) == 0
+                 "--mujoco-trials", "1", "-o", str(out)]) == 1
+    assert "No robot path: the plan is no-plan" in out.read_text()
     browser.load(out.resolve().as_uri())
     assert browser.errors() == []
     badge = browser.evaluate("document.querySelector('.badge').textContent")

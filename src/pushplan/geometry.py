@@ -25,6 +25,7 @@ __all__ = [
     "MAX_COORDINATE",
     "Pose",
     "first_hits",
+    "box_samples",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -195,3 +196,17 @@ def first_hits(outlines: ArrayLike, xs: ArrayLike) -> tuple[NDArray[np.int64], F
     edge = np.argmin(y, axis=-1)
     ymin = np.min(y, axis=-1)
     return np.asarray(np.where(np.isfinite(ymin), edge, -1)), np.asarray(ymin)
+
+
+def box_samples(pose: Pose, unc: tuple[float, float, float], num: int = 21) -> FloatArray:
+    """Poses (x, y, θ), shape (k, 3), spanning the pose uncertainty box ``pose ± unc``: its
+    lateral corners and centre × ``num`` orientations from θ − ε_θ to θ + ε_θ."""
+    ex, ey, et = unc
+    th = pose.theta + np.linspace(-et, et, num if et > 0 else 1)
+    corners = np.array([[0, 0], [-ex, -ey], [-ex, ey], [ex, -ey], [ex, ey]], dtype=float)
+    xy = np.array([pose.x, pose.y]) + corners
+    out = np.empty((len(th), len(xy), 3))
+    out[..., 0] = xy[None, :, 0]
+    out[..., 1] = xy[None, :, 1]
+    out[..., 2] = th[:, None]
+    return out.reshape(-1, 3)

@@ -6,13 +6,19 @@ anything, where the first finger meets the part, where the push ends, how to bac
 as the paper's conclusion suggests (Balorda & Bajd 1994, §IV: "the object can be grasped by
 reorienting the gripper and closing the fingers"), where to close the fingers on the part at
 its predicted final pose. :func:`robot_path` computes all of that; :func:`write_path` writes
-it as JSON or CSV (mm, degrees, seconds).
+it as JSON or CSV (mm, degrees, seconds; poses also as x, y, z and a quaternion), each file
+with a header naming the part, the tool, the plan's status and the pushplan version.
 
-Waypoints, in order (``docs/tutorial.md``):
+Waypoints, in order (``docs/tutorial.md``); z is the finger tips' height above the support:
 
+``transit-start``
+    Above the approach at the transit height, the tool already turned to the push's γ.
+``above-approach``
+    The same place at the approach height (where the robot slows for the last descent).
 ``approach``
-    The tool at ``clearance`` of travel before the earliest contact that any pose of the
-    uncertainty set allows (round fingers swept along the push against the outline).
+    Down at the push height, ``clearance`` of travel before the earliest contact that any
+    pose of the uncertainty set allows (round fingers swept along the push against the
+    outline), and at least ``clearance`` from every such pose in the plane.
 ``first-contact``
     At the nominal pose, where the first finger touches the outline (computed geometrically:
     each finger's disc swept along ψ until it meets the outline; stage 2 begins).
@@ -20,9 +26,27 @@ Waypoints, in order (``docs/tutorial.md``):
     The end of the planned push: both fingers on the corner's two facets at the predicted
     final pose.
 ``retreat``
-    ``clearance`` back along the push (pushing contacts open when the tool backs off).
+    Back along the push by ``clearance`` or more, until the fingers are ``clearance`` from
+    the part in the plane (pushing contacts open when the tool backs off).
+``lift``
+    Straight up to the transit height.
+``above-pre-grasp``
+    At the transit height, turned and opened for the grasp: the only turn of the tool near
+    the part happens here, above it.
 ``pre-grasp`` and ``grasp``
-    The fingers open on the grasp line, ``clearance`` outside the outline, then closed on it.
+    Down with the fingers open on the grasp line, ``clearance`` outside the outline (further
+    if a finger would come down nearer the part), then closed on it.
+
+Between waypoints the robot moves linearly (position, height, the tool's angle the shorter
+way round, each finger's place in the tool's frame). :func:`check_segments` sweeps the
+fingers along every segment that is not a contact on purpose and the path is refused if
+one comes within ``clearance`` of the part in the plane while lower than the part's height
++ ``clearance``: before the push against every sampled pose of the uncertainty set, after
+it against the predicted final pose. The part's height is not in the part file: give it
+(``part_height``), else a quarter of the part's size is assumed and the path says so. With
+a wiggle the fingers move as ``push_height + A sin(2π f t)`` with ``push_height ≥ A``, so
+they never go below the support. An optional ``workspace`` box is checked for every finger
+at every waypoint and profile sample.
 
 The tool pose of each waypoint is the pose of the tool's own frame (the frame the tool file
 gives the fingers in, at γ = 0) in the world: during the push it is G turned by γ, so the
@@ -52,7 +76,7 @@ from numpy.typing import ArrayLike
 
 from ._serialize import SCHEMA_VERSION, _plain, to_dict
 from .errors import InputError
-from .geometry import FloatArray, Pose, check_finite, rotate, unit
+from .geometry import FloatArray, Pose, box_samples, check_finite, rotate, unit, wrap_angle
 from .sim.scene import Wiggle
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -62,8 +86,9 @@ if TYPE_CHECKING:  # pragma: no cover
     from .planning import PushPlan
 
 __all__ = ["SweepHit", "sweep_contact", "segment_distance", "Waypoint", "Grasp", "RobotPath",
-           "robot_path", "choose_grasp", "path_to_json", "path_to_csv", "write_path",
-           "PATH_FORMATS"]
+           "SegmentCheck", "robot_path", "check_segments", "check_workspace", "choose_grasp",
+           "quaternion", "path_header", "path_to_json", "path_to_csv", "write_path",
+           "PATH_FORMATS", "CONTACT_SEGMENTS", "PART_HEIGHT_FRACTION"]
 
 #: The file formats :func:`write_path` writes, by suffix.
 PATH_FORMATS = (".json", ".csv")
@@ -276,6 +301,46 @@ class Grasp:
     edges: tuple[int, int]
 
 
+#: Waypoint pairs where the fingers touch the part on purpose (the push, its release, the
+#: grasp closing); every other segment must keep the clearance (:func:`check_segments`).
+CONTACT_SEGMENTS = frozenset({("approach", "first-contact"), ("first-contact", "end-of-push"),
+                              ("end-of-push", "retreat"), ("pre-grasp", "grasp")})
+#: The part's height assumed when none is given, as a fraction of its largest extent.
+PART_HEIGHT_FRACTION = 0.25
+
+
+@dataclass(frozen=True)
+class SegmentCheck:
+    """How close the fingers come to the part along one segment of the path.
+
+    Attributes
+    ----------
+    start, end : str
+        The segment's waypoints.
+    obstacle : str
+        ``uncertainty set`` (before the push: every sampled pose of the start box) or
+        ``final pose`` (after it).
+    horizontal : float
+        The smallest distance, in the plane, between a finger's disc and the part's outline
+        over the segment (< 0: overlapping in the plane).
+    lowest : float
+        The lowest finger-tip height over the segment.
+    clear : bool
+        ``horizontal >= clearance`` or ``lowest >= part_height + clearance``; contact
+        segments (:data:`CONTACT_SEGMENTS`) count as clear.
+    contact : bool
+        A segment where the fingers touch the part on purpose.
+    """
+
+    start: str
+    end: str
+    obstacle: str
+    horizontal: float
+    lowest: float
+    clear: bool
+    contact: bool
+
+
 @dataclass(frozen=True)
 class RobotPath:
     """The robot's path for one plan (world frame, the part's length unit, radians).
@@ -312,6 +377,22 @@ class RobotPath:
         With wiggling: the time profile of the push from the approach to its end.
     grasp : Grasp
     warnings : tuple of str
+        About the path (an assumed part height, a first contact off the facet, a grasp that
+        needs more friction than μ_c).
+    status : str
+        The plan's status (``ok`` or ``no-plan``); a path of a ``no-plan`` is written only
+        when asked (``--force-path``).
+    plan_warnings : tuple of str
+        The plan's own warnings.
+    tool_name : str
+    part_height, push_height, approach_height, transit_height : float
+        The heights above the support (finger tips), in the part's unit.
+    part_height_assumed : bool
+        The part's height was not given (:data:`PART_HEIGHT_FRACTION` of its size).
+    segments : tuple of SegmentCheck
+        The sweep of the fingers along every segment (:func:`check_segments`).
+    workspace : ((x0, x1), (y0, y1), (z0, z1)) or None
+        The box the fingers were checked against.
     """
 
     part_name: str
@@ -334,6 +415,17 @@ class RobotPath:
     profile: tuple[tuple[float, float, float], ...]
     grasp: Grasp
     warnings: tuple[str, ...]
+    status: str = "ok"
+    plan_warnings: tuple[str, ...] = ()
+    tool_name: str = ""
+    part_height: float = math.nan
+    part_height_assumed: bool = False
+    push_height: float = 0.0
+    approach_height: float = math.nan
+    transit_height: float = math.nan
+    segments: tuple[SegmentCheck, ...] = ()
+    workspace: tuple[tuple[float, float], tuple[float, float],
+                     tuple[float, float]] | None = None
     schema_version: int = SCHEMA_VERSION
 
     def waypoint(self, name: str) -> Waypoint:
@@ -444,10 +536,85 @@ def choose_grasp(outline: ArrayLike, com: ArrayLike, finger_radius: float, *,
     return g, _pt(on[k]), _pt(om[k])
 
 
+def _outline_distance(points: FloatArray, outlines: FloatArray) -> FloatArray:
+    """Distance from points (k, 2) to the nearest of several placed outlines (p, n, 2), < 0
+    inside one (the plane's sweep test of :func:`check_segments`)."""
+    d = np.stack([segment_distance(points, o) for o in outlines])  # (p, k)
+    inside = np.stack([_inside(points, o) for o in outlines])
+    return np.asarray(np.min(np.where(inside, -d, d), axis=0))
+
+
+def _inside(points: FloatArray, polygon: FloatArray) -> np.ndarray:
+    """Even-odd point-in-polygon test for points (k, 2)."""
+    x, y = points[:, 0:1], points[:, 1:2]
+    a = polygon
+    b = np.roll(a, -1, axis=0)
+    crosses = (a[:, 1] > y) != (b[:, 1] > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xs = a[:, 0] + (y - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
+    return np.asarray(np.count_nonzero(crosses & (x < xs), axis=1) % 2 == 1)
+
+
+def check_segments(waypoints: tuple[Waypoint, ...], radius: float,
+                   before: FloatArray, after: FloatArray, *, clearance: float,
+                   part_height: float, step: float) -> tuple[SegmentCheck, ...]:
+    """Sweep the fingers along every segment between waypoints and measure their distance
+    to the part: the uncertainty set's outlines ``before`` the push, the final outline
+    ``after`` it.
+
+    A segment interpolates the tool's position, height and (shortest-way) rotation
+    linearly, and the fingers' positions in the tool's frame (the gripper may open or
+    close on the way); it is sampled so that no finger moves more than ``step`` between samples,
+    and the distance is lowered by half a step (the most a disc can come closer between
+    two samples), so the figure is a bound.
+    """
+    out = []
+    pushed = False
+    for a, b in zip(waypoints[:-1], waypoints[1:], strict=True):
+        if a.name == "end-of-push":
+            pushed = True
+        contact = (a.name, b.name) in CONTACT_SEGMENTS
+        fa = np.array([a.finger_n, a.finger_m])
+        fb = np.array([b.finger_n, b.finger_m])
+        # The fingers in the tool's frame at both ends (the opening may change on the way).
+        la, lb = a.tool.inverse_apply(fa), b.tool.inverse_apply(fb)
+        turn = float(wrap_angle(b.tool.theta - a.tool.theta))
+        reach = float(np.max(np.hypot(*np.vstack([la, lb]).T)))
+        move = max(float(np.max(np.hypot(*(fb - fa).T))), abs(turn) * reach
+                   + float(np.max(np.hypot(*(lb - la).T))))
+        count = max(2, int(math.ceil(move / step)) + 1)
+        u = np.linspace(0.0, 1.0, count)
+        x = a.tool.x + u * (b.tool.x - a.tool.x)
+        y = a.tool.y + u * (b.tool.y - a.tool.y)
+        th = a.tool.theta + u * turn
+        c, sn = np.cos(th)[:, None], np.sin(th)[:, None]
+        loc = la[None] + u[:, None, None] * (lb - la)[None]  # (count, 2, 2)
+        pts = np.stack([c * loc[..., 0] - sn * loc[..., 1] + x[:, None],
+                        sn * loc[..., 0] + c * loc[..., 1] + y[:, None]], axis=-1)
+        obstacles = after if pushed else before
+        gap = _outline_distance(pts.reshape(-1, 2), obstacles) - radius
+        if count > 2:
+            gap = gap - 0.5 * move / (count - 1)
+        horizontal = float(np.min(gap))
+        lowest = float(min(a.z, b.z))
+        clear = contact or horizontal >= clearance * (1 - 1e-9) or \
+            lowest >= part_height + clearance * (1 - 1e-9)
+        out.append(SegmentCheck(a.name, b.name, "final pose" if pushed else "uncertainty set",
+                                horizontal, lowest, bool(clear), contact))
+    return tuple(out)
+
+
 def robot_path(plan: PushPlan, part: Part, *, speed: float = 10.0,
-               wiggle: Wiggle | None = None, clearance: float = 10.0,
-               samples: int = 61) -> RobotPath:
+               wiggle: Wiggle | None = None, clearance: float | None = None,
+               part_height: float | None = None, push_height: float | None = None,
+               approach_height: float | None = None, transit_height: float | None = None,
+               workspace: tuple[tuple[float, float], tuple[float, float],
+                                tuple[float, float]] | None = None,
+               tool_name: str = "", samples: int = 61) -> RobotPath:
     """The robot's path for ``plan`` of ``part`` (see the module's docstring).
+
+    Lengths are in the part's unit; the defaults scale with the part's size L (its largest
+    extent), so a part given in metres gets a path in metres.
 
     Parameters
     ----------
@@ -457,16 +624,41 @@ def robot_path(plan: PushPlan, part: Part, *, speed: float = 10.0,
     speed : float
         Push speed (length per second), > 0.
     wiggle : Wiggle or None
-        Vertical finger oscillation during the push (§II-C, Fig. 12).
-    clearance : float
-        Travel left before the earliest possible contact at the approach; also the retreat and
-        the pre-grasp's distance from the outline. > 0.
+        Vertical finger oscillation during the push (§II-C, Fig. 12): the finger tips move
+        as ``push_height + amplitude sin(2π f t)``, never below the support.
+    clearance : float, optional
+        Travel left before the earliest possible contact at the approach; the least distance
+        in the plane between a finger and the part on every segment that is not a contact
+        (and, at the transit height, above the part). Default L / 10. > 0.
+    part_height : float, optional
+        The part's height above the support (default ``PART_HEIGHT_FRACTION`` × L, stated
+        in the path as assumed).
+    push_height : float, optional
+        The finger tips' height during the push (default: the wiggle's amplitude, else 0);
+        at least the amplitude, below ``part_height``.
+    approach_height : float, optional
+        The height from which the tool comes down at the approach and the pre-grasp
+        (default ``part_height + clearance``).
+    transit_height : float, optional
+        The height of every move between the push and the grasp (default
+        ``part_height + 2 clearance``); at least ``part_height + clearance``. The tool
+        turns only at this height.
+    workspace : ((x0, x1), (y0, y1), (z0, z1)), optional
+        A box every finger must stay in, at every waypoint and profile sample.
+    tool_name : str
+        Named in the path's header.
     samples : int
         Orientations of the uncertainty set sampled for the earliest contact.
 
     Returns
     -------
     RobotPath
+
+    Raises
+    ------
+    InputError
+        A height out of order, a segment that comes within the clearance of the part, or a
+        finger outside the workspace (the message names the option to change).
 
     Examples
     --------
@@ -477,17 +669,43 @@ def robot_path(plan: PushPlan, part: Part, *, speed: float = 10.0,
     >>> plan = plan_push(part, Tool((-28.5, -2.5), (29.4, -2.5)), (200, 100, 0.2),
     ...                  (2, 2, 0.1), target=0.0)
     >>> path = robot_path(plan, part)
-    >>> [w.name for w in path.waypoints]
-    ['approach', 'first-contact', 'end-of-push', 'retreat', 'pre-grasp', 'grasp']
+    >>> [w.name for w in path.waypoints][:6]
+    ['transit-start', 'above-approach', 'approach', 'first-contact', 'end-of-push', 'retreat']
+    >>> min(w.z for w in path.waypoints) >= 0.0
+    True
     """
-    from .planning import _box_samples
-
+    size = float(np.max(np.ptp(part.vertices, axis=0)))
     v_speed = check_finite("speed", speed)
     if v_speed <= 0:
         raise InputError("speed", speed, "a push speed > 0")
-    gap = check_finite("clearance", clearance)
+    gap = 0.1 * size if clearance is None else check_finite("clearance", clearance)
     if gap <= 0:
         raise InputError("clearance", clearance, "a clearance > 0")
+    height_assumed = part_height is None
+    h_part = PART_HEIGHT_FRACTION * size if part_height is None else \
+        check_finite("part_height", part_height)
+    if h_part <= 0:
+        raise InputError("part_height", part_height, "the part's height above the support > 0")
+    amp = 0.0 if wiggle is None else wiggle.amplitude
+    h_push = amp if push_height is None else check_finite("push_height", push_height)
+    if h_push < amp:
+        raise InputError("push_height", push_height,
+                         f"a height >= the wiggle's amplitude {amp:g} (the fingers must not "
+                         "go below the support)")
+    if h_push >= h_part:
+        raise InputError("push_height", h_push, f"a height below the part's height {h_part:g}")
+    h_approach = h_part + gap if approach_height is None else \
+        check_finite("approach_height", approach_height)
+    h_transit = h_part + 2 * gap if transit_height is None else \
+        check_finite("transit_height", transit_height)
+    if h_transit < h_part + gap * (1 - 1e-9):
+        raise InputError("transit_height", h_transit,
+                         f"a height >= the part's height + the clearance ({h_part + gap:g}): "
+                         "the tool turns at the transit height")
+    if not h_push <= h_approach <= h_transit:
+        raise InputError("approach_height", h_approach,
+                         f"a height between the push height {h_push:g} and the transit "
+                         f"height {h_transit:g}")
     distance = plan.push_distance
     if not math.isfinite(distance):
         raise InputError("plan.push_distance", distance, "a finite push distance")
@@ -498,6 +716,7 @@ def robot_path(plan: PushPlan, part: Part, *, speed: float = 10.0,
     gamma = plan.gamma
     base_n = rotate(plan.finger_n, -gamma)
     base_m = rotate(plan.finger_m, -gamma)
+    base = np.array([base_n, base_m])
     outline = part.vertices
     src = part.source_index
     nv = len(outline)
@@ -509,12 +728,28 @@ def robot_path(plan: PushPlan, part: Part, *, speed: float = 10.0,
         return plan.fingers_world(travel)
 
     # The earliest possible contact over the uncertainty set.
-    poses = _box_samples(plan.pose, plan.uncertainty, num=samples)
+    poses = box_samples(plan.pose, plan.uncertainty, num=samples)
     f0 = fingers(0.0)
     worlds = rotate(outline[None, :, :], poses[:, None, 2]) + poses[:, None, :2]
     earliest = float(np.min(sweep_contact(worlds, f0, r, v).travel))
     if not math.isfinite(earliest):
         raise InputError("plan", plan.part_name, "a plan whose fingers meet the part")
+    final_outline = plan.final_pose.apply(outline)[None]
+    # The approach and the retreat: `clearance` of travel, and further back along the push
+    # until the fingers are `clearance` from the part in the plane as well (a finger may
+    # pass beside the part), so the tool comes down and lifts off clear of it.
+    back = gap / 8
+
+    def clear_back(s: float, sign: float, obstacles: FloatArray) -> float:
+        for _ in range(10_000):
+            d = _outline_distance(fingers(s), obstacles) - r
+            if float(np.min(d)) >= gap:
+                return s
+            s += sign * back
+        raise InputError("clearance", gap, "a clearance the fingers can reach behind the part")
+
+    s_approach = clear_back(earliest - gap, -1.0, worlds)
+    s_retreat = clear_back(distance - gap, -1.0, final_outline)
     # The first contact at the nominal pose.
     nominal = plan.pose.apply(outline)
     hit = sweep_contact(nominal, f0, r, v)
@@ -524,48 +759,85 @@ def robot_path(plan: PushPlan, part: Part, *, speed: float = 10.0,
     edge = int(hit.edge[k])
     first_edge = (src[edge], src[(edge + 1) % nv]) if edge >= 0 else (-1, -1)
     warnings: list[str] = []
+    if height_assumed:
+        warnings.append(f"the part's height was not given: {h_part:g} assumed "
+                        f"({PART_HEIGHT_FRACTION:g} of its size; --part-height-mm)")
     own = m_facet if first_finger == "M" else n_facet
     if set(first_edge) != set(own):
         warnings.append(f"at the nominal pose finger {first_finger} first meets the outline "
                         f"at {'edge ' + str(first_edge) if edge >= 0 else 'a vertex'}, not "
                         f"its facet {own}")
-    s_approach = earliest - gap
     stops = [("approach", s_approach), ("first-contact", s_first), ("end-of-push", distance),
-             ("retreat", distance - gap)]
+             ("retreat", s_retreat)]
     # Times: at the push speed from the approach; the retreat follows the end.
     times = [(s - s_approach) / v_speed for _, s in stops[:3]]
-    times.append(times[2] + gap / v_speed)
+    times.append(times[2] + (distance - s_retreat) / v_speed)
 
     def height(t: float) -> float:
         if wiggle is None:
-            return 0.0
-        return float(wiggle.amplitude * math.sin(2 * math.pi * wiggle.frequency * t))
+            return h_push
+        return float(h_push + wiggle.amplitude * math.sin(2 * math.pi * wiggle.frequency * t))
 
     def push_pose(travel: float) -> Pose:
         g = g0 + travel * v
         return Pose(float(g[0]), float(g[1]), psi - math.pi / 2 + gamma)
 
-    wps: list[Waypoint] = []
+    def at(name: str, tool: Pose, z: float, travel: float = math.nan, t: float = math.nan,
+           fingers: FloatArray | None = None) -> Waypoint:
+        f = tool.apply(base) if fingers is None else fingers
+        return Waypoint(name, float(travel), float(t), float(z), tool, _pt(f[0]), _pt(f[1]))
+
+    start = push_pose(s_approach)
+    wps: list[Waypoint] = [at("transit-start", start, h_transit),
+                           at("above-approach", start, h_approach)]
     for (name, s), t in zip(stops, times, strict=True):
-        f = fingers(s)
-        wps.append(Waypoint(name, float(s), float(t), height(t), push_pose(s), _pt(f[0]),
-                            _pt(f[1])))
+        z = height(t) if name in ("first-contact", "end-of-push") else h_push
+        wps.append(at(name, push_pose(s), z, s, t))
     # The grasp at the predicted final pose.
-    final_outline = plan.final_pose.apply(outline)
     com = plan.final_pose.apply(np.asarray(part.com))
-    grasp, open_n, open_m = choose_grasp(final_outline, com, r, clearance=gap, source_index=src)
+    grasp, open_n, open_m = choose_grasp(final_outline[0], com, r, clearance=gap,
+                                         source_index=src)
     if grasp.friction_needed > plan.mu_contact + 1e-9:
         warnings.append(f"the grasp needs finger friction {grasp.friction_needed:.2f}, more "
                         f"than μ_c = {plan.mu_contact:g}")
     base_axis = math.atan2(float(base_m[1] - base_n[1]), float(base_m[0] - base_n[0]))
     mid0 = 0.5 * (base_n + base_m)
-    for name, fn, fm in (("pre-grasp", open_n, open_m),
-                         ("grasp", grasp.finger_n, grasp.finger_m)):
+
+    def grasp_pose(fn: ArrayLike, fm: ArrayLike) -> Pose:
         th = grasp.axis - base_axis
         mid = 0.5 * (np.asarray(fn) + np.asarray(fm))
         org = mid - rotate(mid0, th)
-        wps.append(Waypoint(name, math.nan, math.nan, 0.0,
-                            Pose(float(org[0]), float(org[1]), th), _pt(fn), _pt(fm)))
+        return Pose(float(org[0]), float(org[1]), th)
+
+    # The open fingers further out along the grasp line until they come down `clearance`
+    # from the part in the plane as well.
+    closed_f = np.array([grasp.finger_n, grasp.finger_m])
+    opened = np.array([open_n, open_m])
+    outward = (opened - closed_f) / np.hypot(*(opened - closed_f).T)[:, None]
+    for _ in range(10_000):
+        if float(np.min(_outline_distance(opened, final_outline))) - r >= gap:
+            break
+        opened = opened + back * outward
+    else:
+        raise InputError("clearance", gap, "a clearance the open fingers can keep at the grasp")
+    open_n, open_m = _pt(opened[0]), _pt(opened[1])
+    retreat = wps[-1].tool
+    open_pose = grasp_pose(open_n, open_m)
+    wps += [at("lift", retreat, h_transit),
+            at("above-pre-grasp", open_pose, h_transit, fingers=opened),
+            at("pre-grasp", open_pose, h_push, fingers=opened)]
+    closed = grasp_pose(grasp.finger_n, grasp.finger_m)
+    wps.append(Waypoint("grasp", math.nan, math.nan, h_push, closed, grasp.finger_n,
+                        grasp.finger_m))
+    segments = check_segments(tuple(wps), r, worlds, final_outline, clearance=gap,
+                              part_height=h_part, step=max(gap / 4, 1e-6 * size))
+    for seg in segments:
+        if not seg.clear:
+            raise InputError("clearance", gap,
+                             f"a path whose {seg.start} -> {seg.end} segment keeps the "
+                             f"fingers that far from the part (they come within "
+                             f"{seg.horizontal:.3g} of its {seg.obstacle} at height "
+                             f"{seg.lowest:.3g})")
     profile: list[tuple[float, float, float]] = []
     if wiggle is not None:
         duration = times[2]
@@ -573,17 +845,66 @@ def robot_path(plan: PushPlan, part: Part, *, speed: float = 10.0,
                                                        * _SAMPLES_PER_PERIOD) + 1)))
         for t in np.linspace(0.0, duration, count):
             profile.append((float(t), float(s_approach + v_speed * t), height(float(t))))
-    return RobotPath(
+    result = RobotPath(
         part_name=plan.part_name, corner_index=plan.corner_index, m_facet=m_facet,
         n_facet=n_facet, push_direction=psi, gamma=gamma, finger_radius=r, speed=v_speed,
         wiggle=wiggle, clearance=gap, earliest_contact=earliest, first_finger=first_finger,
         first_contact=_pt(hit.point[k]), first_edge=first_edge, start_pose=plan.pose,
         final_pose=plan.final_pose, waypoints=tuple(wps), profile=tuple(profile),
-        grasp=grasp, warnings=tuple(warnings))
+        grasp=grasp, warnings=tuple(warnings), status=plan.status.value,
+        plan_warnings=plan.warnings, tool_name=tool_name, part_height=h_part,
+        part_height_assumed=height_assumed, push_height=h_push, approach_height=h_approach,
+        transit_height=h_transit, segments=segments, workspace=workspace)
+    if workspace is not None:
+        check_workspace(result, workspace)
+    return result
+
+
+def check_workspace(path: RobotPath, workspace: tuple[tuple[float, float],
+                                                      tuple[float, float],
+                                                      tuple[float, float]]) -> None:
+    """Every finger of every waypoint and profile sample inside the box ``workspace``."""
+    box = np.asarray(workspace, dtype=float)
+    if box.shape != (3, 2) or not np.all(np.isfinite(box)) or np.any(box[:, 0] >= box[:, 1]):
+        raise InputError("workspace", workspace,
+                         "three ranges (x0 < x1, y0 < y1, z0 < z1)")
+    points = [(w.name, f, w.z) for w in path.waypoints for f in (w.finger_n, w.finger_m)]
+    if path.profile:
+        a = path.waypoint("approach")
+        v = unit(path.push_direction)
+        for i, (_, s, z) in enumerate(path.profile):
+            for f in (a.finger_n, a.finger_m):
+                p = np.asarray(f) + (s - a.travel) * v
+                points.append((f"profile sample {i}", _pt(p), z))
+    for name, (x, y), z in points:
+        for axis, value, (lo, hi) in zip("xyz", (x, y, z), box, strict=True):
+            if not lo <= value <= hi:
+                raise InputError("workspace", f"{axis}0,{axis}1 = {lo:g},{hi:g}",
+                                 f"a box that holds the {name} finger ({axis} = {value:.6g})")
 
 
 def _pose_json(p: Pose) -> dict[str, float]:
     return {"x_mm": p.x, "y_mm": p.y, "theta_deg": math.degrees(p.theta)}
+
+
+def quaternion(theta: float) -> tuple[float, float, float, float]:
+    """The unit quaternion (x, y, z, w) of a turn by ``theta`` about the z axis."""
+    return (0.0, 0.0, math.sin(theta / 2), math.cos(theta / 2))
+
+
+def _pose3d(w: Waypoint) -> dict[str, float]:
+    qx, qy, qz, qw = quaternion(w.tool.theta)
+    return {"x_mm": w.tool.x, "y_mm": w.tool.y, "z_mm": w.z, "qx": qx, "qy": qy, "qz": qz,
+            "qw": qw}
+
+
+def path_header(path: RobotPath) -> dict[str, Any]:
+    """What a path file is for: the part, the tool, the plan's status and warnings, and the
+    version of pushplan that wrote it."""
+    from . import __version__
+
+    return {"pushplan_version": __version__, "part": path.part_name, "tool": path.tool_name,
+            "status": path.status, "plan_warnings": list(path.plan_warnings)}
 
 
 def _nan_none(x: float) -> float | None:
@@ -597,7 +918,10 @@ def path_to_json(path: RobotPath) -> dict[str, Any]:
     w = path.wiggle
     out: dict[str, Any] = _plain({
         "schema_version": path.schema_version,
-        "frame": "world; tool poses are the tool file's frame (fingers at gamma = 0)",
+        "header": path_header(path),
+        "frame": "world; tool poses are the tool file's frame (fingers at gamma = 0); z is "
+                 "the finger tips' height above the support; quaternions (x, y, z, w) turn "
+                 "about the world's z axis",
         "part": path.part_name,
         "corner_index": path.corner_index,
         "m_facet": list(path.m_facet),
@@ -615,10 +939,18 @@ def path_to_json(path: RobotPath) -> dict[str, Any]:
         "earliest_contact_travel_mm": path.earliest_contact,
         "first_contact": {"finger": path.first_finger, "point_mm": list(path.first_contact),
                           "edge": list(path.first_edge)},
+        "heights_mm": {"part": path.part_height, "part_assumed": path.part_height_assumed,
+                       "push": path.push_height, "approach": path.approach_height,
+                       "transit": path.transit_height},
+        "workspace_mm": None if path.workspace is None else [list(r) for r in path.workspace],
         "waypoints": [{
             "name": p.name, "t_s": _nan_none(p.time), "travel_mm": _nan_none(p.travel),
-            "z_mm": p.z, "tool": _pose_json(p.tool), "finger_n_mm": list(p.finger_n),
+            "z_mm": p.z, "tool": _pose_json(p.tool), "pose": _pose3d(p),
+            "finger_n_mm": list(p.finger_n),
             "finger_m_mm": list(p.finger_m), "opening_mm": p.opening} for p in path.waypoints],
+        "segments": [{"from": c.start, "to": c.end, "obstacle": c.obstacle,
+                      "horizontal_clearance_mm": c.horizontal, "lowest_z_mm": c.lowest,
+                      "contact": c.contact, "clear": c.clear} for c in path.segments],
         "profile": [{"t_s": t, "travel_mm": s, "z_mm": z} for t, s, z in path.profile],
         "grasp": {
             "axis_deg": deg(g.axis), "centre_mm": list(g.centre),
@@ -635,17 +967,25 @@ def path_to_json(path: RobotPath) -> dict[str, Any]:
 
 #: The CSV columns, in order.
 CSV_COLUMNS = ("kind", "name", "t_s", "travel_mm", "z_mm", "tool_x_mm", "tool_y_mm",
-               "tool_theta_deg", "finger_n_x_mm", "finger_n_y_mm", "finger_m_x_mm",
-               "finger_m_y_mm", "opening_mm")
+               "tool_theta_deg", "qx", "qy", "qz", "qw", "finger_n_x_mm", "finger_n_y_mm",
+               "finger_m_x_mm", "finger_m_y_mm", "opening_mm")
 
 
 def path_to_csv(path: RobotPath) -> str:
-    """The path as CSV with a header (:data:`CSV_COLUMNS`): the waypoints, then the profile.
+    """The path as CSV: ``#`` comment lines naming the part, the tool, the plan's status and
+    the pushplan version (:func:`path_header`), then a header row (:data:`CSV_COLUMNS`), the
+    waypoints and the profile.
 
     Profile rows (``kind`` = ``profile``) give the tool's pose and height at each sample of
     the wiggle profile; empty cells are values that do not apply (the grasp's time).
     """
     buf = io.StringIO()
+    head = path_header(path)
+    buf.write(f"# pushplan {head['pushplan_version']} robot path; part: {head['part']}; "
+              f"tool: {head['tool'] or '-'}; status: {head['status']}\n")
+    for w in head["plan_warnings"]:
+        buf.write("# plan warning: " + " ".join(str(w).split()) + "\n")
+    buf.write("# world frame, mm, degrees, seconds; z: finger tips above the support\n")
     out = csv.writer(buf, lineterminator="\n")
     out.writerow(CSV_COLUMNS)
 
@@ -654,7 +994,8 @@ def path_to_csv(path: RobotPath) -> str:
 
     def row(kind: str, w: Waypoint) -> list[str]:
         return [kind, w.name, num(w.time), num(w.travel), num(w.z), num(w.tool.x),
-                num(w.tool.y), num(math.degrees(w.tool.theta)), num(w.finger_n[0]),
+                num(w.tool.y), num(math.degrees(w.tool.theta)),
+                *(f"{q:.9f}" for q in quaternion(w.tool.theta)), num(w.finger_n[0]),
                 num(w.finger_n[1]), num(w.finger_m[0]), num(w.finger_m[1]), num(w.opening)]
 
     for w in path.waypoints:

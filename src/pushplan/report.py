@@ -229,20 +229,25 @@ def _figures_section(plan: PushPlan, images: Callable[[str], bytes],
     return Section("figures", f"Figures for corner {plan.corner_index}", "".join(parts))
 
 
-def _path_section(plan: PushPlan, part: Part) -> Section:
-    """The robot's waypoints (:func:`pushplan.path.robot_path` at its defaults)."""
+def _path_section(plan: PushPlan, part: Part, options: dict[str, Any]) -> Section:
+    """The robot's waypoints (:func:`pushplan.path.robot_path` with ``options``)."""
     from .path import robot_path
 
+    if not plan.ok:
+        return Section("path", "The robot path",
+                       '<p class="note">No robot path: the plan is '
+                       f'{_e(plan.status.value)} (<code>pushplan plan ... --path FILE '
+                       "--force-path</code> writes one anyway).</p>")
     try:
-        path = robot_path(plan, part)
+        path = robot_path(plan, part, **options)
     except InputError as exc:
         return Section("path", "The robot path",
                        f'<p class="note">No robot path for this plan: {_e(exc)}.</p>')
-    head = ("waypoint", "t [s]", "tool x, y [mm]", "tool θ", "finger N [mm]",
+    head = ("waypoint", "t [s]", "tool x, y [mm]", "z [mm]", "tool θ", "finger N [mm]",
             "finger M [mm]", "opening [mm]")
     rows = ["<table><tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr>"]
     for w in path.waypoints:
-        cells = (w.name, _f(w.time), f"{_f(w.tool.x, 1)}, {_f(w.tool.y, 1)}",
+        cells = (w.name, _f(w.time), f"{_f(w.tool.x, 1)}, {_f(w.tool.y, 1)}", _f(w.z, 1),
                  _deg(w.tool.theta, 1), f"{_f(w.finger_n[0], 1)}, {_f(w.finger_n[1], 1)}",
                  f"{_f(w.finger_m[0], 1)}, {_f(w.finger_m[1], 1)}", _f(w.opening, 1))
         rows.append("<tr>" + "".join(f"<td>{_e(c)}</td>" if k == 0 else
@@ -253,7 +258,11 @@ def _path_section(plan: PushPlan, part: Part) -> Section:
     warn = "".join(f'<div class="warning">{_e(w)}</div>' for w in path.warnings)
     body = ("".join(rows) + warn
             + f'<p class="note">World frame; the tool pose is that of the tool file\'s frame '
-              f"(fingers at γ = 0). The approach leaves {_f(path.clearance, 0)} mm of travel "
+              f"(fingers at γ = 0); z is the finger tips' height above the support (part "
+              f"{_f(path.part_height, 1)} mm{' assumed' if path.part_height_assumed else ''}"
+              f", transit {_f(path.transit_height, 1)} mm: the tool turns only there, and "
+              f"every move off the push keeps {_f(path.clearance, 1)} mm from the part). "
+              f"The approach leaves {_f(path.clearance, 0)} mm of travel "
               f"before the earliest contact any pose of the uncertainty set allows; finger "
               f"{_e(path.first_finger)} touches first at the nominal pose. Times at "
               f"{_f(path.speed, 0)} mm/s. The grasp closes on a line through the centre of "
@@ -411,7 +420,8 @@ def _simulation_section(plan: PushPlan, part: Part, tool: Tool, trials: int, see
 
 
 def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "tool",
-                trials: int = 200, seed: int = 0, mujoco_trials: int = 20) -> str:
+                trials: int = 200, seed: int = 0, mujoco_trials: int = 20,
+                path_options: dict[str, Any] | None = None) -> str:
     """The report page for ``plan`` of ``part`` with ``tool`` (at γ = 0) as one HTML string.
 
     Parameters
@@ -427,6 +437,8 @@ def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "too
         Seed of the Monte Carlo sampling.
     mujoco_trials : int
         Monte Carlo pushes in MuJoCo where it is installed (0: none).
+    path_options : dict, optional
+        Keywords of :func:`pushplan.path.robot_path` (speed, clearance, heights, wiggle).
     """
     from . import __version__
     from .plotting import figure_png, plan_figures, plot_part, plot_tool, pyplot
@@ -447,7 +459,7 @@ def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "too
     sim, sim_pngs = _simulation_section(plan, part, tool, trials, seed, mujoco_trials)
     pngs.update(sim_pngs)
     sections = [_part_section(plan, part, tool, tool_name, pngs.__getitem__),
-                _plan_section(plan), _path_section(plan, part),
+                _plan_section(plan), _path_section(plan, part, path_options or {}),
                 _figures_section(plan, pngs.__getitem__, [(
                     "fig11-friction", "Fig. 11 friction cones",
                     f"Fig. 11 for corner {plan.corner_index} at μ_c = {plan.mu_contact:g}: the "

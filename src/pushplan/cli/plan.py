@@ -14,7 +14,9 @@ from ..output import check_output_path
 from ..planning import PushPlan, plan_push, plan_to_json
 from ._common import emit, fmt, parse_count, parse_number, parse_numbers
 
-__all__ = ["register", "run", "add_plan_arguments", "plan_from_args"]
+__all__ = ["register", "run", "add_plan_arguments", "add_path_arguments", "plan_from_args",
+           "path_options_from_args",
+           "exit_status"]
 
 
 def add_plan_arguments(p: argparse.ArgumentParser) -> None:
@@ -43,21 +45,28 @@ def add_plan_arguments(p: argparse.ArgumentParser) -> None:
                    help="skip the check of the plan in the simulator")
 
 
-def register(sub: Any) -> None:
-    p = sub.add_parser(
-        "plan", help="plan a push for a part file under pose uncertainty",
-        description="Choose the corner, the tool rotation γ (eq. 16), the push direction ψ and "
-                    "the tool's start so that the whole pose uncertainty lies inside the "
-                    "stage-2 capture region (eqs. 2-7, Fig. 4). mm and degrees.")
-    add_plan_arguments(p)
-    p.add_argument("--plot", metavar="DIR",
-                   help="draw Fig. 4, the world-frame push and Fig. 8 into DIR")
-    p.add_argument("--path", metavar="FILE.json|FILE.csv",
-                   help="write the robot's path (waypoints in the world, the grasp) to FILE")
+def add_path_arguments(p: argparse.ArgumentParser) -> None:
+    """The robot path's and the push distance's options (shared with ``pushplan report``)."""
     p.add_argument("--speed-mm-s", metavar="V", default="10",
                    help="push speed for the path's times, mm/s (default 10)")
-    p.add_argument("--clearance-mm", metavar="C", default="10",
-                   help="the path's approach, retreat and pre-grasp clearance, mm (default 10)")
+    p.add_argument("--clearance-mm", metavar="C",
+                   help="the path's approach, retreat and pre-grasp clearance, and the least "
+                        "distance of the fingers from the part off the push, mm (default: a "
+                        "tenth of the part's size)")
+    p.add_argument("--part-height-mm", metavar="H",
+                   help="the part's height above the support, mm (default: a quarter of its "
+                        "size, stated in the path as assumed)")
+    p.add_argument("--push-height-mm", metavar="Z",
+                   help="the finger tips' height during the push, mm (default: the wiggle "
+                        "amplitude, else 0)")
+    p.add_argument("--approach-height-mm", metavar="Z",
+                   help="the height from which the tool comes down at the approach and the "
+                        "pre-grasp, mm (default: part height + clearance)")
+    p.add_argument("--transit-height-mm", metavar="Z",
+                   help="the height of the moves between the push and the grasp, where the "
+                        "tool turns, mm (default: part height + 2 clearance)")
+    p.add_argument("--workspace-mm", metavar="X0,X1,Y0,Y1,Z0,Z1",
+                   help="the robot's workspace: every finger of the path must stay inside")
     p.add_argument("--wiggle-amplitude-mm", metavar="A",
                    help="wiggle the fingers vertically during the push (with "
                         "--wiggle-frequency-hz): the path's height profile")
@@ -68,6 +77,24 @@ def register(sub: Any) -> None:
                         "and 5 mm")
     p.add_argument("--distance-trials", metavar="N", default="200",
                    help="pushes for --simulate-distance (default 200)")
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "plan", help="plan a push for a part file under pose uncertainty",
+        description="Choose the corner, the tool rotation γ (eq. 16), the push direction ψ and "
+                    "the tool's start so that the whole pose uncertainty lies inside the "
+                    "stage-2 capture region (eqs. 2-7, Fig. 4). mm and degrees.")
+    add_plan_arguments(p)
+    add_path_arguments(p)
+    p.add_argument("--plot", metavar="DIR",
+                   help="draw Fig. 4, the world-frame push and Fig. 8 into DIR")
+    p.add_argument("--path", metavar="FILE.json|FILE.csv",
+                   help="write the robot's path (waypoints in the world, the grasp) to FILE; "
+                        "only for an ok plan")
+    p.add_argument("--force-path", action="store_true",
+                   help="write --path even for a no-plan (its header carries the status "
+                        "and the warnings)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("-o", "--output", metavar="FILE", help="write the output to FILE")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
@@ -134,10 +161,22 @@ def _verified_line(plan: PushPlan) -> str:
             f"{worst} deg; {', '.join(v.pressure_models)})")
 
 
-def _path_options(args: argparse.Namespace) -> dict[str, Any] | None:
+#: The path's options and the keyword of :func:`pushplan.path.robot_path` each sets.
+_HEIGHTS = (("--part-height-mm", "part_height"), ("--push-height-mm", "push_height"),
+            ("--approach-height-mm", "approach_height"),
+            ("--transit-height-mm", "transit_height"))
+
+
+#: :func:`pushplan.path.robot_path`'s fields and the options that set them.
+_PATH_FIELDS = {"clearance": "--clearance-mm", "speed": "--speed-mm-s",
+                "workspace": "--workspace-mm",
+                **{key: option for option, key in _HEIGHTS}}
+
+
+def path_options_from_args(args: argparse.Namespace) -> dict[str, Any] | None:
     """The --path options checked before planning (None without --path)."""
     wig = (args.wiggle_amplitude_mm, args.wiggle_frequency_hz)
-    if args.path is None:
+    if getattr(args, "path", None) is None and not getattr(args, "report_path", False):
         if any(w is not None for w in wig):
             given = "--wiggle-amplitude-mm" if wig[0] is not None else "--wiggle-frequency-hz"
             raise InputError(given, wig[0] if wig[0] is not None else wig[1],
@@ -147,15 +186,31 @@ def _path_options(args: argparse.Namespace) -> dict[str, Any] | None:
     from ..path import PATH_FORMATS
     from ..sim.scene import Wiggle
 
-    if Path(args.path).suffix.lower() not in PATH_FORMATS:
-        raise InputError("--path", args.path, "a file name ending in .json or .csv")
-    check_output_path(args.path, force=args.force, field="--path")
+    if getattr(args, "path", None) is not None:
+        if Path(args.path).suffix.lower() not in PATH_FORMATS:
+            raise InputError("--path", args.path, "a file name ending in .json or .csv")
+        check_output_path(args.path, force=args.force, field="--path")
     speed = parse_number("--speed-mm-s", args.speed_mm_s)
     if speed <= 0:
         raise InputError("--speed-mm-s", args.speed_mm_s, "a speed > 0")
-    clearance = parse_number("--clearance-mm", args.clearance_mm)
-    if clearance <= 0:
-        raise InputError("--clearance-mm", args.clearance_mm, "a clearance > 0")
+    clearance = None
+    if args.clearance_mm is not None:
+        clearance = parse_number("--clearance-mm", args.clearance_mm)
+        if clearance <= 0:
+            raise InputError("--clearance-mm", args.clearance_mm, "a clearance > 0")
+    heights: dict[str, Any] = {}
+    for option, key in _HEIGHTS:
+        value = getattr(args, option[2:].replace("-", "_"))
+        if value is not None:
+            heights[key] = parse_number(option, value)
+            if heights[key] < 0:
+                raise InputError(option, value, "a height >= 0 (above the support)")
+    if args.workspace_mm is not None:
+        b = parse_numbers("--workspace-mm", args.workspace_mm, 6, "x0,x1,y0,y1,z0,z1")
+        if not (b[0] < b[1] and b[2] < b[3] and b[4] < b[5]):
+            raise InputError("--workspace-mm", args.workspace_mm,
+                             "x0 < x1, y0 < y1 and z0 < z1")
+        heights["workspace"] = ((b[0], b[1]), (b[2], b[3]), (b[4], b[5]))
     wiggle = None
     if any(w is not None for w in wig):
         if wig[0] is None or wig[1] is None:
@@ -169,7 +224,7 @@ def _path_options(args: argparse.Namespace) -> dict[str, Any] | None:
         if freq <= 0:
             raise InputError("--wiggle-frequency-hz", wig[1], "a frequency > 0")
         wiggle = Wiggle(amp, freq)
-    return {"speed": speed, "clearance": clearance, "wiggle": wiggle}
+    return {"speed": speed, "clearance": clearance, "wiggle": wiggle, **heights}
 
 
 def load_part_and_tool(args: argparse.Namespace) -> tuple[Any, Any, float, int | None]:
@@ -272,7 +327,7 @@ def run(args: argparse.Namespace) -> int:
 
     def check() -> None:
         nonlocal path_options
-        path_options = _path_options(args)
+        path_options = path_options_from_args(args)
 
     trials = 0
     if args.simulate_distance:
@@ -290,18 +345,35 @@ def run(args: argparse.Namespace) -> int:
     data = plan_to_json(plan)
     data.update(extra)
     data["friction_interval_deg"] = _rest_interval(plan, spec.part)
-    emit(args, data, _table(plan))
-    if path_options is not None:
-        from ..path import robot_path, write_path
+    robot = None
+    if path_options is not None and (plan.ok or args.force_path):
+        from ..path import robot_path
 
-        robot = robot_path(plan, spec.part, **path_options)
+        try:
+            robot = robot_path(plan, spec.part, tool_name=tool.name, **path_options)
+        except InputError as exc:  # name the option the user gave
+            option = _PATH_FIELDS.get(exc.field, exc.field)
+            raise InputError(option, exc.value, exc.expected) from None
+    emit(args, data, _table(plan))
+    if robot is not None:
+        from ..path import write_path
+
         write_path(robot, args.path, force=args.force)
         if not args.json:
             sys.stderr.write(f"path: {args.path}\n")
+    elif path_options is not None and not args.json:
+        sys.stderr.write(f"no path written to {args.path}: the plan is {plan.status.value} "
+                         "(--force-path writes it anyway)\n")
     if args.plot:
         from ..plotting import save_plan_figures
 
         paths = save_plan_figures(plan, spec.part, tool.tool, args.plot, force=args.force)
         if not args.json:
             sys.stderr.write("plots: " + ", ".join(str(p) for p in paths) + "\n")
-    return 0
+    return exit_status(plan)
+
+
+def exit_status(plan: PushPlan) -> int:
+    """The commands' exit status for a plan: 0 for ``ok``, 1 for ``no-plan`` (the outputs
+    are written either way; 2 is bad input)."""
+    return 0 if plan.ok else 1

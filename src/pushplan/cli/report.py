@@ -7,7 +7,13 @@ import sys
 from typing import Any
 
 from ._common import MAX_SEED, MAX_TRIALS, parse_count
-from .plan import add_plan_arguments, plan_from_args
+from .plan import (
+    add_path_arguments,
+    add_plan_arguments,
+    exit_status,
+    path_options_from_args,
+    plan_from_args,
+)
 
 __all__ = ["register", "run"]
 
@@ -20,6 +26,8 @@ def register(sub: Any) -> None:
                     "chosen corner, the Monte Carlo results of the simulators and the plan as "
                     "JSON to download. The page needs no network.")
     add_plan_arguments(p)
+    add_path_arguments(p)
+    p.set_defaults(report_path=True)
     p.add_argument("-o", "--output", metavar="FILE", default="report.html",
                    help="the HTML file to write (default report.html)")
     p.add_argument("--trials", metavar="N", default="200",
@@ -42,12 +50,20 @@ def run(args: argparse.Namespace) -> int:
     seed = parse_count("--seed", args.seed, 0, MAX_SEED)
     mujoco_trials = parse_count("--mujoco-trials", args.mujoco_trials, 0, MAX_TRIALS)
 
+    path_options: dict[str, Any] = {}
+
     def check() -> None:
         check_output_path(args.output, force=args.force, field="--output")
+        path_options.update(path_options_from_args(args) or {})
 
     spec, tool, plan = plan_from_args(args, check=check)
+    if args.simulate_distance:
+        from ..sim.plan_scene import simulated_push_distance
+
+        dtrials = parse_count("--distance-trials", args.distance_trials, 1, 100_000)
+        plan, _ = simulated_push_distance(plan, spec.part, trials=dtrials)
     text = report_html(plan, spec.part, tool.tool, tool_name=tool.name, trials=trials,
-                       seed=seed, mujoco_trials=mujoco_trials)
+                       seed=seed, mujoco_trials=mujoco_trials, path_options=path_options)
     write_report(text, args.output, force=args.force)
     sys.stdout.write(f"{args.output}\n")
-    return 0
+    return exit_status(plan)

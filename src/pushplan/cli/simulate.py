@@ -12,7 +12,7 @@ import math
 from typing import Any
 
 from ._common import MAX_SEED, MAX_TRIALS, emit, fmt, parse_count
-from .plan import add_plan_arguments, plan_from_args
+from .plan import add_plan_arguments, exit_status, plan_from_args
 
 __all__ = ["register"]
 
@@ -88,9 +88,11 @@ def run_simulate(args: argparse.Namespace) -> int:
     data["predicted_theta_deg"] = math.degrees(plan.final_pose.theta)
     data["pressure"] = args.pressure
     data["wiggle"] = bool(args.wiggle)
+    data.update(_plan_status(plan))
     t = data["theta_final_deg"]
     d = data["push_distance_mm"]
-    table = (f"trials                 {trials}\n"
+    table = (f"plan status            {_status_line(plan)}\n"
+             f"trials                 {trials}\n"
              f"success rate           {fmt(r.success_rate)}\n"
              f"predicted orientation  {fmt(data['predicted_theta_deg'])} deg\n"
              f"final orientation      mean {fmt(t['mean'])}, min {fmt(t['min'])}, "
@@ -99,7 +101,19 @@ def run_simulate(args: argparse.Namespace) -> int:
              f"max {fmt(d['max'], 1)} mm (planned {fmt(plan.push_distance, 1)})\n"
              f"part entropy removed   {fmt(r.entropy_bits, 1)} bits\n")
     emit(args, data, table)
-    return 0
+    return exit_status(plan)
+
+
+def _plan_status(plan: Any) -> dict[str, Any]:
+    """The status of the plan that was simulated, for the JSON output."""
+    return {"plan_status": plan.status.value, "plan_warnings": list(plan.warnings)}
+
+
+def _status_line(plan: Any) -> str:
+    if plan.ok:
+        return "ok"
+    return (f"{plan.status.value}: the planner does not promise this push (simulated all "
+            "the same; exit status 1)")
 
 
 def run_validate(args: argparse.Namespace) -> int:
@@ -130,7 +144,7 @@ def run_validate(args: argparse.Namespace) -> int:
     }
     data: dict[str, Any] = {"predicted_theta_deg": math.degrees(plan.final_pose.theta),
             "theta_f_deg": math.degrees(plan.theta_f),
-            "quasistatic": mc_json(own), "mujoco": mj}
+            "quasistatic": mc_json(own), "mujoco": mj, **_plan_status(plan)}
     q: dict[str, Any] = data["quasistatic"]
     m = mj
     rows = [("", "analytic", "quasistatic", "mujoco"),
@@ -142,6 +156,7 @@ def run_validate(args: argparse.Namespace) -> int:
             ("success rate", "-", fmt(q["success_rate"]), fmt(m["success_rate"])),
             ("push distance max [mm]", fmt(plan.push_distance, 1),
              fmt(q["push_distance_mm"]["max"], 1), fmt(m["push_distance_mm"]["max"], 1))]
-    table = "".join(f"{a:<24}{b:>12}{c:>14}{d:>12}\n" for a, b, c, d in rows)
+    table = f"plan status             {_status_line(plan)}\n"
+    table += "".join(f"{a:<24}{b:>12}{c:>14}{d:>12}\n" for a, b, c, d in rows)
     emit(args, data, table)
-    return 0
+    return exit_status(plan)
