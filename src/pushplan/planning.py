@@ -85,6 +85,8 @@ __all__ = [
     "Verification",
     "plan_push",
     "push_distance_bound",
+    "FinalOrientation",
+    "final_orientation",
     "stage2_distance",
     "check_uncertainty",
     "plan_to_json",
@@ -166,6 +168,9 @@ class Verification:
     tolerance : float
         The deviation a push may have and still count as planned.
     seed : int
+    settle_max : float
+        The longest travel from the plan's start after which a push had settled (NaN when
+        one had not).
     """
 
     pushes: int
@@ -174,6 +179,7 @@ class Verification:
     pressure_models: tuple[str, ...]
     tolerance: float
     seed: int
+    settle_max: float = math.nan
 
     @property
     def passed(self) -> bool:
@@ -292,11 +298,29 @@ class PushPlan:
     push_distance_bound: float = math.nan
     pressure_models: tuple[str, ...] = ()
     verified: Verification | None = None
+    push_distance_source: str = "bound"
     schema_version: int = SCHEMA_VERSION
 
     @property
     def ok(self) -> bool:
         return self.status is PlanStatus.OK
+
+    def with_push_distance(self, distance: float, source: str) -> PushPlan:
+        """The plan pushing ``distance`` instead (``source`` says where it comes from): the
+        path's end and the predicted final pose move along ψ with the tool (at rest the
+        part goes with the fingers)."""
+        d = check_finite("push_distance", distance)
+        if d <= 0:
+            raise InputError("push_distance", distance, "a push distance > 0")
+        v = unit(self.psi)
+        shift = (d - self.push_distance) * v
+        fp = self.final_pose
+        end = np.asarray(self.path_start) + d * v
+        from dataclasses import replace
+
+        return replace(self, push_distance=d, path_end=(float(end[0]), float(end[1])),
+                       final_pose=Pose(fp.x + float(shift[0]), fp.y + float(shift[1]),
+                                       fp.theta), push_distance_source=source)
 
     @property
     def tool_end(self) -> Pose:
@@ -1048,6 +1072,8 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
                                        spread.status is SpreadStatus.TOO_WIDE) else c.tier,
             "tier_scales": c.tier_scales, "push_distance_bound": bound,
             "pressure_models": c.cset.pressure_models if c.cset is not None else (),
+            "push_distance_source": "capture-set" if c.cset is not None and
+            math.isfinite(distance) and distance != bound else "bound",
         }
         return fields
 
@@ -1086,6 +1112,67 @@ def _set_distance(cset: CaptureSet, pc: PartCorner, samples: FloatArray, th: Flo
 
 def _finite(x: float) -> float | None:
     return x if math.isfinite(x) else None
+
+
+@dataclass(frozen=True)
+class FinalOrientation:
+    """The part's predicted final orientation in the world, with the interval it may end in.
+
+    Attributes
+    ----------
+    theta : float
+        The plan's prediction (frictionless fingers: ϑ_f of eqs. 13–15), world radians.
+    interval : (float, float)
+        Where the part may come to rest: with finger friction (μ_c > 0) and no wiggle,
+        eq. 17's rest interval (Fig. 11) around ϑ_f; else (θ, θ). NaN without a plan.
+    basis : str
+        ``frictionless`` or ``finger friction (eq. 17)``.
+    """
+
+    theta: float
+    interval: tuple[float, float]
+    basis: str
+
+    def to_json(self) -> dict[str, Any]:
+        """In degrees, as every command writes it."""
+        deg = math.degrees
+        return {"predicted_deg": _finite(deg(self.theta)),
+                "interval_deg": [_finite(deg(self.interval[0])), _finite(deg(self.interval[1]))],
+                "basis": self.basis}
+
+    def describe(self) -> str:
+        """One sentence fragment, the same in every output: ``0.0 deg`` or ``between -6.4
+        and 0.0 deg (finger friction (eq. 17); 0.0 deg frictionless)``."""
+        deg = math.degrees
+        if not math.isfinite(self.theta):
+            return "-"
+        lo, hi = self.interval
+        if not (math.isfinite(lo) and math.isfinite(hi)) or abs(hi - lo) < math.radians(0.05):
+            return f"{deg(self.theta):.1f} deg"
+        return (f"between {deg(lo):.1f} and {deg(hi):.1f} deg ({self.basis}; "
+                f"{deg(self.theta):.1f} deg frictionless)")
+
+
+def final_orientation(plan: PushPlan, part: Part, *, wiggle: bool = False) -> FinalOrientation:
+    """The plan's final orientation with its rest interval (eq. 17, Fig. 11).
+
+    With finger friction the part stops wherever friction can hold it, anywhere in the
+    rest interval of :func:`~pushplan.mechanics.friction.friction_ambiguity` about ϑ_f;
+    wiggling the fingers (``wiggle``) removes that (§II-C), so the interval closes to ϑ_f.
+    The interval is in G; in the world it is shifted by the plan's θ_final − ϑ_f.
+    """
+    theta = plan.final_pose.theta
+    if not math.isfinite(plan.theta_f):
+        return FinalOrientation(math.nan, (math.nan, math.nan), "no plan")
+    if plan.mu_contact <= 0 or wiggle:
+        return FinalOrientation(theta, (theta, theta), "frictionless")
+    from .mechanics.friction import friction_ambiguity
+
+    pc = part.corner(plan.corner_index, finger_radius=plan.finger_radius, source=True)
+    amb = friction_ambiguity(pc.corner, Tool(plan.finger_n, plan.finger_m), plan.mu_contact)
+    shift = theta - plan.theta_f
+    lo, hi = (float(amb.interval[0]) + shift, float(amb.interval[1]) + shift)
+    return FinalOrientation(theta, (min(lo, theta), max(hi, theta)), "finger friction (eq. 17)")
 
 
 def plan_to_json(plan: PushPlan) -> dict[str, Any]:
@@ -1130,12 +1217,14 @@ def plan_to_json(plan: PushPlan) -> dict[str, Any]:
                                                    "theta_deg": deg(plan.uncertainty[2] * sc)}}
                   for name, sc in plan.tier_scales},
         "push_distance_bound_mm": _finite(plan.push_distance_bound),
+        "push_distance_source": plan.push_distance_source,
         "pressure_models": list(plan.pressure_models),
         "verified": None if plan.verified is None else {
             "pushes": plan.verified.pushes, "succeeded": plan.verified.succeeded,
             "worst_error_deg": _finite(deg(plan.verified.worst_error)),
             "pressure_models": list(plan.verified.pressure_models),
-            "tolerance_deg": deg(plan.verified.tolerance), "seed": plan.verified.seed},
+            "tolerance_deg": deg(plan.verified.tolerance), "seed": plan.verified.seed,
+            "settle_max_mm": _finite(plan.verified.settle_max)},
         "corners": [
             {"corner_index": r.corner_index, "alpha_deg": deg(r.alpha), "status": r.status,
              "scale": r.scale, "margin": _finite(r.margin), "gamma_deg": _finite(deg(r.gamma)),

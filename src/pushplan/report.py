@@ -157,19 +157,29 @@ def _badges(plan: PushPlan) -> str:
             f'<span class="badge {g}">{_e(plan.guarantee.value)}</span>')
 
 
-def _summary(plan: PushPlan) -> str:
+def _summary(plan: PushPlan, part: Part, results: Sequence[Any]) -> str:
+    """The headline: what the plan promises, where the part ends (with eq. 17's interval,
+    :func:`~pushplan.planning.final_orientation`) and what the simulations on this page
+    found (:meth:`~pushplan.sim.montecarlo.MonteCarloResult.describe`), in the words of
+    ``plan``, ``simulate`` and ``validate``."""
+    from .planning import final_orientation
+
     fp = plan.final_pose
+    ends = final_orientation(plan, part).describe()
     if plan.ok:
         s = (f"Push corner {plan.corner_index} with the tool turned by γ = "
              f"{_deg(plan.gamma, 1)}, moving along ψ = {_deg(plan.psi, 1)} for "
              f"{_f(plan.push_distance, 0)} mm: the part ends at ({_f(fp.x, 1)}, {_f(fp.y, 1)}) "
-             f"mm, {_deg(fp.theta, 1)}, from anywhere in the uncertainty set (it fits "
+             f"mm, {ends}, from anywhere in the uncertainty set (it fits "
              f"{_f(plan.scale)} times).")
     else:
         tx, ty, tt = plan.tolerated
-        s = (f"No push holds the whole uncertainty set. The best, corner {plan.corner_index}, "
-             f"tolerates ±{_f(tx)} mm, ±{_f(ty)} mm, ±{_deg(tt)} (scale {_f(plan.scale)}).")
-    return f'<p class="lead">{_e(s)}</p>'
+        s = (f"No plan (exit status 1): the planner does not promise a push for the whole "
+             f"uncertainty set. The best, corner {plan.corner_index}, tolerates ±{_f(tx)} mm, "
+             f"±{_f(ty)} mm, ±{_deg(tt)} (scale {_f(plan.scale)}); pushed anyway, the part "
+             f"would end at {ends}.")
+    sims = " ".join(f"Simulated ({r.describe()})." for r in results)
+    return f'<p class="lead">{_e(s)}</p>' + (f'<p class="lead">{_e(sims)}</p>' if sims else "")
 
 
 def _part_section(plan: PushPlan, part: Part, tool: Tool, tool_name: str,
@@ -322,11 +332,11 @@ class EngineRuns:
 def own_monte_carlo(plan: PushPlan, part: Part, trials: int, seed: int) -> Any:
     """The plan's Monte Carlo in the own quasi-static simulator: start poses uniform on the
     uncertainty box, a random support pressure distribution per push (condition 4)."""
-    from .sim.montecarlo import monte_carlo
+    from .sim.montecarlo import DEFAULT_PRESSURE, monte_carlo
     from .sim.plan_scene import scene_from_plan
 
     return monte_carlo(scene_from_plan(plan, part), plan.uncertainty, trials=trials,
-                       seed=seed, pressure="random")
+                       seed=seed, pressure=DEFAULT_PRESSURE)
 
 
 def mujoco_monte_carlo(plan: PushPlan, part: Part, trials: int,
@@ -385,11 +395,12 @@ def _mujoco_available() -> bool:
 
 
 def _simulation_section(plan: PushPlan, part: Part, tool: Tool, trials: int, seed: int,
-                        mujoco_trials: int) -> tuple[Section, dict[str, bytes]]:
+                        mujoco_trials: int) -> tuple[Section, dict[str, bytes], list[Any]]:
     notes: list[str] = []
     if not math.isfinite(plan.push_distance):
         return Section("simulation", "Monte Carlo simulation",
-                       '<p class="note">No finite push distance: nothing to simulate.</p>'), {}
+                       '<p class="note">No finite push distance: nothing to simulate.</p>'), \
+            {}, []
     results = [own_monte_carlo(plan, part, trials, seed)]
     runs: list[EngineRuns] = []
     if mujoco_trials > 0 and _mujoco_available():
@@ -416,7 +427,7 @@ def _simulation_section(plan: PushPlan, part: Part, tool: Tool, trials: int, see
                         "MuJoCo's pushes: each push's final orientation against its start "
                         "(left) and the final position of the part's frame against the plan's "
                         "prediction (right).")
-    return Section("simulation", "Monte Carlo simulation", body), {}
+    return Section("simulation", "Monte Carlo simulation", body), {}, results
 
 
 def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "tool",
@@ -456,7 +467,8 @@ def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "too
     pngs = {k: figure_png(f) for k, f in figs.items()}
     if not isinstance(mujoco_trials, int) or mujoco_trials < 0:
         raise InputError("mujoco_trials", mujoco_trials, "a number of trials >= 0")
-    sim, sim_pngs = _simulation_section(plan, part, tool, trials, seed, mujoco_trials)
+    sim, sim_pngs, results = _simulation_section(plan, part, tool, trials, seed,
+                                                 mujoco_trials)
     pngs.update(sim_pngs)
     sections = [_part_section(plan, part, tool, tool_name, pngs.__getitem__),
                 _plan_section(plan), _path_section(plan, part, path_options or {}),
@@ -475,7 +487,7 @@ def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "too
             f'<meta name="viewport" content="width=device-width, initial-scale=1">'
             f"<title>{_e(title)}</title><style>{_CSS}</style></head><body>"
             f"<header><h1>Push plan for {_e(plan.part_name)}</h1>{_badges(plan)}"
-            f"{_summary(plan)}</header><nav>{nav}</nav>{body}"
+            f"{_summary(plan, part, results)}</header><nav>{nav}</nav>{body}"
             f"<footer>pushplan {_e(__version__)} · Balorda &amp; Bajd, Reducing positioning "
             "uncertainty of objects by robot pushing, IEEE Trans. Robotics and Automation, "
             "1994.</footer></body></html>\n")

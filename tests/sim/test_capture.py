@@ -77,14 +77,19 @@ def test_simulated_starts_hold_under_other_pressures(row5_set):
     assert np.abs(rest).max() <= 0.5
 
 
-def test_push_distance_settles_the_part():
-    # A plan placed in the capture set: every drawn start is within 0.1 deg of where a push
-    # twice as long leaves it.
+@pytest.mark.parametrize("paper_first, source", [(False, "capture-set"),
+                                                  (True, "verification")])
+def test_push_distance_settles_the_part(paper_first, source):
+    # A plan placed in the capture set, or the paper's plan shortened to what its checked
+    # pushes needed: every drawn start (not among the checked ones, and under a pressure
+    # outside the family) is within 0.1 deg of where a push twice as long leaves it.
     part = load_part(ROW5)
     tool = load_tool(TOOL).tool
     plan = plan_checked(part, tool, (0, 0, 0), (1.0, 1.0, math.radians(3.0)), target=0.0,
-                        resolution=COARSE, progress=False)
-    assert plan.status is PlanStatus.OK and plan.capture in ("guaranteed", "simulated")
+                        resolution=COARSE, progress=False, paper_first=paper_first)
+    tiers = ("analytic",) if paper_first else ("guaranteed", "simulated")
+    assert plan.status is PlanStatus.OK and plan.capture in tiers
+    assert plan.push_distance_source == source
     assert plan.verified is not None and plan.verified.passed
     assert plan.push_distance < plan.push_distance_bound
     rng = np.random.default_rng(11)

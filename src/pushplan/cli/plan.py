@@ -11,7 +11,7 @@ from typing import Any
 from ..errors import FileFormatError, InputError
 from ..mechanics.stage2 import check_friction
 from ..output import check_output_path
-from ..planning import PushPlan, plan_push, plan_to_json
+from ..planning import PushPlan, final_orientation, plan_push, plan_to_json
 from ._common import emit, fmt, parse_count, parse_number, parse_numbers
 
 __all__ = ["register", "run", "add_plan_arguments", "add_path_arguments", "plan_from_args",
@@ -37,6 +37,10 @@ def add_plan_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--analytic", action="store_true",
                    help="plan in the paper's stage-2 region only (eqs. 2-7): no capture sets, "
                         "no simulation; the push distance is the bound")
+    p.add_argument("--capture-sets", action="store_true",
+                   help="plan in the capture sets even where the paper's region holds the "
+                        "set and its check passes (the largest tolerated uncertainty; "
+                        "minutes of simulation on a first run)")
     p.add_argument("--resolution", metavar="MM,DEG", default="5,5",
                    help="grid spacing of the capture sets: mm, degrees (default 5,5)")
     p.add_argument("--no-cache", action="store_true",
@@ -74,7 +78,7 @@ def add_path_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--simulate-distance", action="store_true",
                    help="take the push distance from simulation: the worst settle distance "
                         "over --distance-trials pushes from the uncertainty set, plus 10 %% "
-                        "and 5 mm")
+                        "and a tenth of the part's radius")
     p.add_argument("--distance-trials", metavar="N", default="200",
                    help="pushes for --simulate-distance (default 200)")
 
@@ -101,7 +105,7 @@ def register(sub: Any) -> None:
     p.set_defaults(func=run)
 
 
-def _table(plan: PushPlan) -> str:
+def _table(plan: PushPlan, orientation: str) -> str:
     d = plan_to_json(plan)
     fp = d["final_pose"]
     tol = d["tolerated_uncertainty"]
@@ -118,6 +122,7 @@ def _table(plan: PushPlan) -> str:
         ("final orientation ϑ_f", f"{fmt(d['theta_f_deg'])} deg"),
         ("final pose", f"({fmt(fp['x_mm'])}, {fmt(fp['y_mm'])}) mm, "
                        f"{fmt(fp['theta_deg'])} deg"),
+        ("part ends at", orientation),
         ("lateral margin", f"{fmt(d['margin'] if d['margin'] is not None else math.nan)} mm"),
         ("uncertainty scale", f"{fmt(plan.scale, 2)} (tolerates ±{fmt(tol['x_mm'], 2)} mm, "
                               f"±{fmt(tol['y_mm'], 2)} mm, ±{fmt(tol['theta_deg'], 2)} deg)"),
@@ -141,10 +146,12 @@ def _table(plan: PushPlan) -> str:
 
 
 def _distance_source(plan: PushPlan) -> str:
-    if plan.capture in ("guaranteed", "simulated") and plan.pressure_models:
-        return (f"simulated settle distance + 10 %; bound "
-                f"{fmt(plan.push_distance_bound, 1)} mm")
-    return "bound"
+    """Where the push distance comes from (the table's wording of ``push_distance_source``)."""
+    bound = f"; bound {fmt(plan.push_distance_bound, 1)} mm"
+    return {"capture-set": "capture set's settle distances + 10 %" + bound,
+            "verification": "settle distances of the checked pushes + 10 %" + bound,
+            "monte-carlo": "simulated worst settle distance + 10 %" + bound,
+            }.get(plan.push_distance_source, "bound")
 
 
 def _capture_line(plan: PushPlan) -> str:
@@ -299,6 +306,7 @@ def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any,
                                 corner=corner, resolution=(dx, math.radians(dth)),
                                 cache=CaptureCache(enabled=not getattr(args, "no_cache", False)),
                                 verify=not getattr(args, "no_verify", False),
+                                paper_first=not getattr(args, "capture_sets", False),
                                 progress=False if getattr(args, "json", False) else None)
     except InputError as exc:
         if exc.field != "finger_radius":
@@ -308,18 +316,11 @@ def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any,
 
 
 def _rest_interval(plan: PushPlan, part: Any) -> list[float]:
-    """The orientations ϑ (degrees, in G) at which finger friction can hold the part at rest
-    (eq. 17, Fig. 11) for the planned corner; [ϑ_f, ϑ_f] without friction."""
-    if not math.isfinite(plan.theta_f):
-        return [math.nan, math.nan]
-    if plan.mu_contact <= 0:
-        return [math.degrees(plan.theta_f)] * 2
-    from ..mechanics.friction import friction_ambiguity
-    from ..tool import Tool
-
-    pc = part.corner(plan.corner_index, finger_radius=plan.finger_radius, source=True)
-    amb = friction_ambiguity(pc.corner, Tool(plan.finger_n, plan.finger_m), plan.mu_contact)
-    return [math.degrees(amb.interval[0]), math.degrees(amb.interval[1])]
+    """The rest interval (eq. 17, Fig. 11) in G, degrees: the world interval of
+    :func:`~pushplan.planning.final_orientation` less the plan's θ_final − ϑ_f."""
+    fo = final_orientation(plan, part)
+    shift = plan.final_pose.theta - plan.theta_f
+    return [math.degrees(fo.interval[0] - shift), math.degrees(fo.interval[1] - shift)]
 
 
 def run(args: argparse.Namespace) -> int:
@@ -333,18 +334,19 @@ def run(args: argparse.Namespace) -> int:
     if args.simulate_distance:
         trials = parse_count("--distance-trials", args.distance_trials, 1, 100_000)
     spec, tool, plan = plan_from_args(args, check=check)
-    extra: dict[str, Any] = {"push_distance_source": "capture-set" if plan.capture in (
-        "guaranteed", "simulated") and plan.pressure_models else "bound"}
+    extra: dict[str, Any] = {}
     if trials:
         from ..sim.plan_scene import simulated_push_distance
 
         plan, worst = simulated_push_distance(plan, spec.part, trials=trials,
                                               progress=False if args.json else None)
-        extra = {"push_distance_source": "monte-carlo",
-                 "simulated_worst_mm": worst, "distance_trials": trials}
+        extra = {"simulated_worst_mm": worst, "distance_trials": trials}
     data = plan_to_json(plan)
     data.update(extra)
     data["friction_interval_deg"] = _rest_interval(plan, spec.part)
+    fo = final_orientation(plan, spec.part, wiggle=bool(path_options and
+                                                        path_options.get("wiggle")))
+    data["final_orientation"] = fo.to_json()
     robot = None
     if path_options is not None and (plan.ok or args.force_path):
         from ..path import robot_path
@@ -354,7 +356,7 @@ def run(args: argparse.Namespace) -> int:
         except InputError as exc:  # name the option the user gave
             option = _PATH_FIELDS.get(exc.field, exc.field)
             raise InputError(option, exc.value, exc.expected) from None
-    emit(args, data, _table(plan))
+    emit(args, data, _table(plan, fo.describe()))
     if robot is not None:
         from ..path import write_path
 

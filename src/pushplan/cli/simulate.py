@@ -11,6 +11,8 @@ import argparse
 import math
 from typing import Any
 
+from ..planning import final_orientation
+from ..sim.montecarlo import DEFAULT_PRESSURE
 from ._common import MAX_SEED, MAX_TRIALS, emit, fmt, parse_count
 from .plan import add_plan_arguments, exit_status, plan_from_args
 
@@ -35,8 +37,10 @@ def register(sub: Any) -> None:
                        description="Plan the push, draw initial poses in the uncertainty set "
                                    "and push each with the quasi-static simulator.")
     _common(p)
-    p.add_argument("--pressure", choices=("uniform", "com", "random"), default="uniform",
-                   help="support pressure distribution (default uniform)")
+    p.add_argument("--pressure", choices=("uniform", "com", "random"),
+                   default=DEFAULT_PRESSURE,
+                   help=f"support pressure distribution (default {DEFAULT_PRESSURE}: one "
+                        "drawn per push, as the report does)")
     p.set_defaults(func=run_simulate)
     q = sub.add_parser("validate", help="the same Monte Carlo in MuJoCo beside the own simulator",
                        description="Plan the push and run the same initial poses in the own "
@@ -81,11 +85,14 @@ def mc_json(r: Any) -> dict[str, Any]:
 def run_simulate(args: argparse.Namespace) -> int:
     from ..sim.montecarlo import monte_carlo
 
-    _, _, plan, scene, trials, seed = _setup(args)
+    spec, _, plan, scene, trials, seed = _setup(args)
+    part = spec.part
     r = monte_carlo(scene, plan.uncertainty, trials=trials, seed=seed, pressure=args.pressure,
                     progress=False if args.json else None)
     data = mc_json(r)
     data["predicted_theta_deg"] = math.degrees(plan.final_pose.theta)
+    fo = final_orientation(plan, part, wiggle=bool(args.wiggle))
+    data["final_orientation"] = fo.to_json()
     data["pressure"] = args.pressure
     data["wiggle"] = bool(args.wiggle)
     data.update(_plan_status(plan))
@@ -94,7 +101,8 @@ def run_simulate(args: argparse.Namespace) -> int:
     table = (f"plan status            {_status_line(plan)}\n"
              f"trials                 {trials}\n"
              f"success rate           {fmt(r.success_rate)}\n"
-             f"predicted orientation  {fmt(data['predicted_theta_deg'])} deg\n"
+             f"part ends at           {fo.describe()} (predicted)\n"
+             f"simulated              {r.describe()}\n"
              f"final orientation      mean {fmt(t['mean'])}, min {fmt(t['min'])}, "
              f"max {fmt(t['max'])} deg (spread {fmt(t['max'] - t['min'])})\n"
              f"push distance needed   median {fmt(d['median'], 1)}, p99 {fmt(d['p99'], 1)}, "
@@ -122,9 +130,9 @@ def run_validate(args: argparse.Namespace) -> int:
     from ..sim.montecarlo import monte_carlo, sample_scenes
     from ..sim.mujoco import MujocoSettings, run_pushes
 
-    _, _, plan, scene, trials, seed = _setup(args)
+    spec, _, plan, scene, trials, seed = _setup(args)
     own = monte_carlo(scene, plan.uncertainty, trials=trials, seed=seed,
-                      progress=False if args.json else None)
+                      pressure=DEFAULT_PRESSURE, progress=False if args.json else None)
     scenes = sample_scenes(scene, own.uncertainty, trials, seed)
     outs = run_pushes(scenes, MujocoSettings(speed=25.0),
                       progress=False if args.json else None)
@@ -142,8 +150,9 @@ def run_validate(args: argparse.Namespace) -> int:
                             {"mean": math.nan, "min": math.nan, "max": math.nan}),
         "push_distance_mm": {"max": max((o.settle_distance for o in ok), default=math.nan)},
     }
+    fo = final_orientation(plan, spec.part, wiggle=bool(args.wiggle))
     data: dict[str, Any] = {"predicted_theta_deg": math.degrees(plan.final_pose.theta),
-            "theta_f_deg": math.degrees(plan.theta_f),
+            "theta_f_deg": math.degrees(plan.theta_f), "final_orientation": fo.to_json(),
             "quasistatic": mc_json(own), "mujoco": mj, **_plan_status(plan)}
     q: dict[str, Any] = data["quasistatic"]
     m = mj
@@ -156,7 +165,8 @@ def run_validate(args: argparse.Namespace) -> int:
             ("success rate", "-", fmt(q["success_rate"]), fmt(m["success_rate"])),
             ("push distance max [mm]", fmt(plan.push_distance, 1),
              fmt(q["push_distance_mm"]["max"], 1), fmt(m["push_distance_mm"]["max"], 1))]
-    table = f"plan status             {_status_line(plan)}\n"
+    table = (f"plan status             {_status_line(plan)}\n"
+             f"part ends at            {fo.describe()} (predicted)\n")
     table += "".join(f"{a:<24}{b:>12}{c:>14}{d:>12}\n" for a, b, c, d in rows)
     emit(args, data, table)
     return exit_status(plan)

@@ -51,6 +51,11 @@ __all__ = [
 DEFAULT_RESOLUTION = (0.1, 0.1, math.radians(0.1))
 
 
+#: The support pressure every command draws by default (condition 4: it is unknown, so a
+#: random distribution per push): ``simulate``, ``validate`` and ``report`` share it.
+DEFAULT_PRESSURE = "random"
+
+
 @dataclass(frozen=True)
 class Uncertainty:
     """Half-widths of the uncertainty box of the part's world pose (±x, ±y, ±θ radians)."""
@@ -148,6 +153,17 @@ class MonteCarloResult:
     settle_tolerance: float
     engine: str = "quasistatic"
     schema_version: int = SCHEMA_VERSION
+
+    def describe(self) -> str:
+        """One sentence, the same in every output: how many pushes succeeded and settled,
+        and where the final orientation lay."""
+        t = self.theta_final
+        where = (f"final orientation mean {math.degrees(t.mean):.1f} deg, from "
+                 f"{math.degrees(t.min):.1f} to {math.degrees(t.max):.1f} deg"
+                 if math.isfinite(t.mean) else "no final orientation")
+        return (f"{self.engine}, {self.trials} pushes, {self.pressure} support pressure: "
+                f"{100 * self.success_rate:.0f} % succeeded, {100 * self.settled_rate:.0f} % "
+                f"settled within the push; {where}")
 
     def _repr_html_(self) -> str:
         """The result as a table, for Jupyter."""

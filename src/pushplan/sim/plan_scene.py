@@ -57,10 +57,6 @@ def scene_from_plan(plan: PushPlan, part: Part, *, mu_support: float = 0.3,
         pressure=pressure, wiggle=wiggle, speed=speed, mass=mass)
 
 
-#: The stated margin on the simulated push distance: this fraction of the worst case ...
-DISTANCE_MARGIN_FRACTION = 0.10
-#: ... plus this length (the part's unit).
-DISTANCE_MARGIN = 5.0
 
 
 def simulated_push_distance(plan: PushPlan, part: Part, *, trials: int = 200, seed: int = 0,
@@ -72,7 +68,8 @@ def simulated_push_distance(plan: PushPlan, part: Part, *, trials: int = 200, se
     drawn from the plan's uncertainty set and pushed (own quasi-static simulator, a random
     support pressure per push by default), and the distance the tool travelled until the
     part stopped rotating is taken at its worst. The new push distance is
-    ``worst · (1 + DISTANCE_MARGIN_FRACTION) + DISTANCE_MARGIN``.
+    ``worst · (1 + DISTANCE_MARGIN_FRACTION) + DISTANCE_MARGIN_RADIUS · ρ`` (ρ the part's
+    radius; the margins of :mod:`pushplan.planning`, shared with the capture sets).
 
     Returns
     -------
@@ -83,6 +80,7 @@ def simulated_push_distance(plan: PushPlan, part: Part, *, trials: int = 200, se
     """
     from dataclasses import replace
 
+    from ..planning import DISTANCE_MARGIN_FRACTION, DISTANCE_MARGIN_RADIUS
     from .montecarlo import monte_carlo
 
     scene = scene_from_plan(plan, part)
@@ -92,13 +90,7 @@ def simulated_push_distance(plan: PushPlan, part: Part, *, trials: int = 200, se
     if not math.isfinite(worst):
         raise InputError("push_distance", worst,
                          "pushes that settle within the plan's distance bound")
-    distance = worst * (1 + DISTANCE_MARGIN_FRACTION) + DISTANCE_MARGIN
-    d_end = distance - plan.push_distance
-    ux, uy = math.cos(plan.psi), math.sin(plan.psi)
-    end = (plan.path_start[0] + distance * ux, plan.path_start[1] + distance * uy)
-    shift = (d_end * ux, d_end * uy)
-    fp = plan.final_pose
-    from ..geometry import Pose
-
-    return replace(plan, push_distance=distance, path_end=end,
-                   final_pose=Pose(fp.x + shift[0], fp.y + shift[1], fp.theta)), worst
+    distance = worst * (1 + DISTANCE_MARGIN_FRACTION) + DISTANCE_MARGIN_RADIUS * part.radius()
+    return replace(plan.with_push_distance(distance, "monte-carlo"),
+                   push_distance_bound=plan.push_distance_bound
+                   if math.isfinite(plan.push_distance_bound) else plan.push_distance), worst

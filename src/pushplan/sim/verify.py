@@ -23,7 +23,14 @@ from ..errors import InputError
 from ..geometry import Pose, wrap_angle
 from ..mechanics.friction import friction_ambiguity
 from ..part import Part
-from ..planning import PlanStatus, PushPlan, Verification, plan_push
+from ..planning import (
+    DISTANCE_MARGIN_FRACTION,
+    DISTANCE_MARGIN_RADIUS,
+    PlanStatus,
+    PushPlan,
+    Verification,
+    plan_push,
+)
 from ..tool import Tool
 from .capture import DEFAULT_RESOLUTION, ORIENTATION_TOLERANCE, CaptureCache
 from .montecarlo import simulate_parallel
@@ -98,7 +105,8 @@ def verify_plan(plan: PushPlan, part: Part, *,
                 pressure_models: tuple[str, ...] = PRESSURE_FAMILY,
                 samples: int = VERIFY_SAMPLES, seed: int = 0,
                 tolerance: float = ORIENTATION_TOLERANCE,
-                settings: SimSettings | None = None, workers: int = 1) -> PushPlan:
+                settings: SimSettings | None = None, workers: int = 1,
+                shorten: bool = False) -> PushPlan:
     """The plan with its check in the simulator (:class:`~pushplan.planning.Verification`).
 
     Parameters
@@ -115,6 +123,10 @@ def verify_plan(plan: PushPlan, part: Part, *,
         How far (radians) a final orientation may lie from the plan's.
     settings : SimSettings, optional
     workers : int
+    shorten : bool
+        For a plan whose push distance is the analytic bound: push only as far as the
+        checked pushes needed, with the capture sets' margins (never further than the
+        bound; ``push_distance_source`` becomes ``verification``).
 
     Returns
     -------
@@ -143,11 +155,23 @@ def verify_plan(plan: PushPlan, part: Part, *,
     landed = np.asarray(out["valid"], dtype=bool) & np.asarray(out["success"], dtype=bool)
     good = landed & np.isfinite(out["settle"]) & (err >= lo) & (err <= hi)
     worst = float(np.max(np.abs(err))) if np.all(landed) else math.inf
+    settle = np.asarray(out["settle"], dtype=float)
+    settle_max = float(np.max(settle)) if np.all(good) else math.nan
     ver = Verification(pushes=len(scenes), succeeded=int(np.count_nonzero(good)),
                        worst_error=worst, pressure_models=tuple(pressure_models),
-                       tolerance=tolerance, seed=seed)
+                       tolerance=tolerance, seed=seed, settle_max=settle_max)
     if ver.passed:
-        return replace(plan, verified=ver)
+        checked = replace(plan, verified=ver)
+        if shorten and plan.push_distance_source == "bound":
+            # Every push settled by settle_max, and a settled quasi-static push only moves
+            # on with the fingers, so a shorter push ends the same; the margins are those
+            # of the capture sets' distances (DISTANCE_MARGIN_*).
+            need = settle_max * (1 + DISTANCE_MARGIN_FRACTION) + \
+                DISTANCE_MARGIN_RADIUS * part.radius()
+            if need < distance:
+                checked = replace(checked.with_push_distance(need, "verification"),
+                                  push_distance_bound=distance)
+        return checked
     bad = len(scenes) - ver.succeeded
     unsettled = int(np.count_nonzero(landed & ~np.isfinite(out["settle"])))
     why = (f"the check in the simulator failed: {bad} of {len(scenes)} pushes (the "
@@ -174,15 +198,27 @@ def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float]
                  resolution: tuple[float, float] = DEFAULT_RESOLUTION,
                  cache: CaptureCache | None = None, capture: bool = True,
                  verify: bool = True, progress: bool | None = None,
-                 **options: Any) -> PushPlan:
-    """Plan a push in the capture sets and check it in the simulator.
+                 paper_first: bool = True, **options: Any) -> PushPlan:
+    """Plan a push and check it in the simulator: in the paper's region (eqs. 2–7) when a
+    plan there passes the check, else in the capture sets.
 
-    The capture set of each candidate corner comes from ``cache`` (computed and stored
-    when missing; default :class:`~pushplan.sim.capture.CaptureCache` in its default
-    folder). ``capture=False`` plans in the paper's region only (eqs. 2–7);
-    ``verify=False`` skips :func:`verify_plan`. Other keywords go to
+    A paper-method plan that passes :func:`verify_plan` is handed out with the push
+    distance its checked pushes needed (``shorten``). Otherwise the capture set of each
+    candidate corner comes from ``cache`` (computed and stored when missing; default
+    :class:`~pushplan.sim.capture.CaptureCache` in its default folder). ``capture=False``
+    plans in the paper's region only (eqs. 2–7); ``paper_first=False`` goes to the capture
+    sets at once; ``verify=False`` skips :func:`verify_plan`. Other keywords go to
     :func:`~pushplan.planning.plan_push`.
     """
+    if capture and verify and paper_first:
+        # The paper's method first: where its region holds the band and the check in the
+        # simulator passes, the plan needs no capture set (minutes of simulation).
+        quick = plan_push(part, tool, pose, uncertainty, mu_contact=mu_contact,
+                          target=target, corner=corner, clearance=clearance, **options)
+        if quick.ok:
+            quick = verify_plan(quick, part, shorten=True)
+            if quick.ok:
+                return quick
     store = cache if cache is not None else CaptureCache()
 
     def provider(k: int, window: tuple[float, float] | None) -> Any:
