@@ -171,6 +171,8 @@ class Verification:
     settle_max : float
         The longest travel from the plan's start after which a push had settled (NaN when
         one had not).
+    wiggle : (amplitude, frequency) or None
+        The pushes wiggled the fingers so (§II-C).
     """
 
     pushes: int
@@ -180,6 +182,7 @@ class Verification:
     tolerance: float
     seed: int
     settle_max: float = math.nan
+    wiggle: tuple[float, float] | None = None
 
     @property
     def passed(self) -> bool:
@@ -1224,7 +1227,10 @@ def plan_to_json(plan: PushPlan) -> dict[str, Any]:
             "worst_error_deg": _finite(deg(plan.verified.worst_error)),
             "pressure_models": list(plan.verified.pressure_models),
             "tolerance_deg": deg(plan.verified.tolerance), "seed": plan.verified.seed,
-            "settle_max_mm": _finite(plan.verified.settle_max)},
+            "settle_max_mm": _finite(plan.verified.settle_max),
+            "wiggle": None if plan.verified.wiggle is None else {
+                "amplitude_mm": plan.verified.wiggle[0],
+                "frequency_hz": plan.verified.wiggle[1]}},
         "corners": [
             {"corner_index": r.corner_index, "alpha_deg": deg(r.alpha), "status": r.status,
              "scale": r.scale, "margin": _finite(r.margin), "gamma_deg": _finite(deg(r.gamma)),

@@ -157,7 +157,7 @@ def _badges(plan: PushPlan) -> str:
             f'<span class="badge {g}">{_e(plan.guarantee.value)}</span>')
 
 
-def _summary(plan: PushPlan, part: Part, results: Sequence[Any]) -> str:
+def _summary(plan: PushPlan, part: Part, results: Sequence[Any], wiggle: bool) -> str:
     """The headline: what the plan promises, where the part ends (with eq. 17's interval,
     :func:`~pushplan.planning.final_orientation`) and what the simulations on this page
     found (:meth:`~pushplan.sim.montecarlo.MonteCarloResult.describe`), in the words of
@@ -165,7 +165,7 @@ def _summary(plan: PushPlan, part: Part, results: Sequence[Any]) -> str:
     from .planning import final_orientation
 
     fp = plan.final_pose
-    ends = final_orientation(plan, part).describe()
+    ends = final_orientation(plan, part, wiggle=wiggle).describe()
     if plan.ok:
         s = (f"Push corner {plan.corner_index} with the tool turned by γ = "
              f"{_deg(plan.gamma, 1)}, moving along ψ = {_deg(plan.psi, 1)} for "
@@ -329,18 +329,19 @@ class EngineRuns:
     success: Any
 
 
-def own_monte_carlo(plan: PushPlan, part: Part, trials: int, seed: int) -> Any:
+def own_monte_carlo(plan: PushPlan, part: Part, trials: int, seed: int,
+                    wiggle: Any = None) -> Any:
     """The plan's Monte Carlo in the own quasi-static simulator: start poses uniform on the
     uncertainty box, a random support pressure distribution per push (condition 4)."""
     from .sim.montecarlo import DEFAULT_PRESSURE, monte_carlo
     from .sim.plan_scene import scene_from_plan
 
-    return monte_carlo(scene_from_plan(plan, part), plan.uncertainty, trials=trials,
-                       seed=seed, pressure=DEFAULT_PRESSURE)
+    return monte_carlo(scene_from_plan(plan, part, wiggle=wiggle), plan.uncertainty,
+                       trials=trials, seed=seed, pressure=DEFAULT_PRESSURE)
 
 
-def mujoco_monte_carlo(plan: PushPlan, part: Part, trials: int,
-                       seed: int) -> tuple[Any, EngineRuns]:
+def mujoco_monte_carlo(plan: PushPlan, part: Part, trials: int, seed: int,
+                       wiggle: Any = None) -> tuple[Any, EngineRuns]:
     """The same draws of start poses (the seed's first ``trials``) pushed in MuJoCo."""
     from dataclasses import replace
 
@@ -352,14 +353,14 @@ def mujoco_monte_carlo(plan: PushPlan, part: Part, trials: int,
 
     cfg = MujocoSettings(speed=MUJOCO_SPEED)
     unc = Uncertainty(*plan.uncertainty)
-    scenes = sample_scenes(scene_from_plan(plan, part), unc, trials, seed)
+    scenes = sample_scenes(scene_from_plan(plan, part, wiggle=wiggle), unc, trials, seed)
     outs = run_pushes(scenes, cfg, desc="mujoco")
     pose = np.array([[o.final_pose.x, o.final_pose.y, o.final_pose.theta] for o in outs])
     com = np.array([o.final_pose.apply(np.asarray(part.com)) for o in outs])
     per = {"pose": pose, "com": com, "success": np.array([o.success for o in outs]),
            "settle": np.array([o.settle_distance for o in outs]),
            "valid": np.ones(len(outs), dtype=bool)}
-    res = summarise(per, unc, DEFAULT_RESOLUTION, seed=seed, pressure="scene", wiggle=None,
+    res = summarise(per, unc, DEFAULT_RESOLUTION, seed=seed, pressure="scene", wiggle=wiggle,
                     settle_tolerance=cfg.settle_tolerance)
     starts = np.array([[sc.part_pose.x, sc.part_pose.y, sc.part_pose.theta] for sc in scenes])
     return replace(res, engine="mujoco"), EngineRuns("mujoco", starts, pose, per["success"])
@@ -395,16 +396,17 @@ def _mujoco_available() -> bool:
 
 
 def _simulation_section(plan: PushPlan, part: Part, tool: Tool, trials: int, seed: int,
-                        mujoco_trials: int) -> tuple[Section, dict[str, bytes], list[Any]]:
+                        mujoco_trials: int, wiggle: Any = None,
+                        ) -> tuple[Section, dict[str, bytes], list[Any]]:
     notes: list[str] = []
     if not math.isfinite(plan.push_distance):
         return Section("simulation", "Monte Carlo simulation",
                        '<p class="note">No finite push distance: nothing to simulate.</p>'), \
             {}, []
-    results = [own_monte_carlo(plan, part, trials, seed)]
+    results = [own_monte_carlo(plan, part, trials, seed, wiggle)]
     runs: list[EngineRuns] = []
     if mujoco_trials > 0 and _mujoco_available():
-        res, run = mujoco_monte_carlo(plan, part, mujoco_trials, seed)
+        res, run = mujoco_monte_carlo(plan, part, mujoco_trials, seed, wiggle)
         results.append(res)
         runs.append(run)
     elif mujoco_trials > 0:
@@ -467,8 +469,9 @@ def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "too
     pngs = {k: figure_png(f) for k, f in figs.items()}
     if not isinstance(mujoco_trials, int) or mujoco_trials < 0:
         raise InputError("mujoco_trials", mujoco_trials, "a number of trials >= 0")
+    wiggle = (path_options or {}).get("wiggle")
     sim, sim_pngs, results = _simulation_section(plan, part, tool, trials, seed,
-                                                 mujoco_trials)
+                                                 mujoco_trials, wiggle)
     pngs.update(sim_pngs)
     sections = [_part_section(plan, part, tool, tool_name, pngs.__getitem__),
                 _plan_section(plan), _path_section(plan, part, path_options or {}),
@@ -487,7 +490,7 @@ def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "too
             f'<meta name="viewport" content="width=device-width, initial-scale=1">'
             f"<title>{_e(title)}</title><style>{_CSS}</style></head><body>"
             f"<header><h1>Push plan for {_e(plan.part_name)}</h1>{_badges(plan)}"
-            f"{_summary(plan, part, results)}</header><nav>{nav}</nav>{body}"
+            f"{_summary(plan, part, results, wiggle is not None)}</header><nav>{nav}</nav>{body}"
             f"<footer>pushplan {_e(__version__)} · Balorda &amp; Bajd, Reducing positioning "
             "uncertainty of objects by robot pushing, IEEE Trans. Robotics and Automation, "
             "1994.</footer></body></html>\n")

@@ -237,3 +237,35 @@ def test_figures_13_14_and_animation(tmp_path: object) -> None:
     gif = tmp_path / "push.gif"  # type: ignore[operator]
     animate_push(s1[0], o1[0], gif, frames=8)
     assert gif.read_bytes()[:6] in (b"GIF89a", b"GIF87a")
+
+
+def test_window_integral_matches_the_trapezoid_sum():
+    """The period-averaged orientation of a wiggled push integrates θ over travel by
+    trapezoids up to each sample; the bisection lookup must give the integral a direct
+    sum gives (brute force: every trapezoid up to ``at`` added, the last one cut at it),
+    for travel with plateaus (the padded end of a record) and ``at`` before the first
+    sample (0)."""
+    from pushplan.sim.quasistatic import _window_integral
+
+    rng = np.random.default_rng(1)
+    m, n, k = 5, 120, 40
+    ss = np.sort(rng.uniform(0, 50, (m, n)), axis=1)
+    ss[:, -10:] = ss[:, -11:-10]
+    tv = rng.normal(size=(m, n))
+    seg = 0.5 * (tv[:, 1:] + tv[:, :-1]) * np.diff(ss, axis=1)
+    cum = np.concatenate([np.zeros((m, 1)), np.cumsum(seg, axis=1)], axis=1)
+    at = np.concatenate([rng.uniform(ss[:, :1], ss[:, -1:], (m, k - 2)), ss[:, -1:],
+                         np.full((m, 1), -1.0)], axis=1)
+    got = _window_integral(ss, tv, cum, at)
+    for i in range(m):
+        for q in range(k):
+            a = at[i, q]
+            total = 0.0
+            for t in range(n - 1):
+                s0, s1 = ss[i, t], ss[i, t + 1]
+                if a <= s0 or s1 <= s0:
+                    continue
+                e = min(a, s1)
+                te = tv[i, t] + (e - s0) / (s1 - s0) * (tv[i, t + 1] - tv[i, t])
+                total += 0.5 * (tv[i, t] + te) * (e - s0)
+            assert got[i, q] == pytest.approx(total, abs=1e-9)

@@ -15,7 +15,7 @@ from ..planning import PushPlan, final_orientation, plan_push, plan_to_json
 from ._common import emit, fmt, parse_count, parse_number, parse_numbers
 
 __all__ = ["register", "run", "add_plan_arguments", "add_path_arguments", "plan_from_args",
-           "path_options_from_args",
+           "path_options_from_args", "wiggle_from_args",
            "exit_status"]
 
 
@@ -149,7 +149,9 @@ def _distance_source(plan: PushPlan) -> str:
     """Where the push distance comes from (the table's wording of ``push_distance_source``)."""
     bound = f"; bound {fmt(plan.push_distance_bound, 1)} mm"
     return {"capture-set": "capture set's settle distances + 10 %" + bound,
-            "verification": "settle distances of the checked pushes + 10 %" + bound,
+            "verification": "settle distances of the checked pushes" + (
+                " (wiggled)" if plan.verified is not None and plan.verified.wiggle else "")
+            + " + 10 %" + bound,
             "monte-carlo": "simulated worst settle distance + 10 %" + bound,
             }.get(plan.push_distance_source, "bound")
 
@@ -180,6 +182,29 @@ _PATH_FIELDS = {"clearance": "--clearance-mm", "speed": "--speed-mm-s",
                 **{key: option for option, key in _HEIGHTS}}
 
 
+def wiggle_from_args(args: argparse.Namespace) -> Any:
+    """The wiggle the push runs with (§II-C): ``--wiggle-amplitude-mm`` with
+    ``--wiggle-frequency-hz``, or ``simulate``'s ``--wiggle`` (2 mm at 1 Hz); else None."""
+    from ..sim.scene import Wiggle
+
+    if getattr(args, "wiggle", False) is True:
+        return Wiggle(2.0, 1.0)
+    wig = (getattr(args, "wiggle_amplitude_mm", None), getattr(args, "wiggle_frequency_hz", None))
+    if all(w is None for w in wig):
+        return None
+    if wig[0] is None or wig[1] is None:
+        missing = "--wiggle-amplitude-mm" if wig[0] is None else "--wiggle-frequency-hz"
+        raise InputError(missing, "nothing", "a value: the wiggle needs both "
+                         "--wiggle-amplitude-mm and --wiggle-frequency-hz")
+    amp = parse_number("--wiggle-amplitude-mm", wig[0])
+    freq = parse_number("--wiggle-frequency-hz", wig[1])
+    if amp <= 0:
+        raise InputError("--wiggle-amplitude-mm", wig[0], "an amplitude > 0")
+    if freq <= 0:
+        raise InputError("--wiggle-frequency-hz", wig[1], "a frequency > 0")
+    return Wiggle(amp, freq)
+
+
 def path_options_from_args(args: argparse.Namespace) -> dict[str, Any] | None:
     """The --path options checked before planning (None without --path)."""
     wig = (args.wiggle_amplitude_mm, args.wiggle_frequency_hz)
@@ -191,7 +216,6 @@ def path_options_from_args(args: argparse.Namespace) -> dict[str, Any] | None:
                              "robot's path)")
         return None
     from ..path import PATH_FORMATS
-    from ..sim.scene import Wiggle
 
     if getattr(args, "path", None) is not None:
         if Path(args.path).suffix.lower() not in PATH_FORMATS:
@@ -218,19 +242,7 @@ def path_options_from_args(args: argparse.Namespace) -> dict[str, Any] | None:
             raise InputError("--workspace-mm", args.workspace_mm,
                              "x0 < x1, y0 < y1 and z0 < z1")
         heights["workspace"] = ((b[0], b[1]), (b[2], b[3]), (b[4], b[5]))
-    wiggle = None
-    if any(w is not None for w in wig):
-        if wig[0] is None or wig[1] is None:
-            missing = "--wiggle-amplitude-mm" if wig[0] is None else "--wiggle-frequency-hz"
-            raise InputError(missing, "nothing", "a value: the wiggle needs both "
-                             "--wiggle-amplitude-mm and --wiggle-frequency-hz")
-        amp = parse_number("--wiggle-amplitude-mm", wig[0])
-        freq = parse_number("--wiggle-frequency-hz", wig[1])
-        if amp <= 0:
-            raise InputError("--wiggle-amplitude-mm", wig[0], "an amplitude > 0")
-        if freq <= 0:
-            raise InputError("--wiggle-frequency-hz", wig[1], "a frequency > 0")
-        wiggle = Wiggle(amp, freq)
+    wiggle = wiggle_from_args(args)
     return {"speed": speed, "clearance": clearance, "wiggle": wiggle, **heights}
 
 
@@ -290,6 +302,7 @@ def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any,
     if dx <= 0 or dth <= 0:
         raise InputError("--resolution", args.resolution, "two grid spacings > 0 (mm,deg)")
     pose, unc = (x, y, math.radians(th)), (ex, ey, math.radians(et))
+    wiggle = wiggle_from_args(args)
     try:
         if getattr(args, "analytic", False):
             plan = plan_push(spec.part, tool.tool, pose, unc, mu_contact=mu, target=target,
@@ -297,7 +310,7 @@ def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any,
             if not getattr(args, "no_verify", False):
                 from ..sim.verify import verify_plan
 
-                plan = verify_plan(plan, spec.part)
+                plan = verify_plan(plan, spec.part, wiggle=wiggle)
         else:
             from ..sim.capture import CaptureCache
             from ..sim.verify import plan_checked
@@ -307,6 +320,7 @@ def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any,
                                 cache=CaptureCache(enabled=not getattr(args, "no_cache", False)),
                                 verify=not getattr(args, "no_verify", False),
                                 paper_first=not getattr(args, "capture_sets", False),
+                                wiggle=wiggle,
                                 progress=False if getattr(args, "json", False) else None)
     except InputError as exc:
         if exc.field != "finger_radius":
@@ -339,6 +353,7 @@ def run(args: argparse.Namespace) -> int:
         from ..sim.plan_scene import simulated_push_distance
 
         plan, worst = simulated_push_distance(plan, spec.part, trials=trials,
+                                              wiggle=wiggle_from_args(args),
                                               progress=False if args.json else None)
         extra = {"simulated_worst_mm": worst, "distance_trials": trials}
     data = plan_to_json(plan)

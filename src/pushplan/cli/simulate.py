@@ -14,7 +14,7 @@ from typing import Any
 from ..planning import final_orientation
 from ..sim.montecarlo import DEFAULT_PRESSURE
 from ._common import MAX_SEED, MAX_TRIALS, emit, fmt, parse_count
-from .plan import add_plan_arguments, exit_status, plan_from_args
+from .plan import add_plan_arguments, exit_status, plan_from_args, wiggle_from_args
 
 __all__ = ["register"]
 
@@ -53,12 +53,11 @@ def register(sub: Any) -> None:
 
 def _setup(args: argparse.Namespace) -> tuple[Any, Any, Any, Any, int, int]:
     from ..sim.plan_scene import scene_from_plan
-    from ..sim.scene import Wiggle
 
     trials = parse_count("--trials", args.trials, 1, MAX_TRIALS)
     seed = parse_count("--seed", args.seed, 0, MAX_SEED)
     spec, tool, plan = plan_from_args(args)
-    wiggle = Wiggle(2.0, 1.0) if args.wiggle else None
+    wiggle = wiggle_from_args(args)
     scene = scene_from_plan(plan, spec.part, wiggle=wiggle)
     return spec, tool, plan, scene, trials, seed
 

@@ -61,8 +61,12 @@ def scene_from_plan(plan: PushPlan, part: Part, *, mu_support: float = 0.3,
 
 def simulated_push_distance(plan: PushPlan, part: Part, *, trials: int = 200, seed: int = 0,
                             pressure: str = "random", workers: int | None = None,
-                            progress: bool | None = None) -> tuple[PushPlan, float]:
+                            progress: bool | None = None,
+                            wiggle: Wiggle | None = None) -> tuple[PushPlan, float]:
     """The plan with its push distance from simulation: the worst case plus a margin.
+
+    With ``wiggle`` the pushes wiggle as the robot will (a wiggled part turns on towards ϑ_f
+    where friction would have stopped it, so it may need a longer push).
 
     Closes the paper's first open problem (§IV) numerically: ``trials`` initial poses are
     drawn from the plan's uncertainty set and pushed (own quasi-static simulator, a random
@@ -83,7 +87,7 @@ def simulated_push_distance(plan: PushPlan, part: Part, *, trials: int = 200, se
     from ..planning import DISTANCE_MARGIN_FRACTION, DISTANCE_MARGIN_RADIUS
     from .montecarlo import monte_carlo
 
-    scene = scene_from_plan(plan, part)
+    scene = scene_from_plan(plan, part, wiggle=wiggle)
     r = monte_carlo(scene, plan.uncertainty, trials=trials, seed=seed, pressure=pressure,
                     workers=workers, progress=progress)
     worst = float(r.push_distance.max)

@@ -1147,10 +1147,17 @@ def _finish(b: _Batch, cfg: SimSettings, c: FloatArray, th: FloatArray, travel: 
 
 def _window_integral(ss: FloatArray, tv: FloatArray, cum: FloatArray, at: FloatArray,
                      ) -> FloatArray:
-    """∫ θ ds from the first sample to ``at`` (m, k), trapezoids on the samples (m, n)."""
+    """∫ θ ds from the first sample to ``at`` (m, k), trapezoids on the samples (m, n).
+
+    Each row of ``ss`` is non-decreasing (the travel), so the sample at or before each
+    ``at`` is found by bisection, row by row (memory O(m k), not O(m k n)).
+    """
     m, n = ss.shape
     r = np.arange(m)[:, None]
-    j = np.clip(np.sum(ss[:, None, :] <= at[:, :, None], axis=2) - 1, 0, n - 2)
+    j = np.empty(at.shape, dtype=np.intp)
+    for i in range(m):
+        j[i] = np.searchsorted(ss[i], at[i], side="right") - 1
+    j = np.clip(j, 0, n - 2)
     s0, s1 = ss[r, j], ss[r, j + 1]
     t0, t1 = tv[r, j], tv[r, j + 1]
     with np.errstate(divide="ignore", invalid="ignore"):

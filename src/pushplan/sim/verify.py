@@ -37,6 +37,7 @@ from .montecarlo import simulate_parallel
 from .plan_scene import scene_from_plan
 from .pressure import PRESSURE_FAMILY, pressure_family
 from .quasistatic import SimSettings
+from .scene import Wiggle
 
 __all__ = ["verify_plan", "verification_poses", "final_configuration", "plan_checked",
            "VERIFY_SAMPLES"]
@@ -106,7 +107,7 @@ def verify_plan(plan: PushPlan, part: Part, *,
                 samples: int = VERIFY_SAMPLES, seed: int = 0,
                 tolerance: float = ORIENTATION_TOLERANCE,
                 settings: SimSettings | None = None, workers: int = 1,
-                shorten: bool = False) -> PushPlan:
+                shorten: bool = False, wiggle: Wiggle | None = None) -> PushPlan:
     """The plan with its check in the simulator (:class:`~pushplan.planning.Verification`).
 
     Parameters
@@ -123,6 +124,9 @@ def verify_plan(plan: PushPlan, part: Part, *,
         How far (radians) a final orientation may lie from the plan's.
     settings : SimSettings, optional
     workers : int
+    wiggle : Wiggle, optional
+        Push as the robot will, wiggling (§II-C): the check and the distance are then
+        those of wiggled pushes.
     shorten : bool
         For a plan whose push distance is the analytic bound: push only as far as the
         checked pushes needed, with the capture sets' margins (never further than the
@@ -142,7 +146,7 @@ def verify_plan(plan: PushPlan, part: Part, *,
     if not (math.isfinite(distance) and distance > 0):
         raise InputError("push_distance", distance, "a plan with a finite push distance")
     pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
-    base = replace(scene_from_plan(plan, part), corner_index=pc.index)
+    base = replace(scene_from_plan(plan, part, wiggle=wiggle), corner_index=pc.index)
     poses = verification_poses(plan, samples, seed)
     models = pressure_family(tuple(pressure_models), part.outline, part.com)
     scenes = [replace(base, pressure=model, part_pose=Pose(float(q[0]), float(q[1]),
@@ -159,7 +163,8 @@ def verify_plan(plan: PushPlan, part: Part, *,
     settle_max = float(np.max(settle)) if np.all(good) else math.nan
     ver = Verification(pushes=len(scenes), succeeded=int(np.count_nonzero(good)),
                        worst_error=worst, pressure_models=tuple(pressure_models),
-                       tolerance=tolerance, seed=seed, settle_max=settle_max)
+                       tolerance=tolerance, seed=seed, settle_max=settle_max,
+                       wiggle=None if wiggle is None else (wiggle.amplitude, wiggle.frequency))
     if ver.passed:
         checked = replace(plan, verified=ver)
         if shorten and plan.push_distance_source == "bound":
@@ -198,7 +203,8 @@ def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float]
                  resolution: tuple[float, float] = DEFAULT_RESOLUTION,
                  cache: CaptureCache | None = None, capture: bool = True,
                  verify: bool = True, progress: bool | None = None,
-                 paper_first: bool = True, **options: Any) -> PushPlan:
+                 paper_first: bool = True, wiggle: Wiggle | None = None,
+                 **options: Any) -> PushPlan:
     """Plan a push and check it in the simulator: in the paper's region (eqs. 2–7) when a
     plan there passes the check, else in the capture sets.
 
@@ -216,7 +222,7 @@ def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float]
         quick = plan_push(part, tool, pose, uncertainty, mu_contact=mu_contact,
                           target=target, corner=corner, clearance=clearance, **options)
         if quick.ok:
-            quick = verify_plan(quick, part, shorten=True)
+            quick = verify_plan(quick, part, shorten=True, wiggle=wiggle)
             if quick.ok:
                 return quick
     store = cache if cache is not None else CaptureCache()
@@ -229,5 +235,6 @@ def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float]
                      corner=corner, clearance=clearance,
                      capture=provider if capture else None, **options)
     if verify:
-        plan = verify_plan(plan, part, pressure_models=plan.pressure_models or PRESSURE_FAMILY)
+        plan = verify_plan(plan, part, pressure_models=plan.pressure_models or PRESSURE_FAMILY,
+                           wiggle=wiggle)
     return plan
