@@ -360,7 +360,8 @@ def mujoco_monte_carlo(plan: PushPlan, part: Part, trials: int, seed: int,
     per = {"pose": pose, "com": com, "success": np.array([o.success for o in outs]),
            "settle": np.array([o.settle_distance for o in outs]),
            "valid": np.ones(len(outs), dtype=bool)}
-    res = summarise(per, unc, DEFAULT_RESOLUTION, seed=seed, pressure="scene", wiggle=wiggle,
+    res = summarise(per, unc, DEFAULT_RESOLUTION, seed=seed,
+                    pressure="spread over the outline", wiggle=wiggle,
                     settle_tolerance=cfg.settle_tolerance)
     starts = np.array([[sc.part_pose.x, sc.part_pose.y, sc.part_pose.theta] for sc in scenes])
     return replace(res, engine="mujoco"), EngineRuns("mujoco", starts, pose, per["success"])

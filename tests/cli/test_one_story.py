@@ -77,7 +77,7 @@ def test_every_output_tells_the_same_story(tmp_path, capsys, part, pose, unc, ex
     lead = re.findall(r'<p class="lead">(.*?)</p>', page)
     assert lead and _describe(fo) in lead[0]
     # The headline's simulation line counts the report's own pushes.
-    assert "2 pushes" in lead[1] and "random support pressure" in lead[1]
+    assert "2 pushes" in lead[1] and "support pressure random" in lead[1]
     if plan["status"] == "ok" and sim["success_rate"] == 1.0:
         lo, hi = fo["interval_deg"]
         t = sim["theta_final_deg"]

@@ -28,7 +28,11 @@ def test_simulated_distance_settles_every_drawn_pose(mu):
     trials = 16
     new, worst = simulated_push_distance(plan, spec.part, trials=trials, seed=3, workers=1,
                                          progress=False)
-    assert new.push_distance == pytest.approx(worst * 1.1 + 5.0)
+    # The stated margins: 10 % of the worst settle distance and a tenth of the part's
+    # radius (the same as the capture sets' and the verification's distances).
+    assert new.push_distance == pytest.approx(worst * 1.1 + 0.1 * spec.part.radius())
+    assert new.push_distance_source == "monte-carlo"
+    assert new.push_distance_bound == plan.push_distance
     assert new.push_distance < plan.push_distance  # tighter than the analytic bound
     # The tool's end moves along ψ with the distance; the predicted orientation stays.
     assert math.hypot(new.path_end[0] - new.path_start[0],

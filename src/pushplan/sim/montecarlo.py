@@ -161,7 +161,7 @@ class MonteCarloResult:
         where = (f"final orientation mean {math.degrees(t.mean):.1f} deg, from "
                  f"{math.degrees(t.min):.1f} to {math.degrees(t.max):.1f} deg"
                  if math.isfinite(t.mean) else "no final orientation")
-        return (f"{self.engine}, {self.trials} pushes, {self.pressure} support pressure: "
+        return (f"{self.engine}, {self.trials} pushes, support pressure {self.pressure}: "
                 f"{100 * self.success_rate:.0f} % succeeded, {100 * self.settled_rate:.0f} % "
                 f"settled within the push; {where}")
 
