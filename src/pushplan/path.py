@@ -759,6 +759,10 @@ def robot_path(plan: PushPlan, part: Part, *, speed: float = 10.0,
     edge = int(hit.edge[k])
     first_edge = (src[edge], src[(edge + 1) % nv]) if edge >= 0 else (-1, -1)
     warnings: list[str] = []
+    if wiggle is not None and (plan.verified is None or plan.verified.wiggle is None):
+        warnings.append("the push distance and the plan's check are for pushes without "
+                        "wiggling; `pushplan simulate --wiggle` or `--simulate-distance` "
+                        "with the wiggle options checks wiggled ones")
     if height_assumed:
         warnings.append(f"the part's height was not given: {h_part:g} assumed "
                         f"({PART_HEIGHT_FRACTION:g} of its size; --part-height-mm)")

@@ -470,7 +470,9 @@ def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "too
     pngs = {k: figure_png(f) for k, f in figs.items()}
     if not isinstance(mujoco_trials, int) or mujoco_trials < 0:
         raise InputError("mujoco_trials", mujoco_trials, "a number of trials >= 0")
-    wiggle = (path_options or {}).get("wiggle")
+    # The page's simulations push without wiggling (a wiggled push costs some seconds in
+    # the simulator; `pushplan simulate --wiggle` runs them), as the plan's check does.
+    wiggle = None
     sim, sim_pngs, results = _simulation_section(plan, part, tool, trials, seed,
                                                  mujoco_trials, wiggle)
     pngs.update(sim_pngs)

@@ -242,8 +242,8 @@ def path_options_from_args(args: argparse.Namespace) -> dict[str, Any] | None:
             raise InputError("--workspace-mm", args.workspace_mm,
                              "x0 < x1, y0 < y1 and z0 < z1")
         heights["workspace"] = ((b[0], b[1]), (b[2], b[3]), (b[4], b[5]))
-    wiggle = wiggle_from_args(args)
-    return {"speed": speed, "clearance": clearance, "wiggle": wiggle, **heights}
+    return {"speed": speed, "clearance": clearance, "wiggle": wiggle_from_args(args),
+            **heights}
 
 
 def load_part_and_tool(args: argparse.Namespace) -> tuple[Any, Any, float, int | None]:
@@ -302,7 +302,6 @@ def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any,
     if dx <= 0 or dth <= 0:
         raise InputError("--resolution", args.resolution, "two grid spacings > 0 (mm,deg)")
     pose, unc = (x, y, math.radians(th)), (ex, ey, math.radians(et))
-    wiggle = wiggle_from_args(args)
     try:
         if getattr(args, "analytic", False):
             plan = plan_push(spec.part, tool.tool, pose, unc, mu_contact=mu, target=target,
@@ -310,7 +309,7 @@ def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any,
             if not getattr(args, "no_verify", False):
                 from ..sim.verify import verify_plan
 
-                plan = verify_plan(plan, spec.part, wiggle=wiggle)
+                plan = verify_plan(plan, spec.part)
         else:
             from ..sim.capture import CaptureCache
             from ..sim.verify import plan_checked
@@ -320,7 +319,6 @@ def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any,
                                 cache=CaptureCache(enabled=not getattr(args, "no_cache", False)),
                                 verify=not getattr(args, "no_verify", False),
                                 paper_first=not getattr(args, "capture_sets", False),
-                                wiggle=wiggle,
                                 progress=False if getattr(args, "json", False) else None)
     except InputError as exc:
         if exc.field != "finger_radius":
@@ -359,8 +357,8 @@ def run(args: argparse.Namespace) -> int:
     data = plan_to_json(plan)
     data.update(extra)
     data["friction_interval_deg"] = _rest_interval(plan, spec.part)
-    fo = final_orientation(plan, spec.part, wiggle=bool(path_options and
-                                                        path_options.get("wiggle")))
+    fo = final_orientation(plan, spec.part, wiggle=plan.verified is not None and
+                           plan.verified.wiggle is not None)
     data["final_orientation"] = fo.to_json()
     robot = None
     if path_options is not None and (plan.ok or args.force_path):
