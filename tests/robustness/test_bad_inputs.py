@@ -174,6 +174,13 @@ CASES: list[Case] = [
     C("path-wiggle-without-path", (*PLAN, "--wiggle-amplitude-mm", "1"), "--wiggle-amplitude-mm: expected --path FILE as well"),
     C("path-wiggle-frequency-negative", (*PLAN, "--path", "{out}", "--wiggle-amplitude-mm", "1", "--wiggle-frequency-hz=-2"), "--wiggle-frequency-hz: expected a frequency > 0"),
     C("path-wiggle-inf", (*PLAN, "--path", "{out}", "--wiggle-amplitude-mm", "inf", "--wiggle-frequency-hz", "2"), "--wiggle-amplitude-mm: expected a finite number"),
+    C("path-workspace-below-transit", (*PLAN, "--path", "{out}", "--workspace-mm=-1000,1000,-1000,1000,0,5"), "--workspace-mm: expected a box that holds the transit-start finger (z = 45)"),
+    C("path-workspace-order", (*PLAN, "--path", "{out}", "--workspace-mm=0,1,0,1,5,1"), "--workspace-mm: expected x0 < x1, y0 < y1 and z0 < z1"),
+    C("path-workspace-count", (*PLAN, "--path", "{out}", "--workspace-mm", "1,2,3"), "--workspace-mm: expected 6 comma-separated numbers x0,x1,y0,y1,z0,z1"),
+    C("path-push-height-below-wiggle", (*PLAN, "--path", "{out}", "--push-height-mm", "0.5", "--wiggle-amplitude-mm", "1", "--wiggle-frequency-hz", "2"), "--push-height-mm: expected a height >= the wiggle's amplitude 1 (the fingers must not go below the support)"),
+    C("path-transit-below-part", (*PLAN, "--path", "{out}", "--part-height-mm", "5", "--transit-height-mm", "6"), "--transit-height-mm: expected a height >= the part's height + the clearance (15)"),
+    C("path-part-height-negative", (*PLAN, "--path", "{out}", "--part-height-mm=-1"), "--part-height-mm: expected a height >= 0 (above the support)"),
+    C("path-approach-above-transit", (*PLAN, "--path", "{out}", "--approach-height-mm", "500"), "--approach-height-mm: expected a height between the push height 0 and the transit height 45"),
     # ---- simulate and validate
     C("simulate-trials-zero", (*SIMULATE, "--trials", "0"), "--trials: expected an integer from 1 to 1000000, got '0'"),
     C("simulate-trials-negative", (*SIMULATE, "--trials=-5"), "--trials: expected an integer from 1 to 1000000, got '-5'"),
