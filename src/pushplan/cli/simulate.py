@@ -72,6 +72,7 @@ def mc_json(r: Any) -> dict[str, Any]:
     return {
         "trials": r.trials,
         "success_rate": r.success_rate,
+        "settled_rate": r.settled_rate,
         "theta_final_deg": _spread_deg(r.theta_final),
         "x_final_mm": {"mean": r.x_final.mean, "min": r.x_final.min, "max": r.x_final.max},
         "y_final_mm": {"mean": r.y_final.mean, "min": r.y_final.min, "max": r.y_final.max},
@@ -105,8 +106,10 @@ def run_simulate(args: argparse.Namespace) -> int:
              f"final orientation      mean {fmt(t['mean'])}, min {fmt(t['min'])}, "
              f"max {fmt(t['max'])} deg (spread {fmt(t['max'] - t['min'])})\n"
              f"push distance needed   median {fmt(d['median'], 1)}, p99 {fmt(d['p99'], 1)}, "
-             f"max {fmt(d['max'], 1)} mm (planned {fmt(plan.push_distance, 1)})\n"
-             f"part entropy removed   {fmt(r.entropy_bits, 1)} bits\n")
+             f"max {fmt(d['max'], 1)} mm (planned {fmt(plan.push_distance, 1)}"
+             + (f"; '-': {100 * (1 - r.settled_rate):.1f} % of the pushes had not settled "
+                "within it)\n" if r.settled_rate < 1 else ")\n")
+             + f"part entropy removed   {fmt(r.entropy_bits, 1)} bits\n")
     emit(args, data, table)
     return exit_status(plan)
 
