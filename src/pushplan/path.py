@@ -77,6 +77,7 @@ from numpy.typing import ArrayLike
 from ._serialize import SCHEMA_VERSION, _plain, to_dict
 from .errors import InputError
 from .geometry import FloatArray, Pose, box_samples, check_finite, rotate, unit, wrap_angle
+from .part import point_in_polygon
 from .sim.scene import Wiggle
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -540,19 +541,8 @@ def _outline_distance(points: FloatArray, outlines: FloatArray) -> FloatArray:
     """Distance from points (k, 2) to the nearest of several placed outlines (p, n, 2), < 0
     inside one (the plane's sweep test of :func:`check_segments`)."""
     d = np.stack([segment_distance(points, o) for o in outlines])  # (p, k)
-    inside = np.stack([_inside(points, o) for o in outlines])
+    inside = np.stack([point_in_polygon(points, o) for o in outlines])
     return np.asarray(np.min(np.where(inside, -d, d), axis=0))
-
-
-def _inside(points: FloatArray, polygon: FloatArray) -> np.ndarray:
-    """Even-odd point-in-polygon test for points (k, 2)."""
-    x, y = points[:, 0:1], points[:, 1:2]
-    a = polygon
-    b = np.roll(a, -1, axis=0)
-    crosses = (a[:, 1] > y) != (b[:, 1] > y)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        xs = a[:, 0] + (y - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
-    return np.asarray(np.count_nonzero(crosses & (x < xs), axis=1) % 2 == 1)
 
 
 def check_segments(waypoints: tuple[Waypoint, ...], radius: float,

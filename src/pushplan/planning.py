@@ -86,6 +86,7 @@ __all__ = [
     "plan_push",
     "push_distance_bound",
     "FinalOrientation",
+    "distance_with_margin",
     "final_orientation",
     "stage2_distance",
     "check_uncertainty",
@@ -106,6 +107,12 @@ CAPTURE_WINDOW = math.radians(10.0)
 #: band, plus this fraction of it, plus this fraction of the part's radius ρ.
 DISTANCE_MARGIN_FRACTION = 0.10
 DISTANCE_MARGIN_RADIUS = 0.10
+
+
+def distance_with_margin(settle: float, rho: float) -> float:
+    """A push distance from a simulated settle distance: + DISTANCE_MARGIN_FRACTION of it
+    + DISTANCE_MARGIN_RADIUS ρ (the margins the capture sets' distances carry)."""
+    return settle * (1 + DISTANCE_MARGIN_FRACTION) + DISTANCE_MARGIN_RADIUS * rho
 #: Orientation tolerance (radians) to which the push distance bound settles the part.
 SETTLE_TOLERANCE = math.radians(0.1)
 _GAMMA_SAMPLES = 1801

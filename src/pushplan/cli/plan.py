@@ -11,7 +11,13 @@ from typing import Any
 from ..errors import FileFormatError, InputError
 from ..mechanics.stage2 import check_friction
 from ..output import check_output_path
-from ..planning import PushPlan, final_orientation, plan_push, plan_to_json
+from ..planning import (
+    FinalOrientation,
+    PushPlan,
+    final_orientation,
+    plan_push,
+    plan_to_json,
+)
 from ._common import emit, fmt, parse_count, parse_number, parse_numbers
 
 __all__ = ["register", "run", "add_plan_arguments", "add_path_arguments", "plan_from_args",
@@ -327,10 +333,9 @@ def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any,
     return spec, tool, plan
 
 
-def _rest_interval(plan: PushPlan, part: Any) -> list[float]:
+def _rest_interval(plan: PushPlan, fo: FinalOrientation) -> list[float]:
     """The rest interval (eq. 17, Fig. 11) in G, degrees: the world interval of
     :func:`~pushplan.planning.final_orientation` less the plan's θ_final − ϑ_f."""
-    fo = final_orientation(plan, part)
     shift = plan.final_pose.theta - plan.theta_f
     return [math.degrees(fo.interval[0] - shift), math.degrees(fo.interval[1] - shift)]
 
@@ -356,9 +361,10 @@ def run(args: argparse.Namespace) -> int:
         extra = {"simulated_worst_mm": worst, "distance_trials": trials}
     data = plan_to_json(plan)
     data.update(extra)
-    data["friction_interval_deg"] = _rest_interval(plan, spec.part)
-    fo = final_orientation(plan, spec.part, wiggle=plan.verified is not None and
-                           plan.verified.wiggle is not None)
+    rest = final_orientation(plan, spec.part)
+    data["friction_interval_deg"] = _rest_interval(plan, rest)
+    wiggled = plan.verified is not None and plan.verified.wiggle is not None
+    fo = final_orientation(plan, spec.part, wiggle=True) if wiggled else rest
     data["final_orientation"] = fo.to_json()
     robot = None
     if path_options is not None and (plan.ok or args.force_path):

@@ -84,7 +84,7 @@ def simulated_push_distance(plan: PushPlan, part: Part, *, trials: int = 200, se
     """
     from dataclasses import replace
 
-    from ..planning import DISTANCE_MARGIN_FRACTION, DISTANCE_MARGIN_RADIUS
+    from ..planning import distance_with_margin
     from .montecarlo import monte_carlo
 
     scene = scene_from_plan(plan, part, wiggle=wiggle)
@@ -94,7 +94,7 @@ def simulated_push_distance(plan: PushPlan, part: Part, *, trials: int = 200, se
     if not math.isfinite(worst):
         raise InputError("push_distance", worst,
                          "pushes that settle within the plan's distance bound")
-    distance = worst * (1 + DISTANCE_MARGIN_FRACTION) + DISTANCE_MARGIN_RADIUS * part.radius()
+    distance = distance_with_margin(worst, part.radius())
     return replace(plan.with_push_distance(distance, "monte-carlo"),
                    push_distance_bound=plan.push_distance_bound
                    if math.isfinite(plan.push_distance_bound) else plan.push_distance), worst

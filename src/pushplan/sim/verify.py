@@ -24,11 +24,10 @@ from ..geometry import Pose, wrap_angle
 from ..mechanics.friction import friction_ambiguity
 from ..part import Part
 from ..planning import (
-    DISTANCE_MARGIN_FRACTION,
-    DISTANCE_MARGIN_RADIUS,
     PlanStatus,
     PushPlan,
     Verification,
+    distance_with_margin,
     plan_push,
 )
 from ..tool import Tool
@@ -171,8 +170,7 @@ def verify_plan(plan: PushPlan, part: Part, *,
             # Every push settled by settle_max, and a settled quasi-static push only moves
             # on with the fingers, so a shorter push ends the same; the margins are those
             # of the capture sets' distances (DISTANCE_MARGIN_*).
-            need = settle_max * (1 + DISTANCE_MARGIN_FRACTION) + \
-                DISTANCE_MARGIN_RADIUS * part.radius()
+            need = distance_with_margin(settle_max, part.radius())
             if need < distance:
                 checked = replace(checked.with_push_distance(need, "verification"),
                                   push_distance_bound=distance)
