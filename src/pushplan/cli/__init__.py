@@ -22,10 +22,17 @@ from ..errors import PushplanError
 __all__ = ["main", "entry"]
 
 #: Every subcommand and the module (in this package) that registers it, in help order.
-COMMANDS = {"analyze": "analyze", "tool-rotation": "analyze", "reproduce": "reproduce",
-            "capture": "capture",
-            "plan": "plan", "simulate": "simulate", "validate": "simulate",
-            "figures": "figures", "report": "report"}
+COMMANDS = {
+    "analyze": "analyze",
+    "tool-rotation": "analyze",
+    "reproduce": "reproduce",
+    "capture": "capture",
+    "plan": "plan",
+    "simulate": "simulate",
+    "validate": "simulate",
+    "figures": "figures",
+    "report": "report",
+}
 
 
 class _Formatter(argparse.HelpFormatter):
