@@ -32,6 +32,7 @@ COMMANDS = {
     "validate": "simulate",
     "figures": "figures",
     "report": "report",
+    "explore": "explore",
 }
 
 
