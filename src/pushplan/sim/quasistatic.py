@@ -714,7 +714,9 @@ def _start_guess(st: _Step, x: FloatArray, mode: np.ndarray, fresh: np.ndarray) 
     base[:, 0] = st.h[rows] * st.ux[rows]
     base[:, 1] = st.h[rows] * st.uy[rows]
     b = b - np.einsum("rki,ri->rk", a, base)
-    y = np.linalg.solve(aat, b[..., None])[..., 0]
+    # Two active contacts with the same constraint row (a facet flat against both fingers)
+    # make aat singular: then the least-squares correction.
+    y = _solve3(aat, b)
     x[rows, :3] = base + np.einsum("rki,rk->ri", a, y)
 
 

@@ -38,8 +38,8 @@ from .pressure import PRESSURE_FAMILY, pressure_family
 from .quasistatic import SimSettings
 from .scene import Wiggle
 
-__all__ = ["verify_plan", "verification_poses", "final_configuration", "plan_checked",
-           "VERIFY_SAMPLES"]
+__all__ = ["verify_plan", "verify_plans", "verification_poses", "final_configuration",
+           "plan_checked", "VERIFY_SAMPLES"]
 
 #: Poses drawn from inside the uncertainty box besides its eight corners.
 VERIFY_SAMPLES = 8
@@ -101,6 +101,98 @@ def final_configuration(plan: PushPlan, part: Part, final_pose: np.ndarray,
            f"{src[m_edge]}-{src[(m_edge + 1) % nv]}"
 
 
+def _check_scenes(plan: PushPlan, part: Part, pressure_models: tuple[str, ...], samples: int,
+                  seed: int, wiggle: Wiggle | None) -> list[Any]:
+    """The pushes of a plan's check: every pose of :func:`verification_poses` under every
+    pressure model, along the plan's tool path and push distance."""
+    distance = plan.push_distance
+    if not (math.isfinite(distance) and distance > 0):
+        raise InputError("push_distance", distance, "a plan with a finite push distance")
+    pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
+    base = replace(scene_from_plan(plan, part, wiggle=wiggle), corner_index=pc.index)
+    poses = verification_poses(plan, samples, seed)
+    models = pressure_family(tuple(pressure_models), part.outline, part.com)
+    return [replace(base, pressure=model, part_pose=Pose(float(q[0]), float(q[1]),
+                                                         float(q[2])))
+            for model in models for q in poses]
+
+
+def _judge(plan: PushPlan, part: Part, out: dict[str, Any], pressure_models: tuple[str, ...],
+           samples: int, seed: int, tolerance: float, shorten: bool,
+           wiggle: Wiggle | None) -> PushPlan:
+    """The plan with the outcome ``out`` of its check's pushes (see :func:`verify_plan`)."""
+    distance = plan.push_distance
+    n = len(out["valid"])
+    err = np.asarray(wrap_angle(out["pose"][:, 2] - plan.final_pose.theta))
+    lo, hi = _allowed(plan, part, tolerance)
+    landed = np.asarray(out["valid"], dtype=bool) & np.asarray(out["success"], dtype=bool)
+    good = landed & np.isfinite(out["settle"]) & (err >= lo) & (err <= hi)
+    worst = float(np.max(np.abs(err))) if np.all(landed) else math.inf
+    settle = np.asarray(out["settle"], dtype=float)
+    settle_max = float(np.max(settle)) if np.all(good) else math.nan
+    ver = Verification(pushes=n, succeeded=int(np.count_nonzero(good)),
+                       worst_error=worst, pressure_models=tuple(pressure_models),
+                       tolerance=tolerance, seed=seed, settle_max=settle_max,
+                       wiggle=None if wiggle is None else (wiggle.amplitude, wiggle.frequency))
+    if ver.passed:
+        checked = replace(plan, verified=ver)
+        if shorten and plan.push_distance_source == "bound":
+            # Every push settled by settle_max, and a settled quasi-static push only moves
+            # on with the fingers, so a shorter push ends the same; the margins are those
+            # of the capture sets' distances (DISTANCE_MARGIN_*).
+            need = distance_with_margin(settle_max, part.radius())
+            if need < distance:
+                checked = replace(checked.with_push_distance(need, "verification"),
+                                  push_distance_bound=distance)
+        return checked
+    bad = n - ver.succeeded
+    unsettled = int(np.count_nonzero(landed & ~np.isfinite(out["settle"])))
+    why = (f"the check in the simulator failed: {bad} of {n} pushes (the "
+           f"uncertainty box's corners and {samples} poses inside it, pressures "
+           f"{', '.join(pressure_models)}) did not end as planned")
+    if math.isfinite(worst):
+        why += f" (worst orientation {math.degrees(worst):.2f} deg off"
+        why += f", {unsettled} not settled within the push distance)" if unsettled else ")"
+    else:
+        ends: dict[str, int] = {}
+        for i in np.flatnonzero(~landed & np.asarray(out["valid"], dtype=bool)):
+            where = final_configuration(plan, part, out["pose"][i], distance)
+            ends[where] = ends.get(where, 0) + 1
+        rests = "; ".join(f"{k} ({v})" for k, v in sorted(ends.items(), key=lambda kv: -kv[1]))
+        why += f" (competing rests: {rests})" if rests else ""
+    return replace(plan, verified=ver, status=PlanStatus.NO_PLAN,
+                   warnings=plan.warnings + (why,))
+
+
+def verify_plans(plans: list[PushPlan], parts: list[Part], *,
+                 pressure_models: tuple[str, ...] = PRESSURE_FAMILY,
+                 samples: int = VERIFY_SAMPLES, seed: int = 0,
+                 tolerance: float = ORIENTATION_TOLERANCE,
+                 settings: SimSettings | None = None, workers: int = 1,
+                 shorten: bool = False, wiggle: Wiggle | None = None) -> list[PushPlan]:
+    """:func:`verify_plan` for many plans (each with its part), their pushes simulated
+    together: the vectorised simulator's cost is mostly per step, so pushes are cheap in
+    bulk. Plans that are not ``ok`` come back unchanged."""
+    if samples < 0:
+        raise InputError("samples", samples, "a number of samples >= 0")
+    if len(plans) != len(parts):
+        raise InputError("parts", len(parts), f"one part per plan ({len(plans)})")
+    todo = [i for i, plan in enumerate(plans) if plan.ok]
+    per = [_check_scenes(plans[i], parts[i], pressure_models, samples, seed, wiggle)
+           for i in todo]
+    scenes = [sc for group in per for sc in group]
+    out = simulate_parallel(scenes, settings or SimSettings(), workers=workers,
+                            stop_early=True) if scenes else {}
+    result = list(plans)
+    at = 0
+    for i, group in zip(todo, per, strict=True):
+        rows = slice(at, at + len(group))
+        at += len(group)
+        result[i] = _judge(plans[i], parts[i], {k: v[rows] for k, v in out.items()},
+                           pressure_models, samples, seed, tolerance, shorten, wiggle)
+    return result
+
+
 def verify_plan(plan: PushPlan, part: Part, *,
                 pressure_models: tuple[str, ...] = PRESSURE_FAMILY,
                 samples: int = VERIFY_SAMPLES, seed: int = 0,
@@ -137,61 +229,9 @@ def verify_plan(plan: PushPlan, part: Part, *,
         With ``verified`` set; an ``ok`` plan whose check failed is ``no-plan``, with a
         warning that says how many pushes failed and by how much.
     """
-    if samples < 0:
-        raise InputError("samples", samples, "a number of samples >= 0")
-    if not plan.ok:
-        return plan  # nothing is handed out to protect
-    distance = plan.push_distance
-    if not (math.isfinite(distance) and distance > 0):
-        raise InputError("push_distance", distance, "a plan with a finite push distance")
-    pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
-    base = replace(scene_from_plan(plan, part, wiggle=wiggle), corner_index=pc.index)
-    poses = verification_poses(plan, samples, seed)
-    models = pressure_family(tuple(pressure_models), part.outline, part.com)
-    scenes = [replace(base, pressure=model, part_pose=Pose(float(q[0]), float(q[1]),
-                                                           float(q[2])))
-              for model in models for q in poses]
-    cfg = settings or SimSettings()
-    out = simulate_parallel(scenes, cfg, workers=workers, stop_early=True)
-    err = np.asarray(wrap_angle(out["pose"][:, 2] - plan.final_pose.theta))
-    lo, hi = _allowed(plan, part, tolerance)
-    landed = np.asarray(out["valid"], dtype=bool) & np.asarray(out["success"], dtype=bool)
-    good = landed & np.isfinite(out["settle"]) & (err >= lo) & (err <= hi)
-    worst = float(np.max(np.abs(err))) if np.all(landed) else math.inf
-    settle = np.asarray(out["settle"], dtype=float)
-    settle_max = float(np.max(settle)) if np.all(good) else math.nan
-    ver = Verification(pushes=len(scenes), succeeded=int(np.count_nonzero(good)),
-                       worst_error=worst, pressure_models=tuple(pressure_models),
-                       tolerance=tolerance, seed=seed, settle_max=settle_max,
-                       wiggle=None if wiggle is None else (wiggle.amplitude, wiggle.frequency))
-    if ver.passed:
-        checked = replace(plan, verified=ver)
-        if shorten and plan.push_distance_source == "bound":
-            # Every push settled by settle_max, and a settled quasi-static push only moves
-            # on with the fingers, so a shorter push ends the same; the margins are those
-            # of the capture sets' distances (DISTANCE_MARGIN_*).
-            need = distance_with_margin(settle_max, part.radius())
-            if need < distance:
-                checked = replace(checked.with_push_distance(need, "verification"),
-                                  push_distance_bound=distance)
-        return checked
-    bad = len(scenes) - ver.succeeded
-    unsettled = int(np.count_nonzero(landed & ~np.isfinite(out["settle"])))
-    why = (f"the check in the simulator failed: {bad} of {len(scenes)} pushes (the "
-           f"uncertainty box's corners and {samples} poses inside it, pressures "
-           f"{', '.join(pressure_models)}) did not end as planned")
-    if math.isfinite(worst):
-        why += f" (worst orientation {math.degrees(worst):.2f} deg off"
-        why += f", {unsettled} not settled within the push distance)" if unsettled else ")"
-    else:
-        ends: dict[str, int] = {}
-        for i in np.flatnonzero(~landed & np.asarray(out["valid"], dtype=bool)):
-            where = final_configuration(plan, part, out["pose"][i], distance)
-            ends[where] = ends.get(where, 0) + 1
-        rests = "; ".join(f"{k} ({v})" for k, v in sorted(ends.items(), key=lambda kv: -kv[1]))
-        why += f" (competing rests: {rests})" if rests else ""
-    return replace(plan, verified=ver, status=PlanStatus.NO_PLAN,
-                   warnings=plan.warnings + (why,))
+    return verify_plans([plan], [part], pressure_models=pressure_models, samples=samples,
+                        seed=seed, tolerance=tolerance, settings=settings, workers=workers,
+                        shorten=shorten, wiggle=wiggle)[0]
 
 
 def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
