@@ -33,6 +33,7 @@ COMMANDS = {
     "figures": "figures",
     "report": "report",
     "explore": "explore",
+    "sweep": "sweep",
 }
 
 
