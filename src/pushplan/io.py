@@ -506,8 +506,13 @@ def _rename(field: str, table: dict[str, str]) -> str:
 
 
 def load_part_spec(path: PathLike) -> PartSpec:
-    """Read a part file (YAML or JSON) and the corner it names."""
+    """Read a part file (YAML or JSON) and the corner it names, or a drawing (DXF, SVG) or
+    mesh (STL, OBJ, PLY) by its suffix, as ``pushplan import`` reads it (:mod:`pushplan.cad`)."""
     name = str(path)
+    if name.lower().endswith((".dxf", ".svg", ".stl", ".obj", ".ply")):
+        from .cad import load_part_spec as load_drawing  # the CAD libraries: only for these
+
+        return load_drawing(path)
     data = _validate(name, read_document(path), "PartFile", "part")
     try:
         if data.com_mm is not None:

@@ -171,7 +171,8 @@ def test_plan_of_a_valid_part_file_imports_neither_pydantic_nor_scipy(tmp_path):
             f" {str(EXAMPLES / 'parts' / 'paper-alpha90-row5.yaml')!r},"
             f" '--tool', {str(EXAMPLES / 'tools' / 'paper-tool.yaml')!r},"
             " '--pose', '100,50,10', '--uncertainty', '2,2,5', '--json']) == 0\n"
-            "bad = [m for m in ('pydantic', 'scipy', 'matplotlib', 'mujoco') if m in sys.modules]\n"
+            "bad = [m for m in ('pydantic', 'scipy', 'matplotlib', 'mujoco', 'ezdxf', 'trimesh',"
+            " 'svgelements', 'shapely') if m in sys.modules]\n"
             "assert not bad, bad\n")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           cwd=tmp_path)

@@ -32,6 +32,7 @@ COMMANDS = {
     "validate": "simulate",
     "figures": "figures",
     "report": "report",
+    "import": "cad_import",
     "explore": "explore",
     "sweep": "sweep",
 }
