@@ -160,6 +160,45 @@ def test_capture_map_band_inside_region_exactly_when_the_plan_is_ok():
         assert (not outside) is inside
 
 
+def test_capture_map_draws_the_capture_set_that_pushplan_capture_stored(tmp_path,
+                                                                        monkeypatch):
+    """A capture set stored under the options of ``pushplan capture`` (5 mm, 5°, clearance
+    5) is drawn: its key is the one CaptureCache.get reads (a hit, nothing computed), and
+    each tier's cells are the starts the set marks, at its grid's (C_x, ϑ0)."""
+    from pushplan.capture_set import CaptureSet
+    from pushplan.explore import Explorer
+    from pushplan.sim.capture import CaptureCache
+
+    monkeypatch.setenv("PUSHPLAN_CACHE", str(tmp_path))
+    plan, part, tool = _plan()
+    grid_x, grid_t = (-20.0, -10.0, 0.0, 10.0), (0.5, 1.0, 1.5)
+    tiers = {"analytic": ((0, 1, 1, 0), (0, 1, 1, 0), (0, 0, 1, 0)),
+             "guaranteed": ((0, 1, 0, 0), (0, 0, 0, 0), (0, 0, 0, 0)),
+             "simulated": ((1, 1, 1, 0), (0, 1, 1, 1), (0, 0, 1, 1))}
+    made = CaptureSet(
+        part_name=part.name, corner_index=plan.corner_index, alpha=plan.alpha,
+        gamma=plan.gamma, finger_n=plan.finger_n, finger_m=plan.finger_m,
+        finger_radius=plan.finger_radius, mu_contact=plan.mu_contact, clearance=5.0,
+        theta_f=plan.theta_f, vertex_x=grid_x, theta=grid_t,
+        **{k: tuple(tuple(bool(b) for b in row) for row in v) for k, v in tiers.items()},
+        push_distance=tuple(tuple(math.nan for _ in grid_x) for _ in grid_t),
+        pressure_models=("uniform",), rest_margin=0.05, settle_tolerance=1e-3, pushes=0)
+    cache = CaptureCache()
+    options = {"corner": plan.corner_index, "mu_contact": tool.mu_contact,
+               "resolution": (5.0, math.radians(5.0)), "clearance": 5.0}
+    (tmp_path / f"capture-{cache.key(part, tool.tool, options)}.json").write_text(
+        json.dumps(made.to_dict()))
+    assert cache.get(part, tool.tool, **options) == made and cache.hits == 1
+    fig = Explorer([PART], [TOOL]).capture_map(str(PART), str(TOOL), plan)
+    drawn = {t["name"].split(" tier")[0]: set(zip(t["x"], t["y"], strict=True))
+             for t in fig["data"] if " tier (" in t["name"]}
+    for name, rows in tiers.items():
+        want = {(grid_x[j], math.degrees(grid_t[i])) for i, row in enumerate(rows)
+                for j, b in enumerate(row) if b}
+        assert drawn[name] == want
+        assert f"{name} tier ({len(want)} starts)" in [t["name"] for t in fig["data"]]
+
+
 def test_animation_follows_the_tool_and_never_enters_a_finger():
     """The animation's frames: the fingers advance along ψ by the push distance in even
     steps, the part starts at the drawn starts, and no finger is ever inside the part

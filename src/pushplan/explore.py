@@ -38,6 +38,7 @@ from ._serialize import _plain
 from .errors import InputError, MissingExtraError, PushplanError
 from .geometry import FloatArray, Pose, rotate
 from .io import PartSpec, ToolSpec, load_part_spec, load_tool
+from .output import write_atomic
 from .planning import PushPlan, plan_push, plan_to_json
 
 __all__ = ["Explorer", "create_app", "serve", "uncertainty_band", "capture_figure",
@@ -66,10 +67,15 @@ REST_TOLERANCE = 0.5
 CAPTURE_RESOLUTION = (5.0, math.radians(5.0))
 CAPTURE_CLEARANCE = 5.0
 
-#: What the page's plan rests on (docs/planning.md's tiers).
-VERDICT = ("analytic: the paper's stage-2 region (eqs. 2–7) holds the uncertainty set; "
-           "stage 3 is not proven and the plan is not checked in a simulator (pushplan plan "
-           "checks it; the animation and the MuJoCo check below push it)")
+#: What the page's plan rests on (docs/planning.md's tiers), by the plan's status.
+VERDICT = {
+    "ok": "analytic: the paper's stage-2 region (eqs. 2–7) holds the uncertainty set; stage "
+          "3 is not proven and the plan is not checked in a simulator (pushplan plan checks "
+          "it; the animation and the MuJoCo check below push it)",
+    "no-plan": "none: the paper's stage-2 region (eqs. 2–7) of no corner holds the "
+               "uncertainty set; shown is the best corner, which tolerates the uncertainty "
+               "scale below (pushplan plan tries the capture sets too)",
+}
 
 
 def _dash() -> Any:
@@ -369,7 +375,7 @@ class Explorer:
         folder = self._uploads / uuid.uuid4().hex[:8]
         folder.mkdir()
         path = folder / name
-        path.write_bytes(data)
+        write_atomic(path, data, field=f"{kind} upload")
         key = str(path)
         try:
             if kind == "part":
@@ -489,7 +495,7 @@ header h1 { font-size: 18px; margin: 0; display: inline; }
 header span { margin-left: 12px; font-size: 13px; color: #cde; }
 .main { display: flex; gap: 12px; padding: 10px; }
 .controls { width: 330px; flex: none; font-size: 13px; }
-.controls label { display: block; font-weight: 600; margin-top: 8px; }
+.controls label.field { display: block; font-weight: 600; margin-top: 8px; }
 .controls input[type=number] { width: 80px; }
 .views { flex: 1; min-width: 0; }
 .row { display: flex; gap: 10px; }
@@ -581,29 +587,29 @@ def create_app(explorer: Explorer, *, pose: Sequence[float] = (200.0, 100.0, 10.
         return dcc.Input(id=ident, type="number", value=value, step=step, debounce=False)
 
     controls = html.Div(className="controls", children=[
-        html.Label("Part"),
+        html.Label(className="field", children="Part"),
         dcc.Dropdown(id="part", options=_options(explorer.parts), value=first_part,
                      clearable=False),
         dcc.Upload(id="part-upload", className="upload", children=html.Div(
             "Drop or choose a part file (YAML, JSON, DXF, SVG, STL)")),
         html.Div(id="part-info", style={"fontSize": "12px", "marginTop": "4px"}),
-        html.Label("Tool"),
+        html.Label(className="field", children="Tool"),
         dcc.Dropdown(id="tool", options=_options(explorer.tools), value=first_tool,
                      clearable=False),
         dcc.Upload(id="tool-upload", className="upload",
                    children=html.Div("Drop or choose a tool file (YAML, JSON)")),
-        html.Label("Nominal pose x, y [mm], θ [deg]"),
+        html.Label(className="field", children="Nominal pose x, y [mm], θ [deg]"),
         html.Div([number("pose-x", pose[0], 1), number("pose-y", pose[1], 1),
                   number("pose-theta", pose[2], 1)]),
-        html.Label("Uncertainty ε_x [mm]"),
+        html.Label(className="field", children="Uncertainty ε_x [mm]"),
         _slider(dcc, "unc-x", 0, 20, 0.1, uncertainty[0], (0, 5, 10, 15, 20)),
-        html.Label("Uncertainty ε_y [mm]"),
+        html.Label(className="field", children="Uncertainty ε_y [mm]"),
         _slider(dcc, "unc-y", 0, 20, 0.1, uncertainty[1], (0, 5, 10, 15, 20)),
-        html.Label("Uncertainty ε_θ [deg]"),
+        html.Label(className="field", children="Uncertainty ε_θ [deg]"),
         _slider(dcc, "unc-theta", 0, 45, 0.5, uncertainty[2], (0, 15, 30, 45)),
-        html.Label("Finger friction μ_c"),
+        html.Label(className="field", children="Finger friction μ_c"),
         _slider(dcc, "mu", 0, 1, 0.01, mu0, (0, 0.25, 0.5, 0.75, 1)),
-        html.Label("Target orientation ω [deg]"),
+        html.Label(className="field", children="Target orientation ω [deg]"),
         dcc.Checklist(id="free-target", options=[
             {"label": " let the planner choose ψ", "value": "free"}],
             value=[] if target_deg is not None else ["free"]),
@@ -693,47 +699,49 @@ def create_app(explorer: Explorer, *, pose: Sequence[float] = (200.0, 100.0, 10.
             return 0.0
 
     @_callback(app,
-        Output("capture-map", "figure"), Output("status", "children"),
-        Output("verdict", "children"), Output("plan-table", "children"),
-        Output("warnings", "children"), Output("plan-store", "data"),
-        Output("message", "children"),
-        Input("part", "value"), Input("tool", "value"), Input("pose-x", "value"),
-        Input("pose-y", "value"), Input("pose-theta", "value"), Input("unc-x", "value"),
-        Input("unc-y", "value"), Input("unc-theta", "value"), Input("mu", "value"),
-        Input("target", "value"), Input("free-target", "value"))
+               Output("capture-map", "figure"), Output("status", "children"),
+               Output("verdict", "children"), Output("plan-table", "children"),
+               Output("warnings", "children"), Output("plan-store", "data"),
+               Output("message", "children"),
+               Input("part", "value"), Input("tool", "value"), Input("pose-x", "value"),
+               Input("pose-y", "value"), Input("pose-theta", "value"), Input("unc-x", "value"),
+               Input("unc-y", "value"), Input("unc-theta", "value"), Input("mu", "value"),
+               Input("target", "value"), Input("free-target", "value"))
     def update(part_key: str | None, tool_key: str | None, *values: Any) -> Any:
         out = replan_outputs(explorer, part_key, tool_key, *values)
         return (out["figure"], out["status"], out["verdict"], out["table"], out["warnings"],
                 out["store"], out["message"])
 
-
     @_callback(app, Output("anim-data", "data"), Output("anim-summary", "children"),
-                  Output("anim-tick", "n_intervals"), Input("plan-store", "data"),
-                  prevent_initial_call=True)
+               Output("anim-tick", "n_intervals"),
+               Output("mujoco-result", "children", allow_duplicate=True),
+               Output("mujoco-progress", "value", allow_duplicate=True),
+               Input("plan-store", "data"), prevent_initial_call=True)
     def animate(store: dict[str, Any] | None) -> Any:
+        # A new plan: its animation, and the last plan's MuJoCo result cleared.
         if not store:
             raise dash.exceptions.PreventUpdate
         plan = PushPlan.from_dict(store["plan"])
         try:
             anim = push_animation(plan, explorer.part(store["part"]).part)
         except PushplanError as exc:
-            return None, f"no animation: {exc}", 0
-        return {"figure": anim.figure, "frames": anim.frames}, anim.summary, 0
+            return None, f"no animation: {exc}", 0, "", "0"
+        return {"figure": anim.figure, "frames": anim.frames}, anim.summary, 0, "", "0"
 
     app.clientside_callback(_ANIMATE_JS, Output("animation", "figure"),
                             Output("anim-frame", "children"),
                             Input("anim-tick", "n_intervals"), Input("anim-data", "data"))
 
     @_callback(app, Output("anim-tick", "disabled"), Output("play", "children"),
-                  Input("play", "n_clicks"), prevent_initial_call=True)
+               Input("play", "n_clicks"), prevent_initial_call=True)
     def play(n: int | None) -> Any:
         paused = bool((n or 0) % 2)
         return paused, "play" if paused else "pause"
 
     @_callback(app, Output("mujoco-job", "data"), Output("mujoco-poll", "disabled"),
-                  Output("mujoco-result", "children"), Output("mujoco", "disabled"),
-                  Input("mujoco", "n_clicks"), State("plan-store", "data"),
-                  prevent_initial_call=True)
+               Output("mujoco-result", "children"), Output("mujoco", "disabled"),
+               Input("mujoco", "n_clicks"), State("plan-store", "data"),
+               prevent_initial_call=True)
     def mujoco(n: int | None, store: dict[str, Any] | None) -> Any:
         if not store:
             return None, True, "no plan to check", False
@@ -741,12 +749,12 @@ def create_app(explorer: Explorer, *, pose: Sequence[float] = (200.0, 100.0, 10.
         jid = explorer.start_mujoco(plan, store["part"])
         return jid, False, "running ...", True
 
-    @_callback(app, Output("mujoco-progress", "value"), Output("mujoco-result", "children",
-                                                             allow_duplicate=True),
-                  Output("mujoco-poll", "disabled", allow_duplicate=True),
-                  Output("mujoco", "disabled", allow_duplicate=True),
-                  Input("mujoco-poll", "n_intervals"), State("mujoco-job", "data"),
-                  prevent_initial_call=True)
+    @_callback(app, Output("mujoco-progress", "value"),
+               Output("mujoco-result", "children", allow_duplicate=True),
+               Output("mujoco-poll", "disabled", allow_duplicate=True),
+               Output("mujoco", "disabled", allow_duplicate=True),
+               Input("mujoco-poll", "n_intervals"), State("mujoco-job", "data"),
+               prevent_initial_call=True)
     def mujoco_poll(n: int | None, jid: str | None) -> Any:
         job = explorer.jobs.get(jid or "")
         if job is None:
@@ -758,9 +766,9 @@ def create_app(explorer: Explorer, *, pose: Sequence[float] = (200.0, 100.0, 10.
         return str(done), job.error or job.result, True, False
 
     @_callback(app, Output("download", "data"), Output("download-message", "children"),
-                  Input("get-plan", "n_clicks"), Input("get-path", "n_clicks"),
-                  Input("get-report", "n_clicks"), State("plan-store", "data"),
-                  prevent_initial_call=True)
+               Input("get-plan", "n_clicks"), Input("get-path", "n_clicks"),
+               Input("get-report", "n_clicks"), State("plan-store", "data"),
+               prevent_initial_call=True)
     def download(_a: Any, _b: Any, _c: Any, store: dict[str, Any] | None) -> Any:
         if not store:
             return dash.no_update, "no plan to download"
@@ -778,9 +786,9 @@ def replan_outputs(ex: Explorer, part_key: str | None, tool_key: str | None, x: 
                    y: Any, th: Any, ux: Any, uy: Any, ut: Any, mu: Any, target: Any,
                    free: Any) -> dict[str, Any]:
     """What the page shows after a change of its values: the plan of :meth:`Explorer.replan`
-    (the paper's region, :data:`VERDICT`), its capture map, status, table and warnings,
-    and the plan for the other callbacks (``store``); ``message`` is the one-line error of
-    bad values (the other outputs then stay as they are)."""
+    (the paper's region; :data:`VERDICT` says what it rests on), its capture map, status,
+    table and warnings, and the plan for the other callbacks (``store``); ``message`` is the
+    one-line error of bad values (the other outputs then stay as they are)."""
     dash = _dash()
     from dash import html
 
@@ -804,7 +812,8 @@ def replan_outputs(ex: Explorer, part_key: str | None, tool_key: str | None, x: 
                        id="plan-status")
     warnings = [html.P(f"warning: {w}", className="warn") for w in plan.warnings]
     store = {"plan": _plain(plan.to_dict()), "part": part_key, "tool": tool_key}
-    return {"figure": figure, "status": status, "verdict": "verdict tier: " + VERDICT,
+    return {"figure": figure, "status": status,
+            "verdict": "verdict tier: " + VERDICT[plan.status.value],
             "table": _plan_table(html, plan), "warnings": warnings, "store": store,
             "message": ""}
 
