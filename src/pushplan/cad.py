@@ -30,12 +30,12 @@ import numpy as np
 
 from .errors import FileFormatError, InputError, MissingExtraError
 from .geometry import FloatArray
-from .io import PartSpec
+from .io import MAX_VERTICES, PartSpec
 from .part import Part, polygon_area, polygon_centroid
 
-__all__ = ["CAD_SUFFIXES", "UNITS_MM", "DEFAULT_CHORD_TOL", "Drawing", "read_drawing",
-           "flatten_arc", "arc_steps", "bezier_steps", "drawing_part", "part_document",
-           "source_comment", "load_part_spec"]
+__all__ = ["CAD_SUFFIXES", "UNITS_MM", "DEFAULT_CHORD_TOL", "MIN_CHORD_TOL", "Drawing",
+           "read_drawing", "flatten_arc", "arc_steps", "bezier_steps", "drawing_part",
+           "part_document", "source_comment", "load_part_spec"]
 
 PathLike = str | os.PathLike[str]
 
@@ -49,6 +49,10 @@ UNITS_MM = {"um": 1e-3, "mm": 1.0, "cm": 10.0, "dm": 100.0, "m": 1000.0, "in": 2
 _INSUNITS = {1: "in", 2: "ft", 4: "mm", 5: "cm", 6: "m", 10: "yd", 13: "um", 14: "dm"}
 #: The default chord tolerance, mm: no chord of a flattened curve lies farther from it.
 DEFAULT_CHORD_TOL = 0.01
+#: The finest chord tolerance, mm (finer ones would flatten a curve to millions of points).
+MIN_CHORD_TOL = 1e-6
+#: The most vertices one flattened curve may get (the outline may have MAX_VERTICES).
+_MAX_CURVE_STEPS = 1_000_000
 #: The largest step of a flattened arc (an arc of 120 degrees or more gets vertices).
 _MAX_STEP = 2.0 * math.pi / 3.0
 #: SVG lengths that fix a drawing's size, in mm.
@@ -93,6 +97,7 @@ class Drawing:
     finger_height: float | None = None
     volume: float | None = None
     layer: str | None = None
+    path: str = ""
 
 
 @dataclass
@@ -143,14 +148,22 @@ def _xy(v: Any) -> str:
 def arc_steps(radius: float, sweep: float, tol: float) -> int:
     """Chords of an arc of ``radius`` and ``sweep`` (radians) within ``tol`` of it.
 
-    A chord over the angle δ lies r (1 − cos(δ/2)) from the arc at most (its sagitta), so
-    δ ≤ 2 acos(1 − tol/r) keeps every chord within ``tol``; no step exceeds 120°.
+    A chord over the angle δ lies r (1 − cos(δ/2)) = 2 r sin²(δ/4) from the arc at most
+    (its sagitta), so δ ≤ 4 asin(√(tol / 2r)) keeps every chord within ``tol``; no step
+    exceeds 120°.
     """
-    if radius <= 0:
+    if not radius > 0:
         return 1
-    step = 2.0 * math.acos(max(-1.0, 1.0 - tol / radius))
-    step = min(step, _MAX_STEP)
-    return max(1, math.ceil(abs(sweep) / step - 1e-12))
+    step = min(4.0 * math.asin(min(1.0, math.sqrt(tol / (2.0 * radius)))), _MAX_STEP)
+    return _steps(abs(sweep) / step - 1e-12, tol)
+
+
+def _steps(n: float, tol: float) -> int:
+    """``ceil(n)`` steps, at least 1, refused when a curve would get too many vertices."""
+    if not n <= _MAX_CURVE_STEPS:
+        raise InputError("--chord-tol-mm", tol, "a tolerance that flattens each curve to "
+                         f"at most {_MAX_CURVE_STEPS} vertices")
+    return max(1, math.ceil(n))
 
 
 def flatten_arc(centre: Any, radius: float, start: float, sweep: float,
@@ -178,7 +191,7 @@ def bezier_steps(control: Any, tol: float) -> int:
         return 1
     second = p[:-2] - 2.0 * p[1:-1] + p[2:]
     bound = d * (d - 1) * float(np.max(np.hypot(second[:, 0], second[:, 1])))
-    return max(1, math.ceil(math.sqrt(bound / (8.0 * tol)))) if bound > 0 else 1
+    return _steps(math.sqrt(bound / (8.0 * tol)), tol) if bound > 0 else 1
 
 
 def _bulge_arc(p0: FloatArray, p1: FloatArray, bulge: float, tol: float,
@@ -318,6 +331,10 @@ class _Reader:
                 raise self.error(lp.name, f"{len(lp.points)} distinct vertices",
                                  "a closed loop with an area")
             poly = shapely.Polygon(lp.points)
+            tiny = 1e-12 * max(1.0, poly.length) ** 2
+            if abs(polygon_area(lp.points)) <= tiny and (poly.is_valid or
+                                                         poly.buffer(0).area <= tiny):
+                raise self.error(lp.name, "a loop of zero area", "a closed loop with an area")
             if not poly.is_valid:
                 why = explain_validity(poly)
                 where = why[why.find("[") + 1:why.find("]")].split() if "[" in why else []
@@ -325,8 +342,6 @@ class _Reader:
                     else ""
                 raise self.error(lp.name, f"a loop that crosses itself{at}",
                                  "a simple loop (no edge crossing or touching another)")
-            if poly.area <= 1e-12 * max(1.0, poly.length) ** 2:
-                raise self.error(lp.name, "a loop of zero area", "a closed loop with an area")
             lp.polygon = poly
         loops = sorted(self.loops, key=lambda lp: -float(lp.polygon.area))
         outline, inner = loops[0], loops[1:]
@@ -470,8 +485,10 @@ def _read_dxf(path: str, *, layer: str | None, units: str | None, tol: float,
     try:
         doc = ezdxf.readfile(path)
     except (OSError, UnicodeDecodeError) as exc:
-        raise FileFormatError(path, "", str(exc).splitlines()[0] if str(exc) else
-                              type(exc).__name__, "a readable DXF file") from None
+        if Path(path).is_file() and not isinstance(exc, PermissionError):
+            raise FileFormatError(path, "", "text that ezdxf cannot read as DXF",
+                                  "a DXF file") from None
+        raise FileFormatError(path, "", type(exc).__name__, "a readable DXF file") from None
     except ezdxf.DXFError as exc:
         raise FileFormatError(path, "", str(exc).splitlines()[0] if str(exc) else
                               type(exc).__name__, "a DXF file") from None
@@ -733,7 +750,7 @@ def _svg_shape(rd: _Reader, se: Any, el: Any, name: str, layer: str, user: Any,
                 radius = max(r0, r1, float(np.hypot(*(user(seg.end) - c))))
                 n = arc_steps(radius, float(seg.sweep), t) if abs(r0 - r1) <= 1e-9 * radius \
                     else max(arc_steps(radius, float(seg.sweep), t),
-                             math.ceil(abs(float(seg.sweep)) * math.sqrt(radius / (8 * t))))
+                             _steps(abs(float(seg.sweep)) * math.sqrt(radius / (8 * t)), t))
                 q = np.array([user(seg.point(k / n)) for k in range(1, n + 1)])
                 pts.append(q)
                 length = float(np.sum(np.hypot(*np.diff(np.vstack([pts[-2][-1:], q]),
@@ -957,7 +974,7 @@ def _read_mesh(path: str, *, units: str | None, tol: float, finger_height: float
     return Drawing(name=Path(path).stem or "part", source=Path(path).name, kind="mesh",
                    outline=tuple((float(x), float(y)) for x, y in ring), com=com,
                    units=units, chord_tol=tol, entities=entities, warnings=tuple(warnings),
-                   height=height, finger_height=z, volume=float(mesh.volume))
+                   height=height, finger_height=z, volume=float(mesh.volume), path=path)
 
 
 # --------------------------------------------------------------------------- the part
@@ -988,8 +1005,10 @@ def read_drawing(path: PathLike, *, layer: str | None = None, units: str | None 
     if suffix not in CAD_SUFFIXES:
         raise FileFormatError(name, "", suffix or "no suffix", "a drawing: "
                               + ", ".join(CAD_SUFFIXES))
-    if not (isinstance(chord_tol, (int, float)) and math.isfinite(chord_tol) and chord_tol > 0):
-        raise InputError("--chord-tol-mm", chord_tol, "a tolerance > 0 mm")
+    if not (isinstance(chord_tol, (int, float)) and math.isfinite(chord_tol)
+            and chord_tol >= MIN_CHORD_TOL):
+        raise InputError("--chord-tol-mm", chord_tol,
+                         f"a tolerance of at least {MIN_CHORD_TOL:g} mm")
     if units is not None and units not in UNITS_MM:
         raise InputError("--units", units, "one of " + ", ".join(UNITS_MM))
     p = Path(name)
@@ -1007,9 +1026,19 @@ def read_drawing(path: PathLike, *, layer: str | None = None, units: str | None 
         if value is not None:
             raise InputError(option, value, f"a mesh (STL, OBJ, PLY) for {option}")
     reader = _read_dxf if suffix == ".dxf" else _read_svg
-    rd, unit, chosen, layers = reader(name, layer=layer, units=units, tol=chord_tol)
+    try:
+        rd, unit, chosen, layers = reader(name, layer=layer, units=units, tol=chord_tol)
+    except InputError as exc:  # a curve's steps, counted in the drawing's unit: in mm
+        if exc.field != "--chord-tol-mm":
+            raise
+        raise InputError(exc.field, chord_tol, exc.expected) from None
     rd.chain()
     outline, inner = rd.part_loops(layers if chosen is None else [])
+    for what, lp in [("outline", outline), *(("hole", q) for q in inner)]:
+        if len(lp.points) > MAX_VERTICES:
+            raise InputError("--chord-tol-mm", chord_tol, f"a tolerance that flattens the "
+                             f"{what} {lp.name} to at most {MAX_VERTICES} vertices (it has "
+                             f"{len(lp.points)})")
     holes = tuple(lp.circle for lp in inner if lp.circle is not None)
     cutouts = tuple(tuple(map(tuple, lp.points.tolist())) for lp in inner if lp.circle is None)
     if outline.circle is not None:
@@ -1021,7 +1050,7 @@ def read_drawing(path: PathLike, *, layer: str | None = None, units: str | None 
                    outline=tuple(map(tuple, outline.points.tolist())),  # type: ignore[arg-type]
                    holes=holes, cutouts=cutouts,  # type: ignore[arg-type]
                    units=unit, chord_tol=chord_tol, entities=entities,
-                   warnings=tuple(rd.warnings), com_bound=bound, layer=chosen)
+                   warnings=tuple(rd.warnings), com_bound=bound, layer=chosen, path=name)
 
 
 def _com_bound(outline: _Loop, inner: list[_Loop],
@@ -1103,7 +1132,7 @@ def _named(drawing: Drawing, exc: InputError) -> FileFormatError:
         entity = "centre of mass"
     elif fld.startswith("outline"):
         entity = next((e[8:] for e in drawing.entities if e.startswith("outline ")), "outline")
-    return FileFormatError(drawing.source, entity, exc.value, exc.expected)
+    return FileFormatError(drawing.path or drawing.source, entity, exc.value, exc.expected)
 
 
 def drawing_part(drawing: Drawing, *, density: float | None = None,
