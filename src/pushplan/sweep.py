@@ -428,8 +428,9 @@ def sweep_row(task: SweepTask) -> dict[str, Any]:
         "scale_guaranteed": scales.get("guaranteed", 0.0),
         "scale_simulated": scales.get("simulated", 0.0) if simulated else None,
         "push_distance_mm": _or_none(plan.push_distance),
+        # The simulated capture set's settle distances (the guaranteed tier has none).
         "push_distance_capture_mm": _or_none(tiered.push_distance)
-        if tiered.capture in ("guaranteed", "simulated") else None,
+        if simulated and tiered.capture in ("guaranteed", "simulated") else None,
         "recommended_spread_mm": plan.recommended_spread,
     }
     best = max(("analytic", plan.scale), ("guaranteed", row["scale_guaranteed"]),
