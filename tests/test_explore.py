@@ -369,7 +369,7 @@ def _number(text: str) -> float:
 
 @pytest.mark.browser
 def test_page_loads_with_the_plan(page):
-    driver, _ = page
+    driver, url = page
     plan, _, _ = _plan()
     _wait(lambda: _cell(driver, "status"), what="the plan table")
     assert driver.title == "pushplan explore"
@@ -382,11 +382,12 @@ def test_page_loads_with_the_plan(page):
     legend = driver.execute_script(
         "return document.querySelector('#capture-map .js-plotly-plot').data.map(t => t.name)")
     assert "uncertainty band" in legend
+    _quiet_and_local(driver, url)
 
 
 @pytest.mark.browser
 def test_animation_plays(page):
-    driver, _ = page
+    driver, url = page
 
     def fingers():
         return driver.execute_script(
@@ -404,6 +405,7 @@ def test_animation_plays(page):
     assert len(seen_frames) >= 3 and len(seen_data) >= 3
     assert "pushes ended with the corner between the fingers" in driver.find_element(
         "id", "anim-summary").text
+    _quiet_and_local(driver, url)
 
 
 @pytest.mark.browser
@@ -414,7 +416,7 @@ def test_mujoco_check_reports_progress_and_result(page):
     fingers, as the analytic guarantee predicts."""
     from pushplan.explore import MUJOCO_TRIALS
 
-    driver, _ = page
+    driver, url = page
     _wait(lambda: _cell(driver, "part") == "paper-alpha90-row5", what="row 5's plan")
     assert _cell(driver, "guarantee (Fig. 11)") == "guaranteed"
     driver.find_element("id", "mujoco").click()
@@ -424,6 +426,7 @@ def test_mujoco_check_reports_progress_and_result(page):
                              "the corner between the fingers")
     assert driver.find_element("id", "mujoco-progress").get_attribute("value") == str(
         MUJOCO_TRIALS)
+    _quiet_and_local(driver, url)
 
 
 @pytest.mark.browser
@@ -432,7 +435,7 @@ def test_slider_move_changes_the_plan(page):
     plan_push's at 5.5°, and not the one at 5°."""
     from selenium.webdriver.common.keys import Keys
 
-    driver, _ = page
+    driver, url = page
     before, _, _ = _plan(5.0)
     after, _, _ = _plan(5.5)
     assert abs(before.margin - after.margin) > 0.01
@@ -444,6 +447,7 @@ def test_slider_move_changes_the_plan(page):
     _wait(lambda: abs(_number(_cell(driver, "lateral margin")) - after.margin) < 0.006,
           what="the new margin")
     assert _number(_cell(driver, "uncertainty scale")) == pytest.approx(after.scale, abs=0.006)
+    _quiet_and_local(driver, url)
 
 
 @pytest.mark.browser
@@ -463,7 +467,7 @@ def test_uploaded_dxf_appears(page, tmp_path):
     area = cross.sum() / 2
     cx = ((x + np.roll(x, -1)) * cross).sum() / (6 * area)
     cy = ((y + np.roll(y, -1)) * cross).sum() / (6 * area)
-    driver, _ = page
+    driver, url = page
     upload = driver.find_element("css selector", "#part-upload input[type=file]")
     upload.send_keys(str(path))
     info = _wait(lambda: (t := driver.find_element("id", "part-info").text)
@@ -474,25 +478,29 @@ def test_uploaded_dxf_appears(page, tmp_path):
     assert info.startswith(f"{name}: 5 vertices")
     _wait(lambda: _cell(driver, "part") == name, what="the plan of the uploaded part")
     assert driver.find_element("id", "message").text == ""
+    _quiet_and_local(driver, url)
 
 
-@pytest.mark.browser
-def test_no_console_errors_and_nothing_leaves_the_machine(page):
-    """Run last on the page (after the slider, the upload, the animation and MuJoCo): no
-    console message at all, and every request the page made went to 127.0.0.1."""
-    driver, url = page
-    logs = driver.get_log("browser")
-    assert logs == []
+def _quiet_and_local(driver, url: str) -> None:
+    """Since the last call: no console message at all, and every request went to the page
+    (the browser's own chrome:// pages, e.g. the new tab before the page, are no network)."""
+    assert driver.get_log("browser") == []
     urls = []
     for entry in driver.get_log("performance"):
         msg = json.loads(entry["message"])["message"]
         if msg["method"] == "Network.requestWillBeSent":
             urls.append(msg["params"]["request"]["url"])
-    # The browser's own pages (chrome://, the new tab before the page) are no network.
     local = (url, "data:", "blob:", "chrome:", "chrome-untrusted:", "about:")
-    assert sum(u.startswith(url) for u in urls) > 5
     assert all(u.startswith(local) for u in urls), [u for u in urls if not u.startswith(local)]
+
+
+@pytest.mark.browser
+def test_no_console_errors_and_nothing_leaves_the_machine(page):
+    """Every browser test ends with this check of its own requests and console (selenium
+    hands out each log entry once); here also the page's script, link and image URLs."""
+    driver, url = page
+    _quiet_and_local(driver, url)
     refs = driver.execute_script(
         "return [...document.querySelectorAll('script[src], link[href], img[src]')]"
         ".map(e => e.src || e.href)")
-    assert refs and all(r.startswith(url) for r in refs), refs
+    assert len(refs) > 5 and all(r.startswith(url) for r in refs), refs

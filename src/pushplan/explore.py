@@ -691,6 +691,10 @@ def create_app(explorer: Explorer, *, pose: Sequence[float] = (200.0, 100.0, 10.
         except PushplanError as exc:
             return f"error: {exc}"
 
+    @_callback(app, Output("target", "disabled"), Input("free-target", "value"))
+    def free_target(free: list[str] | None) -> bool:
+        return bool(free)
+
     @_callback(app, Output("mu", "value"), Input("tool", "value"), prevent_initial_call=True)
     def tool_friction(key: str | None) -> float:
         try:
