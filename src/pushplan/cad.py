@@ -657,7 +657,7 @@ def _read_svg(path: str, *, layer: str | None, units: str | None, tol: float,
         vb_w = float(svg.viewbox.width) if svg.viewbox is not None else \
             float(se.Length(width).value(ppi=96.0))
         scale = size_mm / vb_w
-        unit_name = f"{width} over a viewBox {vb_w:.6g} wide"
+        unit_name = f"mm (width {width}, {vb_w:.6g} user units)"
     rd = _Reader(path, "SVG", scale, tol)
     rd.warnings = warnings
     t = tol / scale  # in user units
@@ -669,24 +669,25 @@ def _read_svg(path: str, *, layer: str | None, units: str | None, tol: float,
         q = inv.point_in_matrix_space(pt)
         return np.array([float(q.x), float(q.y)])
 
-    def walk(group: Any, label: str) -> None:
+    def walk(group: Any, labels: tuple[str, ...]) -> None:
         for el in group:
             if isinstance(el, se.Group):
-                name = el.values.get("{http://www.inkscape.org/namespaces/inkscape}label") \
-                    or el.values.get("inkscape:label") or el.id or label
-                if el.id is not None or name != label:
-                    found.append(str(name))
-                walk(el, str(name))
+                names = {str(n) for n in (
+                    el.values.get("{http://www.inkscape.org/namespaces/inkscape}label"),
+                    el.values.get("inkscape:label"), el.id) if n}
+                found.extend(names)
+                walk(el, labels + tuple(sorted(names)))
             elif isinstance(el, se.Shape):
                 count[0] += 1
-                if layer is not None and label.casefold() != layer.casefold():
+                label = labels[-1] if labels else ""
+                if layer is not None and layer.casefold() not in {n.casefold() for n in labels}:
                     continue
                 tag = el.values.get("tag", type(el).__name__.lower())
                 name = f"<{tag} id='{el.id}'>" if el.id else f"<{tag}> {count[0]}"
                 _svg_shape(rd, se, el, name, label, user, t)
                 layers.append(label)
 
-    walk(svg, "")
+    walk(svg, ())
     if layer is not None and layer.casefold() not in {f.casefold() for f in found}:
         raise InputError("--layer", layer, "a group of the drawing (by id or label: "
                          + (", ".join(sorted(set(found))) or "none") + ")")
