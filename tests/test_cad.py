@@ -502,3 +502,61 @@ def test_plan_of_a_yaml_part_imports_no_cad_library(tmp_path: Path) -> None:
         dxf=str(DRAWINGS / "sheet-bracket.dxf"))], capture_output=True, text=True,
         cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
+
+
+def test_arcs_of_one_circle_make_a_round_hole_and_centre_lines_are_skipped(tmp_path: Path,
+                                                                         ) -> None:
+    # Two ARCs of one circle (a hole drawn in halves) are a round hole; a cross of centre
+    # lines on their own layer is skipped with a warning; on the outline's layer it would be
+    # an open chain.
+    doc = ezdxf.new()
+    doc.header["$INSUNITS"] = 4
+    msp = doc.modelspace()
+    msp.add_lwpolyline([(0, 0), (80, 0), (80, 50), (0, 50)], close=True)
+    msp.add_arc((30, 25), 6, 0, 180)
+    msp.add_arc((30, 25), 6, 180, 360)
+    msp.add_line((20, 25), (40, 25), dxfattribs={"layer": "CENTER"})
+    path = tmp_path / "halves.dxf"
+    doc.saveas(path)
+    dr = read_drawing(path)
+    assert dr.holes == (((30.0, 25.0), 6.0),) and dr.cutouts == ()
+    assert any("CENTER" in w and "skipped" in w for w in dr.warnings)
+    # The plate's CoM: (A G − π a² h) / (A − π a²).
+    a, h = 80 * 50, math.pi * 36
+    assert np.allclose(drawing_part(dr).com, ((a * 40 - h * 30) / (a - h), 25), atol=1e-12)
+
+
+def test_svg_use_nested_layers_and_elliptical_arcs(tmp_path: Path) -> None:
+    # A plate copied by <use> inside the group "parts" (nested in "sheet"): --layer of
+    # either group reads it; its ellipse hole (two elliptical arcs, a = 8, b = 4) is a
+    # cut-out whose flattened area is within tol · perimeter of π a b.
+    path = tmp_path / "use.svg"
+    path.write_text(
+        '<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink"'
+        ' width="100mm" height="100mm" viewBox="0 0 100 100">'
+        '<defs><rect id="plate" x="0" y="0" width="60" height="40"/></defs>'
+        '<g id="sheet"><g id="parts"><use xlink:href="#plate" x="10" y="10"/>'
+        '<path id="ellipse" d="M 22 30 A 8 4 0 0 1 38 30 A 8 4 0 0 1 22 30 Z"/></g></g>'
+        '<g id="notes"><rect x="0" y="0" width="1" height="1"/></g></svg>')
+    for layer in ("sheet", "parts"):
+        dr = read_drawing(path, layer=layer)
+        assert shapely.Polygon(dr.outline).bounds == pytest.approx((10, -50, 70, -10))
+        (cut,) = dr.cutouts
+        perimeter = math.pi * (3 * 12 - math.sqrt((3 * 8 + 4) * (8 + 3 * 4)))
+        assert abs(shapely.Polygon(cut).area - math.pi * 32) <= 0.01 * perimeter
+    with pytest.raises(ValueError, match="a loop outside the outline"):
+        read_drawing(path)  # the note's square lies outside the plate
+
+
+def test_mesh_units_and_formats(tmp_path: Path) -> None:
+    # A 40 x 30 x 10 box as OBJ in centimetres: 400 x 300 mm with --units cm; an STL
+    # states no unit and is read as mm with a warning.
+    box = trimesh.creation.box((40, 30, 10))
+    box.export(tmp_path / "box.obj")
+    box.export(tmp_path / "box.stl")
+    cm = read_drawing(tmp_path / "box.obj", units="cm")
+    assert shapely.Polygon(cm.outline).area == pytest.approx(400 * 300, rel=1e-9)
+    assert cm.volume == pytest.approx(400 * 300 * 100, rel=1e-9)
+    mm = read_drawing(tmp_path / "box.stl")
+    assert shapely.Polygon(mm.outline).area == pytest.approx(40 * 30, rel=1e-6)
+    assert any("states no unit: read as millimetres" in w for w in mm.warnings)

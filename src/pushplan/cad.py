@@ -405,40 +405,33 @@ def _cluster(points: FloatArray, tol: float) -> np.ndarray:
 
 def _walk(start: int, node: np.ndarray, at: dict[int, list[int]], used: list[bool],
           ) -> tuple[list[int], list[bool], bool]:
-    """The component of piece ``start``: its pieces in order, whether each runs backwards,
-    and whether it closes. ``node[2i]``/``node[2i+1]`` are piece i's start and end."""
-    # Go backwards from the start piece's start to a free end (or all the way round).
-    piece, end = start, 0  # leave piece through its end `end` (0 start, 1 end)
-    seen = {start}
+    """The chain of piece ``start``: its pieces in order, whether each runs backwards, and
+    whether it closes (then it begins with ``start``, as drawn). End ``2i``/``2i + 1`` is
+    piece i's start/end, ``node`` the point each lies at, ``at`` the ends at each point
+    (two at most)."""
+    # Backwards from the start piece's start to a free end, unless the chain closes.
+    piece, end = start, 0  # the piece reached and the end it is left through
     while True:
-        nd = int(node[2 * piece + end])
-        nxt = [e for e in at[nd] if e // 2 != piece]
-        if not nxt or nxt[0] // 2 in seen:
-            break
-        e = nxt[0]
-        piece, end = e // 2, 1 - e % 2
-        seen.add(piece)
-    # `piece` now starts the chain when left through `1 - end` ... walk forwards.
-    order: list[int] = []
-    flips: list[bool] = []
-    cur, out_end = piece, 1 - end
-    closed = False
-    while True:
-        order.append(cur)
-        flips.append(out_end == 0)
-        used[cur] = True
-        nd = int(node[2 * cur + out_end])
-        nxt = [e for e in at[nd] if e != 2 * cur + out_end]
+        nxt = [e for e in at[int(node[2 * piece + end])] if e != 2 * piece + end]
         if not nxt:
             break
-        e = nxt[0]
-        if e // 2 == order[0]:
-            closed = True
+        if nxt[0] // 2 == start:
+            piece, end = start, 0
             break
-        cur, out_end = e // 2, 1 - e % 2
-        if used[cur]:
-            break
-    return order, flips, closed
+        piece, end = nxt[0] // 2, 1 - nxt[0] % 2
+    order: list[int] = []
+    flips: list[bool] = []
+    cur, out = piece, 1 - end
+    while True:
+        order.append(cur)
+        flips.append(out == 0)
+        used[cur] = True
+        nxt = [e for e in at[int(node[2 * cur + out])] if e != 2 * cur + out]
+        if not nxt:
+            return order, flips, False
+        if nxt[0] // 2 == order[0]:
+            return order, flips, True
+        cur, out = nxt[0] // 2, 1 - nxt[0] % 2
 
 
 def _full_turn(pieces: list[_Piece], order: list[int]) -> bool:
@@ -520,8 +513,8 @@ def _read_dxf(path: str, *, layer: str | None, units: str | None, tol: float,
             else Vec3(0, 0, 1)
         if kind in ("ARC", "CIRCLE", "LWPOLYLINE", "POLYLINE"):  # in their OCS
             if not ext.isclose(Vec3(0, 0, 1)) and not ext.isclose(Vec3(0, 0, -1)):
-                raise rd.error(label, f"an entity in another plane (extrusion {_xy(ext)}, "
-                               f"{ext.z:.6g})", "an entity in the XY plane of a flat drawing")
+                raise rd.error(label, f"an entity in another plane (extrusion {_vec(ext)})",
+                               "an entity in the XY plane of a flat drawing")
         ocs = OCS(ext)
 
         def wcs(pts: Any, ocs: Any = ocs) -> FloatArray:
@@ -592,7 +585,7 @@ def _polyline(verts: list[tuple[float, float, float]], closed: bool, tol: float,
     segments = n if closed else n - 1
     circles: set[tuple[tuple[float, float], float]] = set()
     curved = 0.0
-    straight = False
+    not_round = False
     sweep_total = 0.0
     for k in range(segments):
         p0 = np.array(verts[k][:2], dtype=float)
@@ -600,7 +593,7 @@ def _polyline(verts: list[tuple[float, float, float]], closed: bool, tol: float,
         bulge = float(verts[k][2])
         if bulge == 0.0 or np.hypot(*(p1 - p0)) == 0.0:
             pts.append(p1[None, :])
-            straight = True
+            not_round = True
             continue
         arc, circle, length = _bulge_arc(p0, p1, bulge, tol)
         pts.append(arc[1:])
@@ -611,7 +604,7 @@ def _polyline(verts: list[tuple[float, float, float]], closed: bool, tol: float,
     if closed:
         out = out[:-1] if np.hypot(*(out[-1] - out[0])) == 0.0 else out
     one = None
-    if closed and not straight and len(circles) == 1 and \
+    if closed and not not_round and len(circles) == 1 and \
             abs(sweep_total - 2.0 * math.pi) < 1e-9:
         one = circles.pop()
     return out, one, curved
@@ -671,7 +664,7 @@ def _read_svg(path: str, *, layer: str | None, units: str | None, tol: float,
 
     def walk(group: Any, labels: tuple[str, ...]) -> None:
         for el in group:
-            if isinstance(el, se.Group):
+            if isinstance(el, (se.Group, se.Use)):  # a <use> holds its copy
                 names = {str(n) for n in (
                     el.values.get("{http://www.inkscape.org/namespaces/inkscape}label"),
                     el.values.get("inkscape:label"), el.id) if n}
@@ -727,7 +720,7 @@ def _svg_shape(rd: _Reader, se: Any, el: Any, name: str, layer: str, user: Any,
         closed = False
         circles: set[tuple[float, float, float]] = set()
         sweep = 0.0
-        straight = False
+        not_round = False
         for seg in sub:
             if isinstance(seg, se.Move):
                 if seg.end is not None:
@@ -737,28 +730,33 @@ def _svg_shape(rd: _Reader, se: Any, el: Any, name: str, layer: str, user: Any,
                 continue
             if isinstance(seg, se.Close):
                 closed = True
-                straight = straight or np.hypot(*(user(seg.end) - pts[0][0])) > 0 \
-                    if seg.end is not None else straight
+                not_round = not_round or np.hypot(*(user(seg.end) - pts[0][0])) > 0 \
+                    if seg.end is not None else not_round
                 continue
             if isinstance(seg, (se.Line,)):
                 pts.append(user(seg.end)[None, :])
-                straight = True
+                not_round = True
                 continue
             if isinstance(seg, se.Arc):
+                # The ellipse's centre and the ends of its axes (prx, pry), in user units.
                 c = user(seg.center)
-                r0 = float(np.hypot(*(user(seg.start) - c)))
-                r1 = float(np.hypot(*(user(seg.point(0.5)) - c)))
-                radius = max(r0, r1, float(np.hypot(*(user(seg.end) - c))))
-                n = arc_steps(radius, float(seg.sweep), t) if abs(r0 - r1) <= 1e-9 * radius \
-                    else max(arc_steps(radius, float(seg.sweep), t),
-                             _steps(abs(float(seg.sweep)) * math.sqrt(radius / (8 * t)), t))
+                r0 = float(np.hypot(*(user(seg.prx) - c)))
+                r1 = float(np.hypot(*(user(seg.pry) - c)))
+                radius = max(r0, r1)
+                circular = abs(r0 - r1) <= 1e-9 * radius
+                n = arc_steps(radius, float(seg.sweep), t) if circular \
+                    else _steps(abs(float(seg.sweep)) * math.sqrt(radius / (8 * t)), t)
                 q = np.array([user(seg.point(k / n)) for k in range(1, n + 1)])
                 pts.append(q)
                 length = float(np.sum(np.hypot(*np.diff(np.vstack([pts[-2][-1:], q]),
                                                          axis=0).T)))
                 curved += length
                 sweep += abs(float(seg.sweep))
-                circles.add((round(float(c[0]), 9), round(float(c[1]), 9), round(radius, 9)))
+                if circular:
+                    circles.add((round(float(c[0]), 9), round(float(c[1]), 9),
+                                 round(radius, 9)))
+                else:
+                    not_round = True  # an elliptical arc
                 continue
             # Bézier curves (quadratic, cubic)
             ctrl = [seg.start, *(getattr(seg, k) for k in ("control", "control1", "control2")
@@ -769,12 +767,12 @@ def _svg_shape(rd: _Reader, se: Any, el: Any, name: str, layer: str, user: Any,
             pts.append(q)
             curved += float(np.sum(np.hypot(*np.diff(np.vstack([pts[-2][-1:], q]),
                                                      axis=0).T)))
-            straight = True
+            not_round = True
         if not pts:
             continue
         arr = np.concatenate(pts)
         circle = None
-        if closed and not straight and len(circles) == 1 and \
+        if closed and not not_round and len(circles) == 1 and \
                 abs(sweep - 2.0 * math.pi) < 1e-9:
             cx, cy, r = circles.pop()
             circle = ((cx * scale, -cy * scale), r * scale)

@@ -137,7 +137,7 @@ CASES: list[Case] = [
     C("dxf-island-in-hole", IMPORT, "expected a part in one piece (no island inside a hole), got 'a loop inside the hole CIRCLE #", dxf(with_circles(((25, 20), 10), ((25, 20), 4)))),
     C("dxf-zero-area-loop", IMPORT, "expected a closed loop with an area", dxf(lambda msp: msp.add_lwpolyline([(0, 0), (50, 0), (20, 0)], close=True))),
     C("dxf-3d-polyline", IMPORT, "(layer 0): expected a 2-D polyline (a flat drawing), got 'a 3-D polyline or mesh'", dxf(lambda msp: msp.add_polyline3d([(0, 0, 0), (50, 0, 5), (50, 40, 0)], close=True))),
-    C("dxf-arc-in-another-plane", IMPORT, "expected an entity in the XY plane of a flat drawing, got 'an entity in another plane (extrusion (1, 0), 0)'", dxf(lambda msp: [square(msp), msp.add_circle((20, 20), 5, dxfattribs={"extrusion": (1, 0, 0)})])),
+    C("dxf-arc-in-another-plane", IMPORT, "expected an entity in the XY plane of a flat drawing, got 'an entity in another plane (extrusion (1, 0, 0))'", dxf(lambda msp: [square(msp), msp.add_circle((20, 20), 5, dxfattribs={"extrusion": (1, 0, 0)})])),
     C("dxf-com-outside-outline", IMPORT, "{file}: centre of mass: expected a centre of mass strictly inside the outline, got [30.0, 23.75]", dxf(lambda msp: msp.add_lwpolyline([(0, 0), (60, 0), (60, 60), (50, 60), (50, 10), (10, 10), (10, 60), (0, 60)], close=True))),
     C("dxf-not-a-dxf", IMPORT, "{file}: expected a DXF file, got 'text that ezdxf cannot read as DXF'", text("this is not a drawing\n")),
     C("dxf-empty-file", IMPORT, "{file}: expected a DXF file, got 'text that ezdxf cannot read as DXF'", text("")),
