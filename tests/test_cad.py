@@ -560,3 +560,15 @@ def test_mesh_units_and_formats(tmp_path: Path) -> None:
     mm = read_drawing(tmp_path / "box.stl")
     assert shapely.Polygon(mm.outline).area == pytest.approx(40 * 30, rel=1e-6)
     assert any("states no unit: read as millimetres" in w for w in mm.warnings)
+
+
+def test_a_mesh_that_would_tip_over_its_rest_face_is_warned(tmp_path: Path) -> None:
+    # An L standing on the end of its upright leg (the 10 x 10 face at y = 60): its CoM
+    # (x = 30.7, the L's centroid) lies beyond that face (0 <= x <= 10).
+    shape = shapely.Polygon([(0, 0), (90, 0), (90, 10), (10, 10), (10, 60), (0, 60)])
+    mesh = _prism(shape, 10.0)
+    mesh.export(tmp_path / "l.stl")
+    face = int(np.flatnonzero(np.all(np.isclose(mesh.triangles[:, :, 1], 60), axis=1))[0])
+    dr = read_drawing(tmp_path / "l.stl", rest_face=str(face))
+    assert any("would tip over" in w for w in dr.warnings)
+    assert not any("would tip over" in w for w in read_drawing(tmp_path / "l.stl").warnings)

@@ -890,17 +890,20 @@ def _read_mesh(path: str, *, units: str | None, tol: float, finger_height: float
         raise FileFormatError(path, "mesh", "no triangles", "a mesh of a solid part")
     warnings: list[str] = []
     meta = getattr(mesh, "units", None)
-    if units is None:
-        if meta is not None and str(meta).lower() in UNITS_MM:
-            units = str(meta).lower()
-        elif meta is not None:
-            raise FileFormatError(path, "units", meta, "a unit of " + ", ".join(
-                sorted(UNITS_MM)) + " (or give --units)")
-        else:
-            units = "mm"
-            warnings.append(f"{Path(path).name} states no unit: read as millimetres "
-                            "(give --units otherwise)")
-    mesh.apply_scale(UNITS_MM[units])
+    if units is not None:
+        factor, unit_name = UNITS_MM[units], units
+    elif meta is not None:  # the file's own unit, by trimesh's names
+        try:
+            factor = float(trimesh.units.unit_conversion(str(meta), "millimeters"))
+        except (ValueError, KeyError, TypeError):
+            raise FileFormatError(path, "units", str(meta), "a unit of length (or give "
+                                  "--units)") from None
+        unit_name = str(meta)
+    else:
+        factor, unit_name = 1.0, "mm"
+        warnings.append(f"{Path(path).name} states no unit: read as millimetres "
+                        "(give --units otherwise)")
+    mesh.apply_scale(factor)
     if not mesh.is_watertight:
         edges = trimesh.grouping.group_rows(mesh.edges_sorted, require_count=1)
         raise FileFormatError(path, "mesh", f"{len(edges)} edges with one face only (open)",
@@ -925,6 +928,11 @@ def _read_mesh(path: str, *, units: str | None, tol: float, finger_height: float
                              f"(0 < h < {height:.6g} mm)")
         z = float(finger_height)
     com3 = np.asarray(mesh.center_mass, dtype=float)
+    verts = np.asarray(mesh.vertices)
+    foot = shapely.MultiPoint(verts[np.abs(verts[:, 2]) <= 1e-6 * max(height, 1.0)][:, :2])
+    if not foot.convex_hull.contains(shapely.Point(com3[:2])):
+        warnings.append(f"the centre of mass lies outside {face}: the part would tip over "
+                        "from it (--rest-face picks another)")
 
     def section(h: float) -> tuple[Any, list[FloatArray]]:
         loops = _section_loops(mesh, h)
@@ -946,16 +954,13 @@ def _read_mesh(path: str, *, units: str | None, tol: float, finger_height: float
                                   "one piece at the finger height (one outer loop)")
     if not outer.is_valid:
         raise FileFormatError(path, where, "a loop that crosses itself", "a simple outline")
-    shape = shapely.Polygon(outer.exterior.coords, [q.exterior.coords for q in inner])
     worst, worst_z = 0.0, z
     for k in range(_SECTION_LEVELS):
         h = height * (k + 0.5) / _SECTION_LEVELS
         other, _ = section(h)
         if not other:
             continue
-        d = float(shape.boundary.hausdorff_distance(
-            shapely.MultiPolygon([q for q in other]).boundary)) if len(other) > 1 else \
-            float(shape.exterior.hausdorff_distance(other[0].exterior))
+        d = float(outer.exterior.hausdorff_distance(other[0].exterior))  # what fingers touch
         if d > worst:
             worst, worst_z = d, h
     if worst > max(tol, 1e-6 * height):
@@ -972,7 +977,8 @@ def _read_mesh(path: str, *, units: str | None, tol: float, finger_height: float
                 f"the centre of mass of the volume {mesh.volume:.6g} mm³")
     return Drawing(name=Path(path).stem or "part", source=Path(path).name, kind="mesh",
                    outline=tuple((float(x), float(y)) for x, y in ring), com=com,
-                   units=units, chord_tol=tol, entities=entities, warnings=tuple(warnings),
+                   units=unit_name, chord_tol=tol, entities=entities,
+                   warnings=tuple(warnings),
                    height=height, finger_height=z, volume=float(mesh.volume), path=path)
 
 
