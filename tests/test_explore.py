@@ -420,19 +420,38 @@ def test_mujoco_check_reports_progress_and_result(page):
     _wait(lambda: _cell(driver, "part") == "paper-alpha90-row5", what="row 5's plan")
     assert _cell(driver, "guarantee (Fig. 11)") == "guaranteed"
     driver.find_element("id", "mujoco").click()
-    result = _wait(lambda: (t := driver.find_element("id", "mujoco-result").text)
+    result = _wait(lambda: (t := driver.find_element("id", "check-result").text)
                    .startswith("MuJoCo:") and t, timeout=60, what="the MuJoCo result")
     assert result.startswith(f"MuJoCo: {MUJOCO_TRIALS} of {MUJOCO_TRIALS} pushes ended with "
                              "the corner between the fingers")
-    assert driver.find_element("id", "mujoco-progress").get_attribute("value") == str(
+    assert driver.find_element("id", "check-progress").get_attribute("value") == str(
         MUJOCO_TRIALS)
+    _quiet_and_local(driver, url)
+
+
+@pytest.mark.browser
+def test_own_simulator_check_passes_the_guaranteed_plan(page):
+    """The own-simulator check (pushplan plan's): the box's 8 corners and VERIFY_SAMPLES
+    draws under every pressure of the family all end as planned for row 5's guaranteed
+    plan (Fig. 11's class holds for every support pressure)."""
+    from pushplan.sim.pressure import PRESSURE_FAMILY
+    from pushplan.sim.verify import VERIFY_SAMPLES
+
+    driver, url = page
+    _wait(lambda: _cell(driver, "guarantee (Fig. 11)") == "guaranteed", what="row 5's plan")
+    driver.find_element("id", "check-own").click()
+    result = _wait(lambda: (t := driver.find_element("id", "check-result").text)
+                   .startswith("own simulator") and t, timeout=60, what="the check's result")
+    n = (8 + VERIFY_SAMPLES) * len(PRESSURE_FAMILY)
+    assert f": {n} of {n} pushes ended as planned under {len(PRESSURE_FAMILY)} support" in result
+    assert result.endswith(": passed")
     _quiet_and_local(driver, url)
 
 
 @pytest.mark.browser
 def test_slider_move_changes_the_plan(page):
     """One step of the ε_θ slider (arrow key: +0.5°) replans: the lateral margin shown is
-    plan_push's at 5.5°, and not the one at 5°."""
+    plan_push's at 5.5°, and not the one at 5°; the check of the plan before goes."""
     from selenium.webdriver.common.keys import Keys
 
     driver, url = page
@@ -447,6 +466,8 @@ def test_slider_move_changes_the_plan(page):
     _wait(lambda: abs(_number(_cell(driver, "lateral margin")) - after.margin) < 0.006,
           what="the new margin")
     assert _number(_cell(driver, "uncertainty scale")) == pytest.approx(after.scale, abs=0.006)
+    # The last check was of the plan before the move: its result is gone.
+    _wait(lambda: driver.find_element("id", "check-result").text == "", what="no result")
     _quiet_and_local(driver, url)
 
 

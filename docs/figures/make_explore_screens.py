@@ -81,7 +81,7 @@ def main() -> None:
         time.sleep(0.3)
         driver.save_screenshot(str(OUT / "explore-page.png"))
         driver.find_element("id", "mujoco").click()
-        _wait(lambda: driver.find_element("id", "mujoco-result").text.startswith("MuJoCo:"),
+        _wait(lambda: driver.find_element("id", "check-result").text.startswith("MuJoCo:"),
               timeout=120)
         driver.find_element("css selector", ".views .row:nth-child(2) > div:nth-child(2)"
                             ).screenshot(str(OUT / "explore-mujoco.png"))

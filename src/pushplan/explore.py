@@ -4,8 +4,8 @@ A Dash app (the ``explore`` extra) over the library: pick or upload a part and a
 the pose, its uncertainty, μ_c and the target ω, and see the plan of
 :func:`pushplan.planning.plan_push` in the paper's stage-2 region (eqs. 2–7, Fig. 4) with
 its capture map, the plan's table and warnings, an animation of the push in the own
-simulator for a few starts drawn from the uncertainty set, a check in MuJoCo and the
-downloads (plan JSON, robot path CSV, HTML report).
+simulator for a few starts drawn from the uncertainty set, checks in MuJoCo and in the own
+simulator, and the downloads (plan JSON, robot path CSV, HTML report).
 
 Every part, picked or uploaded, is read by :func:`pushplan.io.load_part_spec` (an upload is
 first written to a temporary file with its own name and suffix), every tool by
@@ -71,7 +71,7 @@ CAPTURE_CLEARANCE = 5.0
 VERDICT = {
     "ok": "analytic: the paper's stage-2 region (eqs. 2–7) holds the uncertainty set; stage "
           "3 is not proven and the plan is not checked in a simulator (pushplan plan checks "
-          "it; the animation and the MuJoCo check below push it)",
+          "it, as the button below does; the animation and the MuJoCo check push it)",
     "no-plan": "none: the paper's stage-2 region (eqs. 2–7) of no corner holds the "
                "uncertainty set; shown is the best corner, which tolerates the uncertainty "
                "scale below (pushplan plan tries the capture sets too)",
@@ -308,9 +308,10 @@ def push_animation(plan: PushPlan, part: Any, *, starts: int = ANIMATION_STARTS,
 
 @dataclass
 class _Job:
-    """A MuJoCo check running in a thread: its progress and, at the end, its result."""
+    """A check of the plan running in a thread: its progress and, at the end, its result."""
 
     total: int
+    plan: str = ""
     done: int = 0
     result: str = ""
     error: str = ""
@@ -322,7 +323,7 @@ _SAFE_NAME = re.compile(r"[^A-Za-z0-9._-]+")
 
 
 class Explorer:
-    """The page's state: the part and tool files, uploads, caches and MuJoCo jobs.
+    """The page's state: the part and tool files, uploads, caches and the checks' jobs.
 
     Parameters
     ----------
@@ -449,41 +450,73 @@ class Explorer:
                               self.region(part_key, tool_key, plan),
                               self.stored_capture_set(part_key, tool_key, plan))
 
-    # ---------------------------------------------------------------- MuJoCo
+    # ---------------------------------------------------------------- checks
 
-    def start_mujoco(self, plan: PushPlan, part_key: str, trials: int = MUJOCO_TRIALS,
-                     *, seed: int = 0) -> str:
-        """Push the plan in MuJoCo from ``trials`` starts (the nominal pose, then seeded
-        draws from the set) in a thread; returns the job's id (see :attr:`jobs`)."""
-        job = _Job(total=trials)
+    def start_check(self, plan: PushPlan, part_key: str, engine: str, *,
+                    trials: int = MUJOCO_TRIALS, seed: int = 0) -> str:
+        """Check the plan in a thread; returns the job's id (see :attr:`jobs`).
+
+        ``engine`` ``"mujoco"`` pushes it in MuJoCo (:func:`pushplan.sim.mujoco.run_push`)
+        from ``trials`` starts: the nominal pose, then seeded draws from the set.
+        ``"own"`` runs the check ``pushplan plan`` runs
+        (:func:`pushplan.sim.verify.verify_plan`: the box's corners and seeded draws,
+        under every support pressure of the family) in the own simulator.
+        """
+        if engine not in ("mujoco", "own"):
+            raise InputError("engine", engine, "'mujoco' or 'own'")
+        job = _Job(total=trials if engine == "mujoco" else 1)
         jid = uuid.uuid4().hex
         self.jobs[jid] = job
         part = self.part(part_key).part
+        label = "MuJoCo" if engine == "mujoco" else "own-simulator"
 
         def work() -> None:
             try:
-                from .sim.mujoco import run_push
-                from .sim.plan_scene import scene_from_plan
-                from .sim.verify import verification_poses
-
-                scene = scene_from_plan(plan, part)
-                draws = verification_poses(plan, samples=max(trials - 1, 0), seed=seed)[8:]
-                poses = np.vstack([[plan.pose.x, plan.pose.y, plan.pose.theta], draws])
-                outcomes = []
-                for p in poses[:trials]:
-                    outcomes.append(run_push(replace(scene, part_pose=Pose(*map(float, p)))))
-                    with job.lock:
-                        job.done += 1
-                job.result = outcome_summary(plan, part, outcomes, "MuJoCo")
+                job.result = (_mujoco_check(plan, part, trials, seed, job)
+                              if engine == "mujoco" else _own_check(plan, part, job))
             except (PushplanError, ImportError) as exc:
-                job.error = f"MuJoCo check not run: {exc}"
+                job.error = f"{label} check not run: {exc}"
             except Exception as exc:  # a failure in the thread is shown, not lost
-                job.error = f"MuJoCo check failed: {type(exc).__name__}: {exc}"
+                job.error = f"{label} check failed: {type(exc).__name__}: {exc}"
             finally:
                 job.finished = True
 
-        threading.Thread(target=work, daemon=True, name=f"mujoco-{jid[:8]}").start()
+        threading.Thread(target=work, daemon=True, name=f"check-{jid[:8]}").start()
         return jid
+
+
+def _mujoco_check(plan: PushPlan, part: Any, trials: int, seed: int, job: _Job) -> str:
+    from .sim.mujoco import run_push
+    from .sim.plan_scene import scene_from_plan
+    from .sim.verify import verification_poses
+
+    scene = scene_from_plan(plan, part)
+    draws = verification_poses(plan, samples=max(trials - 1, 0), seed=seed)[8:]
+    poses = np.vstack([[plan.pose.x, plan.pose.y, plan.pose.theta], draws])
+    outcomes = []
+    for p in poses[:trials]:
+        outcomes.append(run_push(replace(scene, part_pose=Pose(*map(float, p)))))
+        with job.lock:
+            job.done += 1
+    return outcome_summary(plan, part, outcomes, "MuJoCo")
+
+
+def _own_check(plan: PushPlan, part: Any, job: _Job) -> str:
+    from .sim.verify import verify_plan
+
+    if not plan.ok:
+        raise InputError("plan", plan.status.value, "an ok plan (only those are checked)")
+    v = verify_plan(plan, part).verified
+    assert v is not None
+    with job.lock:
+        job.done = 1
+    worst = (f"{math.degrees(v.worst_error):.2f}°" if math.isfinite(v.worst_error)
+             else "a push that did not end between the fingers")
+    return (f"own simulator, the check of pushplan plan: {v.succeeded} of {v.pushes} pushes "
+            f"ended as planned under {len(v.pressure_models)} support pressures "
+            f"({', '.join(v.pressure_models)}); worst final orientation off the plan's: "
+            f"{worst} (tolerance {math.degrees(v.tolerance):.2f}°): "
+            f"{'passed' if v.passed else 'failed'}")
 
 
 # --------------------------------------------------------------------------- the page
@@ -523,6 +556,11 @@ def _callback(app: Any, *dependencies: Any, **options: Any) -> Callable[[_F], _F
         app.callback(*dependencies, **options)(f)
         return f
     return register
+
+
+def _plan_key(store: dict[str, Any]) -> str:
+    """The identity of the page's plan (its part, tool and numbers)."""
+    return json.dumps(store, sort_keys=True)
 
 
 def _options(table: dict[str, str]) -> list[dict[str, str]]:
@@ -637,14 +675,15 @@ def create_app(explorer: Explorer, *, pose: Sequence[float] = (200.0, 100.0, 10.
                 dcc.Store(id="anim-data"),
             ]),
             html.Div([
-                html.H4("Check in MuJoCo"),
-                html.Button("check in MuJoCo", id="mujoco"),
-                html.Span(f" {MUJOCO_TRIALS} pushes (nominal pose and draws from the set)"),
-                html.Div(html.Progress(id="mujoco-progress", value="0",
-                                       max=str(MUJOCO_TRIALS))),
-                html.Div(id="mujoco-result"),
-                dcc.Interval(id="mujoco-poll", interval=500, disabled=True),
-                dcc.Store(id="mujoco-job"),
+                html.H4("Check the plan"),
+                html.Div([html.Button("check in MuJoCo", id="mujoco"),
+                          f" {MUJOCO_TRIALS} pushes (the nominal pose and draws from the set)"]),
+                html.Div([html.Button("check in the own simulator", id="check-own"),
+                          " the check of pushplan plan (a few seconds)"]),
+                html.Div(html.Progress(id="check-progress", value="0", max="1")),
+                html.Div(id="check-result"),
+                dcc.Interval(id="check-poll", interval=500, disabled=True),
+                dcc.Store(id="check-job"),
                 html.H4("Downloads"),
                 html.Button("plan JSON", id="get-plan"),
                 html.Button("robot path CSV", id="get-path"),
@@ -717,20 +756,29 @@ def create_app(explorer: Explorer, *, pose: Sequence[float] = (200.0, 100.0, 10.
                 out["store"], out["message"])
 
     @_callback(app, Output("anim-data", "data"), Output("anim-summary", "children"),
-               Output("anim-tick", "n_intervals"),
-               Output("mujoco-result", "children", allow_duplicate=True),
-               Output("mujoco-progress", "value", allow_duplicate=True),
-               Input("plan-store", "data"), prevent_initial_call=True)
+               Output("anim-tick", "n_intervals"), Input("plan-store", "data"),
+               prevent_initial_call=True)
     def animate(store: dict[str, Any] | None) -> Any:
-        # A new plan: its animation, and the last plan's MuJoCo result cleared.
         if not store:
             raise dash.exceptions.PreventUpdate
         plan = PushPlan.from_dict(store["plan"])
         try:
             anim = push_animation(plan, explorer.part(store["part"]).part)
         except PushplanError as exc:
-            return None, f"no animation: {exc}", 0, "", "0"
-        return {"figure": anim.figure, "frames": anim.frames}, anim.summary, 0, "", "0"
+            return None, f"no animation: {exc}", 0
+        return {"figure": anim.figure, "frames": anim.frames}, anim.summary, 0
+
+    @_callback(app, Output("check-result", "children"),
+               Output("check-progress", "value", allow_duplicate=True),
+               Input("plan-store", "data"), State("check-job", "data"),
+               prevent_initial_call=True)
+    def clear_check(store: dict[str, Any] | None, jid: str | None) -> Any:
+        # A new plan: the result of a check of another plan goes (check_poll drops a
+        # running one).
+        job = explorer.jobs.get(jid or "")
+        if store and job is not None and job.plan == _plan_key(store):
+            raise dash.exceptions.PreventUpdate
+        return "", "0"
 
     app.clientside_callback(_ANIMATE_JS, Output("animation", "figure"),
                             Output("anim-frame", "children"),
@@ -742,32 +790,37 @@ def create_app(explorer: Explorer, *, pose: Sequence[float] = (200.0, 100.0, 10.
         paused = bool((n or 0) % 2)
         return paused, "play" if paused else "pause"
 
-    @_callback(app, Output("mujoco-job", "data"), Output("mujoco-poll", "disabled"),
-               Output("mujoco-result", "children"), Output("mujoco", "disabled"),
-               Input("mujoco", "n_clicks"), State("plan-store", "data"),
-               prevent_initial_call=True)
-    def mujoco(n: int | None, store: dict[str, Any] | None) -> Any:
-        if not store:
-            return None, True, "no plan to check", False
-        plan = PushPlan.from_dict(store["plan"])
-        jid = explorer.start_mujoco(plan, store["part"])
-        return jid, False, "running ...", True
+    buttons = (Output("mujoco", "disabled", allow_duplicate=True),
+               Output("check-own", "disabled", allow_duplicate=True))
 
-    @_callback(app, Output("mujoco-progress", "value"),
-               Output("mujoco-result", "children", allow_duplicate=True),
-               Output("mujoco-poll", "disabled", allow_duplicate=True),
-               Output("mujoco", "disabled", allow_duplicate=True),
-               Input("mujoco-poll", "n_intervals"), State("mujoco-job", "data"),
-               prevent_initial_call=True)
-    def mujoco_poll(n: int | None, jid: str | None) -> Any:
+    @_callback(app, Output("check-job", "data"), Output("check-poll", "disabled"),
+               Output("check-result", "children", allow_duplicate=True), *buttons,
+               Input("mujoco", "n_clicks"), Input("check-own", "n_clicks"),
+               State("plan-store", "data"), prevent_initial_call=True)
+    def check(_a: Any, _b: Any, store: dict[str, Any] | None) -> Any:
+        if not store:
+            return None, True, "no plan to check", False, False
+        engine = "mujoco" if dash.ctx.triggered_id == "mujoco" else "own"
+        plan = PushPlan.from_dict(store["plan"])
+        jid = explorer.start_check(plan, store["part"], engine)
+        explorer.jobs[jid].plan = _plan_key(store)
+        return jid, False, "running ...", True, True
+
+    @_callback(app, Output("check-progress", "value"), Output("check-progress", "max"),
+               Output("check-result", "children", allow_duplicate=True),
+               Output("check-poll", "disabled", allow_duplicate=True), *buttons,
+               Input("check-poll", "n_intervals"), State("check-job", "data"),
+               State("plan-store", "data"), prevent_initial_call=True)
+    def check_poll(_n: Any, jid: str | None, store: dict[str, Any] | None) -> Any:
         job = explorer.jobs.get(jid or "")
-        if job is None:
-            return "0", "", True, False
+        if job is None or store is None or job.plan != _plan_key(store):
+            return "0", "1", "", True, False, False  # none, or a check of another plan
         with job.lock:
             done = job.done
         if not job.finished:
-            return str(done), f"pushing in MuJoCo: {done} of {job.total} done", False, True
-        return str(done), job.error or job.result, True, False
+            return (str(done), str(job.total), f"pushing: {done} of {job.total} done", False,
+                    True, True)
+        return str(done), str(job.total), job.error or job.result, True, False, False
 
     @_callback(app, Output("download", "data"), Output("download-message", "children"),
                Input("get-plan", "n_clicks"), Input("get-path", "n_clicks"),
