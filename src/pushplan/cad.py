@@ -139,6 +139,11 @@ def _lib(name: str) -> Any:
         raise MissingExtraError("cad", name) from None
 
 
+def _first_line(exc: BaseException) -> str:
+    """An exception's message, its first line (or its type's name)."""
+    return str(exc).splitlines()[0] if str(exc).strip() else type(exc).__name__
+
+
 def _xy(v: Any) -> str:
     return f"({v[0]:.6g}, {v[1]:.6g})"
 
@@ -483,8 +488,7 @@ def _read_dxf(path: str, *, layer: str | None, units: str | None, tol: float,
                                   "a DXF file") from None
         raise FileFormatError(path, "", type(exc).__name__, "a readable DXF file") from None
     except ezdxf.DXFError as exc:
-        raise FileFormatError(path, "", str(exc).splitlines()[0] if str(exc) else
-                              type(exc).__name__, "a DXF file") from None
+        raise FileFormatError(path, "", _first_line(exc), "a DXF file") from None
     warnings: list[str] = []
     unit = _dxf_units(path, int(doc.header.get("$INSUNITS", 0)), units, warnings)
     scale = UNITS_MM[unit]
@@ -618,11 +622,9 @@ def _read_svg(path: str, *, layer: str | None, units: str | None, tol: float,
     try:
         svg = se.SVG.parse(path, reify=True, ppi=96.0)
     except (OSError, UnicodeDecodeError) as exc:
-        raise FileFormatError(path, "", str(exc).splitlines()[0] if str(exc) else
-                              type(exc).__name__, "a readable SVG file") from None
+        raise FileFormatError(path, "", _first_line(exc), "a readable SVG file") from None
     except Exception as exc:  # the XML parser's errors
-        raise FileFormatError(path, "", str(exc).splitlines()[0] if str(exc) else
-                              type(exc).__name__, "an SVG file (XML)") from None
+        raise FileFormatError(path, "", _first_line(exc), "an SVG file (XML)") from None
     if not isinstance(svg, se.SVG):
         raise FileFormatError(path, "", "no <svg> element", "an SVG file")
     warnings: list[str] = []
@@ -880,12 +882,10 @@ def _read_mesh(path: str, *, units: str | None, tol: float, finger_height: float
     try:
         mesh = trimesh.load(path, force="mesh", process=True)
     except (OSError, UnicodeDecodeError) as exc:
-        raise FileFormatError(path, "", str(exc).splitlines()[0] if str(exc) else
-                              type(exc).__name__, "a readable mesh file") from None
+        raise FileFormatError(path, "", _first_line(exc), "a readable mesh file") from None
     except Exception as exc:  # the format readers' errors
-        raise FileFormatError(path, "", str(exc).splitlines()[0] if str(exc) else
-                              type(exc).__name__, f"a {Path(path).suffix[1:].upper()} mesh") \
-            from None
+        kind = Path(path).suffix[1:].upper()
+        raise FileFormatError(path, "", _first_line(exc), f"a {kind} mesh") from None
     if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
         raise FileFormatError(path, "mesh", "no triangles", "a mesh of a solid part")
     warnings: list[str] = []
