@@ -183,8 +183,8 @@ CASES: list[Case] = [
     C("stl-density", (*IMPORT, "--density", "0.01"), "--density: expected --mass-g or nothing for a mesh", mesh(box), ".stl"),
     C("stl-mass", (*IMPORT, "--mass-g", "10"), "--mass-g: expected nothing for a mesh (a part file with the mesh's centre of mass holds no mass)", mesh(box), ".stl"),
     C("stl-layer", (*IMPORT, "--layer", "0"), "--layer: expected a drawing (DXF or SVG) for --layer: a mesh has no layers", mesh(box), ".stl"),
-    C("stl-garbage", IMPORT, "{file}: ", text("solid part\n  facet normal 0 0 1\n  outer loop\n"), ".stl"),
-    C("obj-no-faces", IMPORT, "{file}: ", text("v 0 0 0\nv 1 0 0\n"), ".obj"),
+    C("stl-garbage", IMPORT, "{file}: mesh: expected a mesh of a solid part, got 'no triangles'", text("solid part\n  facet normal 0 0 1\n  outer loop\n"), ".stl"),
+    C("obj-no-faces", IMPORT, "{file}: mesh: expected a mesh of a solid part, got 'no triangles'", text("v 0 0 0\nv 1 0 0\n"), ".obj"),
     # ---- other commands read drawings directly
     C("plan-unitless-dxf", PLAN, "$INSUNITS: expected a drawing with units: give --units (mm, in, ...) to pushplan import", dxf(square, insunits=0)),
     C("plan-open-chain", PLAN, "expected a closed chain (its ends meeting within the chord tolerance 0.01 mm)", dxf(lines((0, 0), (50, 0), (50, 40), (0, 40)))),

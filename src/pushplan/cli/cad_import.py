@@ -95,7 +95,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         write_atomic(args.output, text, force=args.force, field="--output")
         holes = len(doc.get("mass", {}).get("holes", []))
-        com = "CoM from the holes" if "mass" in doc else \
+        com = "CoM from the body and its holes" if "mass" in doc else \
             f"CoM ({doc['com_mm'][0]:.6g}, {doc['com_mm'][1]:.6g}) mm"
         sys.stderr.write(f"{args.output}: {len(doc['outline_mm'])} vertices, {holes} holes, "
                          f"{com}, from {drawing.source}\n")
