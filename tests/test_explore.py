@@ -199,35 +199,54 @@ def test_capture_map_draws_the_capture_set_that_pushplan_capture_stored(tmp_path
         assert f"{name} tier ({len(want)} starts)" in [t["name"] for t in fig["data"]]
 
 
-def test_animation_follows_the_tool_and_never_enters_a_finger():
-    """The animation's frames: the fingers advance along ψ by the push distance in even
-    steps, the part starts at the drawn starts, and no finger is ever inside the part
-    (the simulator's contact condition, checked with shapely)."""
+def _centres(trace: dict) -> np.ndarray:
+    """The finger centres of the animation's finger trace: the points (point fingers) or
+    the means of the two rings, split at None (round fingers), shape (2, 2)."""
+    x, y = trace["x"], trace["y"]
+    if None not in x:
+        return np.column_stack([x, y])
+    cut = x.index(None)
+    rings = [np.column_stack([x[:cut], y[:cut]]), np.column_stack([x[cut + 1:], y[cut + 1:]])]
+    return np.array([r[:-1].mean(axis=0) for r in rings])  # the ring repeats its first point
+
+
+@pytest.mark.parametrize("part, tool", [
+    (PART, TOOL),
+    (EXAMPLES / "parts" / "trapezoid-plate.yaml", EXAMPLES / "tools" / "round-fingers.json"),
+])
+def test_animation_follows_the_tool_and_never_enters_a_finger(part, tool):
+    """The animation's frames: the fingers advance along ψ in even steps to the push
+    distance, the parts start at the drawn starts, and no finger ever overlaps a part by
+    more than 0.05 mm (the simulator's contact condition, checked with shapely; round
+    fingers: the disc, its centre at least r from the outline)."""
     from shapely.geometry import Point, Polygon
 
     from pushplan.explore import ANIMATION_FRAMES, push_animation
 
-    plan, part, _ = _plan()
-    anim = push_animation(plan, part, starts=3, frames=12)
+    spec, ts = load_part_spec(part), load_tool(tool)
+    plan = plan_push(spec.part, ts.tool, (POSE[0], POSE[1], math.radians(POSE[2])),
+                     (UNCERTAINTY[0], UNCERTAINTY[1], math.radians(UNCERTAINTY[2])),
+                     mu_contact=ts.mu_contact or 0.0, target=0.0, corner=spec.corner)
+    r = plan.finger_radius
+    assert (r > 0) is (tool != TOOL)
+    anim = push_animation(plan, spec.part, starts=3, frames=12)
     assert len(anim.frames) == 12 and ANIMATION_FRAMES >= 12
     fingers = str(len(anim.figure["data"]) - 1)
-    first = np.array([anim.frames[0][fingers]["x"], anim.frames[0][fingers]["y"]]).T
-    last = np.array([anim.frames[-1][fingers]["x"], anim.frames[-1][fingers]["y"]]).T
-    step = (last - first) / (len(anim.frames) - 1)
-    assert np.allclose(last - first, plan.push_distance
-                       * np.array([math.cos(plan.psi), math.sin(plan.psi)]), atol=1e-9)
-    assert np.allclose(step[0], step[1])
+    centres = np.array([_centres(f[fingers]) for f in anim.frames])
+    assert np.allclose(centres[0], plan.fingers_world(0.0), atol=1e-9)
+    step = plan.push_distance / 11 * np.array([math.cos(plan.psi), math.sin(plan.psi)])
+    assert np.allclose(np.diff(centres, axis=0), step, atol=1e-6)
     starts = [t for t in anim.figure["data"] if t.get("legendgroup") != "pushes"][:3]
     moving = [k for k, t in enumerate(anim.figure["data"]) if t.get("legendgroup") == "pushes"]
     assert len(moving) == 3
     for k, idx in enumerate(moving):
         assert np.allclose(anim.frames[0][str(idx)]["x"], starts[k]["x"])
-        for frame in anim.frames:
+        for f, frame in enumerate(anim.frames):
             poly = Polygon(np.column_stack([frame[str(idx)]["x"], frame[str(idx)]["y"]]))
-            for x, y in zip(frame[fingers]["x"], frame[fingers]["y"], strict=True):
-                p = Point(x, y)
-                depth = poly.exterior.distance(p) if poly.contains(p) else 0.0
-                assert depth < 0.05  # mm: a point finger on the outline, not in it
+            for c in centres[f]:
+                p = Point(*c)
+                gap = -poly.exterior.distance(p) if poly.contains(p) else poly.distance(p)
+                assert gap - r > -0.05  # mm
     assert anim.summary.startswith("own simulator: 3 of 3 pushes ended")
 
 

@@ -59,9 +59,6 @@ ANIMATION_FRAMES = 40
 MUJOCO_TRIALS = 4
 #: Own-simulator pushes of the downloaded report's Monte Carlo section.
 REPORT_TRIALS = 32
-#: How far (degrees) a simulated rest may lie outside the plan's final orientation interval
-#: and still count as planned (the plan check's tolerance, :mod:`pushplan.sim.verify`).
-REST_TOLERANCE = 0.5
 #: The grid of ``pushplan capture`` (5 mm, 5°) and its clearance: a capture set stored
 #: with these options is drawn on the capture map.
 CAPTURE_RESOLUTION = (5.0, math.radians(5.0))
@@ -159,14 +156,6 @@ def capture_figure(plan: PushPlan, part: Any, region: Any,
             ys += py
         traces.append({"type": "scatter", "mode": "lines", "x": xs, "y": ys, "name": label,
                        "line": {"color": "#1f77b4", "dash": dash}})
-    lo, hi = region.theta_range
-    for th0, length in ((0.5 * math.pi - region.alpha, region.reach_n[1]),
-                        (0.5 * math.pi, region.reach_m[1])):
-        if math.isfinite(length) and lo < th0 < hi:
-            traces.append({"type": "scatter", "mode": "lines", "name": "facet along the push",
-                           "x": [region.finger_n[0] - 40, region.finger_m[0] + 40],
-                           "y": [math.degrees(th0)] * 2, "showlegend": False,
-                           "line": {"color": "gray", "dash": "dashdot", "width": 1}})
     bx, by = uncertainty_band(plan, part)
     traces.append({"type": "scatter", "mode": "lines", "x": bx.tolist(), "y": by.tolist(),
                    "name": "uncertainty band", "line": {"color": "#d62728", "width": 2}})
@@ -176,9 +165,18 @@ def capture_figure(plan: PushPlan, part: Any, region: Any,
                               "line": {"color": "#d62728", "width": 2}}})
     title = (f"Fig. 4: corner {plan.corner_index} (α = {math.degrees(plan.alpha):.1f}°), "
              f"γ = {math.degrees(plan.gamma):.2f}°")
+    # The fingers' x_G (dotted) and the pinches where a facet lies along the push, at
+    # ϑ = 90° − α (N's facet) and 90° (M's), as plotting.plot_capture_region draws them.
     shapes = [{"type": "line", "xref": "x", "yref": "paper", "x0": x, "x1": x, "y0": 0,
                "y1": 1, "line": {"color": "#999", "dash": "dot", "width": 1}}
               for x in (region.finger_n[0], region.finger_m[0])]
+    lo, hi = region.theta_range
+    for th0, length in ((0.5 * math.pi - region.alpha, region.reach_n[1]),
+                        (0.5 * math.pi, region.reach_m[1])):
+        if math.isfinite(length) and lo < th0 < hi:
+            shapes.append({"type": "line", "xref": "paper", "yref": "y", "x0": 0, "x1": 1,
+                           "y0": math.degrees(th0), "y1": math.degrees(th0),
+                           "line": {"color": "gray", "dash": "dashdot", "width": 1}})
     return {"data": traces, "layout": {
         "title": {"text": title, "font": {"size": 14}, "x": 0.02}, "height": 420,
         "margin": {"l": 55, "r": 10, "t": 40, "b": 45}, "shapes": shapes,
@@ -192,12 +190,14 @@ def outcome_summary(plan: PushPlan, part: Any, outcomes: Sequence[Any], engine: 
     """One line on pushes of ``plan``: how many ended with the corner between the fingers
     (``success``), how many of those at rest inside the plan's final orientation interval
     (:func:`pushplan.planning.final_orientation`: eq. 17's rest interval with finger
-    friction, to within REST_TOLERANCE), and the spread of their final orientations."""
+    friction, to within ORIENTATION_TOLERANCE, the plan check's), and the spread of their
+    final orientations."""
     from .planning import final_orientation
+    from .sim.capture import ORIENTATION_TOLERANCE
 
     fo = final_orientation(plan, part)
     lo, hi = fo.interval
-    tol = math.radians(REST_TOLERANCE)
+    tol = ORIENTATION_TOLERANCE
     theta = [plan.final_pose.theta + math.remainder(o.final_pose.theta - plan.final_pose.theta,
                                                     2 * math.pi) for o in outcomes]
     ok = [t for o, t in zip(outcomes, theta, strict=True) if o.success]
@@ -273,14 +273,19 @@ def push_animation(plan: PushPlan, part: Any, *, starts: int = ANIMATION_STARTS,
         moving.append({"type": "scatter", "mode": "lines", "name": "pushed part",
                        "line": {"color": colours[k % len(colours)], "width": 2},
                        "legendgroup": "pushes", "showlegend": k == 0})
-    moving.append({"type": "scatter", "mode": "markers", "name": "fingers N, M",
-                   "marker": {"color": "black",
-                              "size": max(6.0, 2.0 * plan.finger_radius)}})
+    # Point fingers as dots, round ones as their discs' outlines (to scale).
+    r = plan.finger_radius
+    ring = r * np.column_stack([np.cos(np.linspace(0, 2 * np.pi, 25)),
+                                np.sin(np.linspace(0, 2 * np.pi, 25))])
+    moving.append({"type": "scatter", "mode": "lines" if r > 0 else "markers",
+                   "name": "fingers N, M", "marker": {"color": "black", "size": 7},
+                   "line": {"color": "black", "width": 1.5}})
     out_frames: list[dict[str, Any]] = []
     tracks = []
     for o in outcomes:
         tv = np.asarray(o.travel)
         q = np.asarray(o.poses)
+        q[:, 2] = np.unwrap(q[:, 2])
         tracks.append(np.column_stack([np.interp(travel, tv, q[:, i]) for i in range(3)]))
     for f, s in enumerate(travel):
         data: dict[str, Any] = {}
@@ -288,7 +293,12 @@ def push_animation(plan: PushPlan, part: Any, *, starts: int = ANIMATION_STARTS,
             xs, ys = _xy(Pose(*map(float, track[f])).apply(outline))
             data[str(first + k)] = {"x": xs, "y": ys}
         fw = plan.tool_start.apply(fingers + np.array([0.0, s]))
-        data[str(first + len(tracks))] = {"x": fw[:, 0].tolist(), "y": fw[:, 1].tolist()}
+        if r > 0:
+            fx_, fy_ = _xy(fw[0] + ring, gap=True)
+            gx, gy = _xy(fw[1] + ring)
+            data[str(first + len(tracks))] = {"x": fx_ + gx, "y": fy_ + gy}
+        else:
+            data[str(first + len(tracks))] = {"x": fw[:, 0].tolist(), "y": fw[:, 1].tolist()}
         out_frames.append(data)
     for idx, trace in enumerate(moving):
         trace.update(out_frames[0][str(first + idx)])
