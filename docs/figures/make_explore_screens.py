@@ -10,7 +10,7 @@ is served in this process on a free port of 127.0.0.1 and opened in Debian's chr
 - ``explore-capture-map.png``: Fig. 4 with the uncertainty band at ε_θ = 10°;
 - ``explore-mujoco.png``: the MuJoCo check and the downloads;
 - ``explore-upload.png``: the example drawing ``examples/drawings/sheet-bracket.dxf``
-  uploaded (when it is there).
+  uploaded, back at ε_θ = 5°.
 """
 
 from __future__ import annotations
@@ -93,6 +93,9 @@ def main() -> None:
         driver.find_element("id", "capture-map").screenshot(
             str(OUT / "explore-capture-map.png"))
         if DRAWING.is_file():
+            for _ in range(10):  # back to 5°
+                thumb.send_keys(Keys.ARROW_LEFT)
+            _wait(lambda: "±5.00°" in driver.find_element("id", "plan-rows").text)
             driver.find_element("id", "play").click()  # play again
             driver.find_element("css selector", "#part-upload input[type=file]").send_keys(
                 str(DRAWING))
