@@ -48,6 +48,7 @@ __all__ = [
     "start_poses",
     "first_contact",
     "rest_contacts_clear",
+    "fingers_clear",
 ]
 
 #: The tiers, from the smallest (the paper's) to the largest.
@@ -174,7 +175,14 @@ def rest_contacts_clear(pc: PartCorner, tool: Tool, theta: ArrayLike,
     ``tool`` is after γ; lengths are those of the offset facets of round fingers
     (:attr:`pushplan.part.PartCorner.reach_m`).
     """
-    lam_m, lam_n = two_contact_positions(theta, pc.alpha, tool.n, tool.m)
+    return fingers_clear(pc, tool.n, tool.m, theta, margin)
+
+
+def fingers_clear(pc: PartCorner, finger_n: ArrayLike, finger_m: ArrayLike, theta: ArrayLike,
+                  margin: float = REST_MARGIN) -> np.ndarray:
+    """:func:`rest_contacts_clear` for fingers given in G after γ, shape (2,) or (..., 2)
+    broadcast with ϑ (many tool rotations at once)."""
+    lam_m, lam_n = two_contact_positions(theta, pc.alpha, finger_n, finger_m)
     (m0, m1), (n0, n1) = pc.reach_m, pc.reach_n
     dm, dn = margin * pc.length_m, margin * pc.length_n
     return np.asarray((lam_m >= m0 + dm) & (lam_m <= m1 - dm) &

@@ -39,7 +39,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._serialize import SCHEMA_VERSION, from_dict, to_dict
-from .capture_set import REST_MARGIN, CaptureSet, rest_contacts_clear
+from .capture_set import REST_MARGIN, CaptureSet, fingers_clear, rest_contacts_clear
 from .corner import Corner
 from .errors import InputError
 from .geometry import (
@@ -63,8 +63,9 @@ from .mechanics.stage2 import (
 )
 from .mechanics.stage3 import (
     Stage3Result,
-    analyze_stage3_many,
+    analyze_stage3,
     com_path,
+    stable_final_orientations,
     trig_coefficients,
     vertex_position,
 )
@@ -911,13 +912,20 @@ def clear_rest_rotation(pc: PartCorner, base: Tool, rot: ToolRotationResult,
     order = np.flatnonzero(ok)[np.argsort(np.abs(d[ok]))][:200]
     if order.size == 0:
         return rot
-    tools = [base.rotated(float(g[k])) for k in order]
-    results = analyze_stage3_many([corner] * len(tools), tools)  # one closed-form call
-    for k, tool_g, s3 in zip(order, tools, results, strict=True):
-        if s3.stable and bool(rest_contacts_clear(pc, tool_g, s3.theta_f, REST_MARGIN)):
-            return ToolRotationResult(RotationStatus.UNBALANCED, float(g[k]), float(d[k]),
-                                      s3.theta_f, s3, (), MIN_DOMAIN, "symmetry-facet-clear")
-    return rot
+    # Every candidate's rest in one closed-form call; a result only for the one chosen.
+    ns = rotate(base.finger_n, g[order])
+    ms = rotate(base.finger_m, g[order])
+    theta = stable_final_orientations(corner, ns, ms)
+    stable = np.isfinite(theta)
+    clear = np.zeros(order.size, dtype=bool)
+    if stable.any():
+        clear[stable] = fingers_clear(pc, ns[stable], ms[stable], theta[stable], REST_MARGIN)
+    if not clear.any():
+        return rot
+    k = int(order[np.argmax(clear)])
+    s3 = analyze_stage3(corner, base.rotated(float(g[k])))
+    return ToolRotationResult(RotationStatus.UNBALANCED, float(g[k]), float(d[k]),
+                              s3.theta_f, s3, (), MIN_DOMAIN, "symmetry-facet-clear")
 
 
 class _Finished:

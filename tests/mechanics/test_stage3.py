@@ -280,3 +280,42 @@ def test_many_pairs_at_once_match_brute_force_and_flag_degenerate_tools(rng):
             x, _ = brute_force_minimum(c.alpha, np.array(c.com), tool.n, tool.m, lo, hi)
             assert r.theta_f == pytest.approx(x, abs=1e-6)
     assert stable > 60
+
+
+def test_stable_final_orientations_of_many_rotations_match_brute_force(rng):
+    # The planner's search for a rest clear of the facets' ends asks one corner's ϑ_f for
+    # ~200 tool rotations at once: each finite value is the dense brute-force minimum of the
+    # independent geometric model (an interior minimum below both domain ends), and NaN
+    # falls only where the brute force finds the minimum at a domain end or the tool is
+    # degenerate (fingers in the wrong order after the rotation).
+    from pushplan.mechanics import stage3
+    from pushplan.mechanics.stage3 import stable_final_orientations
+
+    checked = interior = 0
+    for _ in range(12):
+        a, t, n, m = random_case(rng)
+        corner = Corner(a, tuple(t))
+        gammas = rng.uniform(-1.5, 1.5, 200)
+        ns = np.stack([n[0] * np.cos(gammas) - n[1] * np.sin(gammas),
+                       n[0] * np.sin(gammas) + n[1] * np.cos(gammas)], -1)
+        ms = np.stack([m[0] * np.cos(gammas) - m[1] * np.sin(gammas),
+                       m[0] * np.sin(gammas) + m[1] * np.cos(gammas)], -1)
+        theta = stable_final_orientations(corner, ns, ms)
+        for k in rng.choice(200, size=15, replace=False):
+            checked += 1
+            if ms[k, 0] - ns[k, 0] <= 0:
+                assert math.isnan(theta[k])
+                continue
+            lo, hi = (float(v) for v in stage3.orientation_domain(a, ns[k], ms[k]))
+            if not hi > lo:
+                assert math.isnan(theta[k])
+                continue
+            x, fx = brute_force_minimum(a, t, ns[k], ms[k], lo, hi, iterations=80)
+            ends = [float(independent_com_height(np.array(v), a, t, ns[k], ms[k]))
+                    for v in (lo, hi)]
+            if x - lo > 1e-5 and hi - x > 1e-5 and fx < min(ends) - 1e-9:
+                interior += 1
+                assert theta[k] == pytest.approx(x, abs=1e-6)
+            elif x - lo < 1e-7 or hi - x < 1e-7:
+                assert math.isnan(theta[k])
+    assert checked == 180 and interior > 30

@@ -48,6 +48,7 @@ __all__ = [
     "final_orientation",
     "analyze_stage3",
     "analyze_stage3_many",
+    "stable_final_orientations",
     "push_direction",
 ]
 
@@ -620,6 +621,28 @@ def analyze_stage3_many(corners: Sequence[Corner], tools: Sequence[Tool], *,
     return [_stage3_result(corner, tool, ns[i], ms[i],
                            {k: v[row[i]] for k, v in det.items()} if ok[i] else None, method)
             for i, (corner, tool) in enumerate(zip(corners, tools, strict=True))]
+
+
+def stable_final_orientations(corner: Corner, finger_n: ArrayLike, finger_m: ArrayLike,
+                              ) -> FloatArray:
+    """ϑ_f of ``corner`` for many tools at once, NaN where :func:`analyze_stage3` would not
+    call the rest stable (a degenerate tool, an empty domain or no interior minimum):
+    :func:`analyze_stage3_many`'s verdicts without building a result per tool (eqs. 13–15).
+
+    ``finger_n``, ``finger_m`` have shape (K, 2): the fingers in G after each rotation.
+    """
+    ns = np.atleast_2d(np.asarray(finger_n, dtype=float))
+    ms = np.atleast_2d(np.asarray(finger_m, dtype=float))
+    com = np.asarray(corner.com, dtype=float)
+    d = ms - ns
+    ok = ~((np.hypot(d[:, 0], d[:, 1]) <= 1e-12 * max(1.0, float(np.hypot(*com))))
+           | (d[:, 0] <= 0) | (math.sin(corner.alpha) < 1e-9))
+    out = np.full(len(ns), math.nan)
+    if ok.any():
+        det = _final_orientation_details(corner.alpha, com, ns[ok], ms[ok])
+        wide = np.asarray(det["hi"] - det["lo"]) > EMPTY_DOMAIN_WIDTH
+        out[ok] = np.where(wide, det["theta_f"], math.nan)
+    return out
 
 
 def _stage3_result(corner: Corner, tool: Tool, n: FloatArray, m: FloatArray,
