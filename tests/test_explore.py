@@ -308,6 +308,32 @@ def test_upload_reads_through_load_part_spec_and_names_the_upload(tmp_path):
     ex.close()
 
 
+def test_a_part_file_changed_on_disk_is_read_again(tmp_path):
+    """Edit the part file while the page runs: the next replan plans the new outline (and
+    Fig. 4's region, cached per file, is computed again: its vertex angle follows)."""
+    from pushplan.explore import Explorer
+
+    path = tmp_path / "plate.yaml"
+    path.write_text("name: plate\noutline_mm: [[0, 0], [100, 0], [100, 80], [0, 80]]\n"
+                    "com_mm: [40, 30]\n")
+    ex = Explorer([path], [TOOL])
+    args = (str(path), str(TOOL), POSE, UNCERTAINTY, 0.0, 0.0)
+    first = ex.replan(*args)
+    ex.capture_map(str(path), str(TOOL), first)
+    assert math.degrees(first.alpha) == pytest.approx(90.0)
+    # A corner of 75°: the vertex at (100, 0) moved, angle from the edges' directions.
+    path.write_text("name: plate\noutline_mm: [[0, 0], [100, 0], [121.436, 80], [0, 80]]\n"
+                    "com_mm: [40, 30]\ncorner: 1\n")
+    os.utime(path, ns=(time.time_ns(), time.time_ns() + 10**9))
+    second = ex.replan(*args)
+    fig = ex.capture_map(str(path), str(TOOL), second)
+    e1, e2 = np.array([121.436 - 100, 80.0]), np.array([-100.0, 0.0])
+    alpha = math.degrees(math.acos(e1 @ e2 / np.linalg.norm(e1) / np.linalg.norm(e2)))
+    assert second.corner_index == 1
+    assert math.degrees(second.alpha) == pytest.approx(alpha, abs=1e-3)
+    assert f"α = {alpha:.1f}°" in fig["layout"]["title"]["text"]
+
+
 # --------------------------------------------------------------------------- the page
 
 
@@ -508,7 +534,10 @@ def test_uploaded_dxf_appears(page, tmp_path):
     cx = ((x + np.roll(x, -1)) * cross).sum() / (6 * area)
     cy = ((y + np.roll(y, -1)) * cross).sum() / (6 * area)
     driver, url = page
-    upload = driver.find_element("css selector", "#part-upload input[type=file]")
+    # dcc.Upload's input comes with its script, loaded after the page.
+    upload = _wait(lambda: driver.find_elements("css selector",
+                                                "#part-upload input[type=file]"),
+                   what="the upload field")[0]
     upload.send_keys(str(path))
     info = _wait(lambda: (t := driver.find_element("id", "part-info").text)
                  and "5 vertices" in t and t, what="the uploaded part")

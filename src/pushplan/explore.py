@@ -344,8 +344,8 @@ class Explorer:
     def __init__(self, parts: Sequence[str | Path], tools: Sequence[str | Path]) -> None:
         self.parts: dict[str, str] = {str(p): Path(p).name for p in parts}
         self.tools: dict[str, str] = {str(t): Path(t).name for t in tools}
-        self._specs: dict[str, PartSpec] = {}
-        self._tools: dict[str, ToolSpec] = {}
+        self._specs: dict[str, tuple[int, PartSpec]] = {}
+        self._tools: dict[str, tuple[int, ToolSpec]] = {}
         self._regions: dict[tuple[Any, ...], Any] = {}
         self._capture_sets: dict[tuple[Any, ...], Any] = {}
         self._uploads: Path | None = None
@@ -354,16 +354,31 @@ class Explorer:
     # ---------------------------------------------------------------- files
 
     def part(self, key: str) -> PartSpec:
-        """The part file ``key`` (read once, through :func:`pushplan.io.load_part_spec`)."""
-        if key not in self._specs:
-            self._specs[key] = load_part_spec(key)
-        return self._specs[key]
+        """The part file ``key`` through :func:`pushplan.io.load_part_spec`, read again when
+        the file has changed on disk since."""
+        spec: PartSpec = self._read(key, self._specs, load_part_spec)
+        return spec
 
     def tool(self, key: str) -> ToolSpec:
-        """The tool file ``key`` (read once, through :func:`pushplan.io.load_tool`)."""
-        if key not in self._tools:
-            self._tools[key] = load_tool(key)
-        return self._tools[key]
+        """The tool file ``key`` through :func:`pushplan.io.load_tool`, read again when the
+        file has changed on disk since."""
+        tool: ToolSpec = self._read(key, self._tools, load_tool)
+        return tool
+
+    def _read(self, key: str, store: dict[str, tuple[int, Any]],
+              reader: Callable[[str], Any]) -> Any:
+        try:
+            stamp = Path(key).stat().st_mtime_ns
+        except OSError:
+            stamp = -1  # the reader says what is wrong
+        held = store.get(key)
+        if held is None or held[0] != stamp:
+            store[key] = (stamp, reader(key))
+            if held is not None:  # changed: forget what was computed from the old file
+                self._regions = {k: v for k, v in self._regions.items() if key not in k[:2]}
+                self._capture_sets = {k: v for k, v in self._capture_sets.items()
+                                      if key not in k[:2]}
+        return store[key][1]
 
     def upload(self, kind: str, filename: str, contents: str) -> str:
         """Store an uploaded file under its own name in a temporary folder and read it.
@@ -774,7 +789,7 @@ def create_app(explorer: Explorer, *, pose: Sequence[float] = (200.0, 100.0, 10.
         plan = PushPlan.from_dict(store["plan"])
         try:
             anim = push_animation(plan, explorer.part(store["part"]).part)
-        except PushplanError as exc:
+        except Exception as exc:  # shown on the page, not lost in the server's log
             return None, f"no animation: {exc}", 0
         return {"figure": anim.figure, "frames": anim.frames}, anim.summary, 0
 
