@@ -239,10 +239,23 @@ def test_animation_follows_the_tool_and_never_enters_a_finger(part, tool):
     starts = [t for t in anim.figure["data"] if t.get("legendgroup") != "pushes"][:3]
     moving = [k for k, t in enumerate(anim.figure["data"]) if t.get("legendgroup") == "pushes"]
     assert len(moving) == 3
+    holes = spec.part.holes
     for k, idx in enumerate(moving):
-        assert np.allclose(anim.frames[0][str(idx)]["x"], starts[k]["x"])
+        assert anim.frames[0][str(idx)]["x"] == starts[k]["x"]
         for f, frame in enumerate(anim.frames):
-            poly = Polygon(np.column_stack([frame[str(idx)]["x"], frame[str(idx)]["y"]]))
+            x, y = frame[str(idx)]["x"], frame[str(idx)]["y"]
+            # The outline, then each hole after a None; a hole's centre keeps its distance
+            # from the first vertex (the part moves rigidly).
+            cuts = [i for i, v in enumerate(x) if v is None] + [len(x)]
+            assert len(cuts) - 1 == len(holes)
+            poly = Polygon(np.column_stack([x[:cuts[0]], y[:cuts[0]]]))
+            v0 = np.array([x[0], y[0]])
+            for (centre, radius), a, b in zip(holes, cuts[:-1], cuts[1:], strict=True):
+                ring = np.column_stack([x[a + 1:b], y[a + 1:b]])[:-1]
+                want = np.linalg.norm(np.asarray(centre) - spec.part.vertices[0])
+                assert np.linalg.norm(ring.mean(axis=0) - v0) == pytest.approx(want, abs=1e-6)
+                assert np.linalg.norm(ring - ring.mean(axis=0), axis=1) == pytest.approx(
+                    radius, abs=1e-9)
             for c in centres[f]:
                 p = Point(*c)
                 gap = -poly.exterior.distance(p) if poly.contains(p) else poly.distance(p)

@@ -112,8 +112,10 @@ def _closed(points: FloatArray) -> FloatArray:
 
 
 def _xy(points: FloatArray, *, gap: bool = False) -> tuple[list[float | None], ...]:
-    xs: list[float | None] = [float(v) for v in points[:, 0]]
-    ys: list[float | None] = [float(v) for v in points[:, 1]]
+    """x and y lists for plotly; NaN rows and ``gap`` (one after the points) break the line
+    (None)."""
+    xs: list[float | None] = [None if math.isnan(v) else float(v) for v in points[:, 0]]
+    ys: list[float | None] = [None if math.isnan(v) else float(v) for v in points[:, 1]]
     if gap:
         xs.append(None)
         ys.append(None)
@@ -249,7 +251,13 @@ def push_animation(plan: PushPlan, part: Any, *, starts: int = ANIMATION_STARTS,
     scenes = [replace(scene, part_pose=Pose(*map(float, p))) for p in poses]
     outcomes = simulate_pushes(scenes)
     travel = np.linspace(0.0, scene.push_distance, frames)
-    outline = _closed(part.vertices)
+    # The outline, then each round hole, as one line broken at NaN rows (plotly: a gap).
+    ring = np.column_stack([np.cos(np.linspace(0, 2 * np.pi, 25)),
+                            np.sin(np.linspace(0, 2 * np.pi, 25))])
+    pieces = [_closed(part.vertices)]
+    for centre, radius in part.holes:
+        pieces += [np.full((1, 2), np.nan), np.asarray(centre) + radius * ring]
+    outline = np.vstack(pieces)
     fingers = np.array([plan.finger_n, plan.finger_m], dtype=float)
     static: list[dict[str, Any]] = []
     for p in poses:
@@ -259,7 +267,7 @@ def push_animation(plan: PushPlan, part: Any, *, starts: int = ANIMATION_STARTS,
                        "hoverinfo": "skip"})
     static[0]["showlegend"] = True
     static[0]["name"] = "starts"
-    fx, fy = _xy(_closed(plan.final_pose.apply(part.vertices)))
+    fx, fy = _xy(plan.final_pose.apply(outline))
     static.append({"type": "scatter", "mode": "lines", "x": fx, "y": fy,
                    "name": "planned final pose", "line": {"color": "#2ca02c", "dash": "dash"}})
     path = np.array([plan.path_start, plan.path_end])
@@ -275,8 +283,6 @@ def push_animation(plan: PushPlan, part: Any, *, starts: int = ANIMATION_STARTS,
                        "legendgroup": "pushes", "showlegend": k == 0})
     # Point fingers as dots, round ones as their discs' outlines (to scale).
     r = plan.finger_radius
-    ring = r * np.column_stack([np.cos(np.linspace(0, 2 * np.pi, 25)),
-                                np.sin(np.linspace(0, 2 * np.pi, 25))])
     moving.append({"type": "scatter", "mode": "lines" if r > 0 else "markers",
                    "name": "fingers N, M", "marker": {"color": "black", "size": 7},
                    "line": {"color": "black", "width": 1.5}})
@@ -294,8 +300,8 @@ def push_animation(plan: PushPlan, part: Any, *, starts: int = ANIMATION_STARTS,
             data[str(first + k)] = {"x": xs, "y": ys}
         fw = plan.tool_start.apply(fingers + np.array([0.0, s]))
         if r > 0:
-            fx_, fy_ = _xy(fw[0] + ring, gap=True)
-            gx, gy = _xy(fw[1] + ring)
+            fx_, fy_ = _xy(fw[0] + r * ring, gap=True)
+            gx, gy = _xy(fw[1] + r * ring)
             data[str(first + len(tracks))] = {"x": fx_ + gx, "y": fy_ + gy}
         else:
             data[str(first + len(tracks))] = {"x": fw[:, 0].tolist(), "y": fw[:, 1].tolist()}
