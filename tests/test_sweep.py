@@ -274,3 +274,27 @@ def test_map_tasks_keeps_order_and_captures_errors():
     assert [o.value for o in out] == [3.0, None, 4.0]
     assert out[1].error == "ValueError: math domain error" and not out[1].ok
     assert isinstance(out[0], TaskOutcome) and out[0].ok and out[0].seconds >= 0
+
+
+def test_simulated_tier_against_plan_capture_sets_run_apart(one_worker, tmp_path, capsys):
+    """--tier simulated: the simulated scale and the capture push distance equal those of
+    ``pushplan plan --capture-sets --no-cache`` (its own capture set, computed apart) on the
+    same grid; the guaranteed scale stays that of its own finer grid."""
+    _, _, out1, _ = one_worker
+    cat = _catalogue(tmp_path, parts=PARTS[1:], extra=False)
+    out = tmp_path / "simulated.parquet"
+    summary = _sweep(capsys, cat, out, "--mu-contact", "0", "--tier", "simulated",
+                     "--sim-resolution", "20,20", "--trials", "0", "--workers", "1")
+    assert summary["computed"] == 1 and summary["errors"] == 0
+    (row,) = _rows(out)
+    assert row["success_rate"] is None and row["entropy_bits"] is None  # --trials 0
+    plan = _cli_json("plan", str(CAT / PARTS[1]), "--tool", TOOL, "--pose", "0,0,0",
+                     "--uncertainty", "2,2,5", "--mu-contact", "0", "--capture-sets",
+                     "--resolution", "20,20", "--corner", str(row["corner_index"]),
+                     "--no-verify", "--no-cache")
+    assert row["scale_simulated"] == pytest.approx(plan["tiers"]["simulated"]["scale"],
+                                                   abs=1e-9)
+    assert row["scale_simulated"] > 1.0
+    assert row["push_distance_capture_mm"] == pytest.approx(plan["push_distance_mm"], rel=1e-9)
+    fine = next(r for r in _rows(out1) if r["part"].endswith(PARTS[1]) and r["mu_contact"] == 0)
+    assert row["scale_guaranteed"] == fine["scale_guaranteed"] > 0

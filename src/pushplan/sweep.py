@@ -252,7 +252,9 @@ class SweepOptions:
         The most expensive tier computed: ``guaranteed`` (eqs. 2-7 and the guaranteed
         capture set) or ``simulated`` (also the simulated capture set).
     resolution : (mm, deg)
-        The capture sets' grid spacing.
+        The guaranteed capture set's grid spacing.
+    sim_resolution : (mm, deg)
+        The simulated capture set's grid spacing (a push per start and model: coarser).
     """
 
     uncertainty: tuple[float, float, float] = (2.0, 2.0, 5.0)
@@ -261,6 +263,7 @@ class SweepOptions:
     pressure: str = "random"
     tier: str = "guaranteed"
     resolution: tuple[float, float] = DEFAULT_TIER_RESOLUTION["guaranteed"]
+    sim_resolution: tuple[float, float] = DEFAULT_TIER_RESOLUTION["simulated"]
 
     def __post_init__(self) -> None:
         if self.tier not in TIERS:
@@ -269,13 +272,14 @@ class SweepOptions:
         if not all(math.isfinite(v) and v >= 0 for v in (ex, ey, et)) or et >= 90:
             raise InputError("uncertainty", self.uncertainty,
                              "three half-widths >= 0 (mm, mm, degrees below 90)")
-        dx, dth = (float(v) for v in self.resolution)
-        if not (math.isfinite(dx) and math.isfinite(dth) and dx > 0 and dth > 0):
-            raise InputError("resolution", self.resolution, "two grid spacings > 0 (mm,deg)")
+        for field in ("resolution", "sim_resolution"):
+            dx, dth = (float(v) for v in getattr(self, field))
+            if not (math.isfinite(dx) and math.isfinite(dth) and dx > 0 and dth > 0):
+                raise InputError(field, getattr(self, field), "two grid spacings > 0 (mm,deg)")
+            object.__setattr__(self, field, (dx, dth))
         if not isinstance(self.trials, int) or self.trials < 0:
             raise InputError("trials", self.trials, "a number of pushes >= 0")
         object.__setattr__(self, "uncertainty", (ex, ey, et))
-        object.__setattr__(self, "resolution", (dx, dth))
 
     def digest(self) -> str:
         """A hash of the options and of the versions of what the rows depend on."""
@@ -283,7 +287,7 @@ class SweepOptions:
         from .sim.capture import CAPTURE_VERSION
 
         doc = {"options": [list(self.uncertainty), self.trials, self.seed, self.pressure,
-                           self.tier, list(self.resolution)],
+                           self.tier, list(self.resolution), list(self.sim_resolution)],
                "sweep": SWEEP_VERSION, "capture": CAPTURE_VERSION, "pushplan": __version__}
         return _sha256(json_bytes(doc))
 
@@ -405,32 +409,40 @@ def sweep_row(task: SweepTask) -> dict[str, Any]:
     unc = (ex, ey, math.radians(et))
     part, tool, mu = task.part, task.tool, task.mu_contact
     plan = plan_push(part, tool, (0.0, 0.0, 0.0), unc, mu_contact=mu, corner=task.corner)
-    resolution = (opt.resolution[0], math.radians(opt.resolution[1]))
-    cache = CaptureCache()
+    fine = (opt.resolution[0], math.radians(opt.resolution[1]))
+    coarse = (opt.sim_resolution[0], math.radians(opt.sim_resolution[1]))
 
-    def provider(k: int, window: tuple[float, float] | None) -> Any:
-        if opt.tier == "simulated":  # the options of ``pushplan plan --capture-sets``
-            return cache.get(part, tool, corner=k, mu_contact=mu, resolution=resolution,
-                             clearance=5.0, theta_window=window, progress=False, workers=1)
-        return capture_set(part, tool, corner=k, mu_contact=mu, resolution=resolution,
+    def guaranteed(k: int, window: tuple[float, float] | None) -> Any:
+        # No pressure model: no simulation (the set's simulated tier is not used).
+        return capture_set(part, tool, corner=k, mu_contact=mu, resolution=fine,
                            pressure_models=(), theta_window=window, workers=1,
                            progress=False)
 
-    tiered = plan_push(part, tool, (0.0, 0.0, 0.0), unc, mu_contact=mu,
-                       corner=plan.corner_index, capture=provider)
-    scales = dict(tiered.tier_scales)
+    def simulated_set(k: int, window: tuple[float, float] | None) -> Any:
+        # The options of ``pushplan plan --capture-sets``: the same cache entries.
+        return CaptureCache().get(part, tool, corner=k, mu_contact=mu, resolution=coarse,
+                                  clearance=5.0, theta_window=window, progress=False,
+                                  workers=1)
+
+    def tier_plan(provider: Callable[[int, tuple[float, float] | None], Any]) -> Any:
+        return plan_push(part, tool, (0.0, 0.0, 0.0), unc, mu_contact=mu,
+                         corner=plan.corner_index, capture=provider)
+
+    scales = dict(tier_plan(guaranteed).tier_scales)
     simulated = opt.tier == "simulated"
+    tiered = tier_plan(simulated_set) if simulated else None
     row: dict[str, Any] = {
         "corner_index": plan.corner_index, "gamma_deg": _deg(plan.gamma),
         "psi_deg": _deg(plan.psi), "alpha_deg": _deg(plan.alpha),
         "theta_f_deg": _deg(plan.theta_f), "status": plan.status.value,
         "scale_analytic": plan.scale, "guarantee": plan.guarantee.value,
         "scale_guaranteed": scales.get("guaranteed", 0.0),
-        "scale_simulated": scales.get("simulated", 0.0) if simulated else None,
+        "scale_simulated": dict(tiered.tier_scales).get("simulated", 0.0)
+        if tiered is not None else None,
         "push_distance_mm": _or_none(plan.push_distance),
         # The simulated capture set's settle distances (the guaranteed tier has none).
         "push_distance_capture_mm": _or_none(tiered.push_distance)
-        if simulated and tiered.capture in ("guaranteed", "simulated") else None,
+        if tiered is not None and tiered.capture in ("guaranteed", "simulated") else None,
         "recommended_spread_mm": plan.recommended_spread,
     }
     best = max(("analytic", plan.scale), ("guaranteed", row["scale_guaranteed"]),
@@ -783,9 +795,11 @@ def summary_html(rows: list[dict[str, Any]]) -> str:
     body = "".join("<tr>" + "".join(cell(r[c]) for c in cols) + "</tr>" for r in rows)
     figs = ""
     if good:
+        success = [r for r in good if r["success_rate"] is not None]
         figs = ('<div class="grid">'
-                + _figure(_success_figure(good), "success rate per part",
-                          "Monte Carlo success rate of each part (one marker per tool × μ_c).")
+                + (_figure(_success_figure(success), "success rate per part",
+                           "Monte Carlo success rate of each part (one marker per tool × "
+                           "μ_c).") if success else "")
                 + _figure(_scale_figure(good), "tolerated uncertainty against corner angle",
                           "Tolerated uncertainty scale s of each tier at the pushed corner "
                           "against its angle α (s >= 1: the uncertainty set fits).")

@@ -43,9 +43,11 @@ def register(sub: Any) -> None:
                         "proven for every support pressure; about a second a row) or "
                         "simulated (also the simulated capture set: minutes a row; "
                         "default guaranteed)")
-    p.add_argument("--resolution", metavar="MM,DEG",
-                   help="the capture sets' grid spacing (default 5,5 for the guaranteed "
-                        "tier, 10,10 with --tier simulated)")
+    p.add_argument("--resolution", metavar="MM,DEG", default="5,5",
+                   help="the guaranteed capture set's grid spacing (default 5,5)")
+    p.add_argument("--sim-resolution", metavar="MM,DEG", default="10,10",
+                   help="the simulated capture set's grid spacing, with --tier simulated "
+                        "(default 10,10)")
     p.add_argument("--trials", default="50", metavar="N",
                    help=f"Monte Carlo pushes per row, 0 to {MAX_TRIALS:,} (default 50; 0: none)")
     p.add_argument("--seed", default="0", metavar="S",
@@ -73,21 +75,24 @@ def register(sub: Any) -> None:
 
 
 def _options(args: argparse.Namespace) -> Any:
-    from ..sweep import DEFAULT_TIER_RESOLUTION, SweepOptions
+    from ..sweep import SweepOptions
 
     ex, ey, et = parse_numbers("--uncertainty", args.uncertainty, 3, "ex,ey,etheta_deg")
     if min(ex, ey, et) < 0 or et >= 90:
         raise InputError("--uncertainty", args.uncertainty,
                          "three half-widths >= 0 (mm, mm, degrees below 90)")
-    res: tuple[float, ...] = DEFAULT_TIER_RESOLUTION[args.tier]
-    if args.resolution is not None:
-        res = parse_numbers("--resolution", args.resolution, 2, "mm,deg")
+    grids = []
+    for option, text in (("--resolution", args.resolution),
+                         ("--sim-resolution", args.sim_resolution)):
+        res = parse_numbers(option, text, 2, "mm,deg")
         if min(res) <= 0:
-            raise InputError("--resolution", args.resolution, "two grid spacings > 0 (mm,deg)")
+            raise InputError(option, text, "two grid spacings > 0 (mm,deg)")
+        grids.append((res[0], res[1]))
     return SweepOptions(uncertainty=(ex, ey, et),
                         trials=parse_count("--trials", args.trials, 0, MAX_TRIALS),
                         seed=parse_count("--seed", args.seed, 0, MAX_SEED),
-                        pressure=args.pressure, tier=args.tier, resolution=(res[0], res[1]))
+                        pressure=args.pressure, tier=args.tier, resolution=grids[0],
+                        sim_resolution=grids[1])
 
 
 def run(args: argparse.Namespace) -> int:
@@ -125,6 +130,7 @@ def run(args: argparse.Namespace) -> int:
             "seconds": result.seconds,
             "row_seconds_mean": sum(per_row) / len(per_row) if per_row else math.nan,
             "tier": options.tier, "resolution": list(options.resolution),
+            "sim_resolution": list(options.sim_resolution),
             "trials": options.trials}
     table = (f"rows      {len(rows)} ({result.computed} computed, {result.reused} reused, "
              f"{result.errors} with an error; {ok} plans ok)\n"
