@@ -298,3 +298,36 @@ def test_simulated_tier_against_plan_capture_sets_run_apart(one_worker, tmp_path
     assert row["push_distance_capture_mm"] == pytest.approx(plan["push_distance_mm"], rel=1e-9)
     fine = next(r for r in _rows(out1) if r["part"].endswith(PARTS[1]) and r["mu_contact"] == 0)
     assert row["scale_guaranteed"] == fine["scale_guaranteed"] > 0
+
+
+def test_an_interrupted_sweep_resumes_where_it_stopped(tmp_path, monkeypatch):
+    """Interrupted after its first row, the sweep has saved that row; the resumed run
+    computes only the three others (counted by the calls of the row function)."""
+    import pushplan.sweep as sweep
+
+    cat = _catalogue(tmp_path, extra=False)
+    out = tmp_path / "interrupted.parquet"
+    calls: list[str] = []
+    real = sweep.sweep_row
+    interrupt = [True]
+
+    def row(task):
+        if interrupt[0] and len(calls) == 1:
+            raise KeyboardInterrupt
+        calls.append(f"{Path(task.part_label).name}@{task.mu_contact:g}")
+        return real(task)
+
+    monkeypatch.setattr(sweep, "sweep_row", row)
+    opts = sweep.SweepOptions(trials=0)
+    with pytest.raises(KeyboardInterrupt):
+        sweep.run_sweep(cat, [TOOL], out, mu_contact=[0.0, 0.3], options=opts, workers=0,
+                        save_every=0.0, progress=False)
+    saved = _rows(out)
+    assert [(Path(r["part"]).name, r["mu_contact"]) for r in saved] == [(PARTS[0], 0.0)]
+    calls.clear()
+    interrupt[0] = False
+    res = sweep.run_sweep(cat, [TOOL], out, mu_contact=[0.0, 0.3], options=opts, workers=0,
+                          resume=True, progress=False)
+    assert res.computed == 3 and res.reused == 1
+    assert calls == [f"{PARTS[0]}@0.3", f"{PARTS[1]}@0", f"{PARTS[1]}@0.3"]
+    assert _rows(out)[0] == saved[0]

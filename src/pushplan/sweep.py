@@ -711,8 +711,13 @@ def run_sweep(catalogue: str | os.PathLike[str], tool_files: Iterable[str],
             last[0] = time.monotonic()
 
     tasks = [t for t in (items[i] for i in todo) if isinstance(t, SweepTask)]
-    map_tasks(sweep_row, tasks, workers=workers, scheduler=scheduler, progress=progress,
-              label="sweep", timeout=timeout, on_result=finished)
+    try:
+        map_tasks(sweep_row, tasks, workers=workers, scheduler=scheduler, progress=progress,
+                  label="sweep", timeout=timeout, on_result=finished)
+    except BaseException:
+        if any(rows[i] is not None for i in todo):
+            save()  # interrupted: keep what is done for --resume
+        raise
     final = [r for r in rows if r is not None]
     write_rows(final + extra, out, force=True)
     if page is not None:
