@@ -331,3 +331,18 @@ def test_an_interrupted_sweep_resumes_where_it_stopped(tmp_path, monkeypatch):
     assert res.computed == 3 and res.reused == 1
     assert calls == [f"{PARTS[0]}@0.3", f"{PARTS[1]}@0", f"{PARTS[1]}@0.3"]
     assert _rows(out)[0] == saved[0]
+
+
+def test_a_scheduler_without_workers_exits_2(tmp_path, capsys):
+    from distributed import LocalCluster
+
+    with LocalCluster(host="127.0.0.1", protocol="tcp://", n_workers=0, processes=False,
+                      dashboard_address=":0") as cluster:
+        assert main(["sweep", str(CAT / PARTS[1]), "--tool", TOOL, "-o",
+                     str(tmp_path / "r.parquet"), "--scheduler", cluster.scheduler_address,
+                     "--timeout", "1"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert "--scheduler: expected a Dask scheduler with at least one worker (none joined " \
+           "within 1 s)" in err
+    assert not (tmp_path / "r.parquet").exists()

@@ -175,15 +175,21 @@ def _run_dask(fn: Callable[[T], R], todo: list[T], workers: int | None, schedule
 
     dist = _distributed()
     cluster = None
-    if scheduler is None:
-        n = workers if workers is not None else (os.cpu_count() or 1)
-        cluster = dist.LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                               host="127.0.0.1", dashboard_address=None,
-                               silence_logs=logging.ERROR)
-        client = _connect(cluster.scheduler_address, timeout)
-    else:
-        client = _connect(scheduler, timeout)
+    client = None
     try:
+        if scheduler is None:
+            n = workers if workers is not None else (os.cpu_count() or 1)
+            cluster = dist.LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                        host="127.0.0.1", dashboard_address=None,
+                                        silence_logs=logging.ERROR)
+            client = _connect(cluster.scheduler_address, timeout)
+        else:
+            client = _connect(scheduler, timeout)
+            try:
+                client.wait_for_workers(1, timeout=timeout)
+            except TimeoutError:
+                raise InputError("scheduler", scheduler, "a Dask scheduler with at least one "
+                                 f"worker (none joined within {timeout:g} s)") from None
         futures = client.map(_guarded, [fn] * len(todo), todo, pure=False)
         index = {f.key: i for i, f in enumerate(futures)}
         for fut in dist.as_completed(futures, loop=client.loop):
@@ -193,7 +199,8 @@ def _run_dask(fn: Callable[[T], R], todo: list[T], workers: int | None, schedule
                 outcome = TaskOutcome(None, f"{type(exc).__name__}: {exc}", math.nan)
             store(index[fut.key], outcome)
     finally:
-        client.close()
+        if client is not None:
+            client.close()
         if cluster is not None:
             cluster.close()
 
