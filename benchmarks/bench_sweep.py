@@ -61,7 +61,7 @@ def main() -> int:
         for n in (1, 2):
             t0 = time.perf_counter()
             with LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                              host="127.0.0.1", dashboard_address=None,
+                              host="127.0.0.1", dashboard_address="127.0.0.1:0",
                               silence_logs=logging.ERROR) as cluster, \
                     Client(cluster) as client:
                 client.run(_warm)

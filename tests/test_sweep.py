@@ -120,7 +120,7 @@ def test_run_on_a_cluster_started_on_the_loopback_address(one_worker, tmp_path, 
     out = tmp_path / "cluster.parquet"
     # A scheduler and a worker (a thread of this process) on the loopback address, by TCP.
     with LocalCluster(host="127.0.0.1", protocol="tcp://", n_workers=1, threads_per_worker=1,
-                      processes=False, dashboard_address=None) as cluster:
+                      processes=False, dashboard_address="127.0.0.1:0") as cluster:
         address = cluster.scheduler_address
         assert address.startswith("tcp://127.0.0.1:")
         summary = _sweep(capsys, cat, out, "--scheduler", address)
@@ -337,7 +337,7 @@ def test_a_scheduler_without_workers_exits_2(tmp_path, capsys):
     from distributed import LocalCluster
 
     with LocalCluster(host="127.0.0.1", protocol="tcp://", n_workers=0, processes=False,
-                      dashboard_address=":0") as cluster:
+                      dashboard_address="127.0.0.1:0") as cluster:
         assert main(["sweep", str(CAT / PARTS[1]), "--tool", TOOL, "-o",
                      str(tmp_path / "r.parquet"), "--scheduler", cluster.scheduler_address,
                      "--timeout", "1"]) == 2

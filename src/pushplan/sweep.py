@@ -180,7 +180,7 @@ def _run_dask(fn: Callable[[T], R], todo: list[T], workers: int | None, schedule
         if scheduler is None:
             n = workers if workers is not None else (os.cpu_count() or 1)
             cluster = dist.LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                        host="127.0.0.1", dashboard_address=None,
+                                        host="127.0.0.1", dashboard_address="127.0.0.1:0",
                                         silence_logs=logging.ERROR)
             client = _connect(cluster.scheduler_address, timeout)
         else:
