@@ -5,6 +5,7 @@ simulator, and bad options exit 2 with one line."""
 
 from __future__ import annotations
 
+import io
 import json
 import math
 import subprocess
@@ -346,3 +347,23 @@ def test_a_scheduler_without_workers_exits_2(tmp_path, capsys):
     assert "--scheduler: expected a Dask scheduler with at least one worker (none joined " \
            "within 1 s)" in err
     assert not (tmp_path / "r.parquet").exists()
+
+
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_progress_bar_on_a_terminal_only(monkeypatch):
+    term = _Terminal()
+    monkeypatch.setattr(sys, "stderr", term)
+    map_tasks(math.sqrt, [1.0, 4.0, 9.0], workers=0, label="work")
+    assert "work [" in term.getvalue() and "3/3" in term.getvalue()
+    quiet = _Terminal()
+    monkeypatch.setattr(sys, "stderr", quiet)
+    map_tasks(math.sqrt, [1.0], workers=0, progress=False)  # as under --json
+    assert quiet.getvalue() == ""
+    pipe = io.StringIO()
+    monkeypatch.setattr(sys, "stderr", pipe)
+    map_tasks(math.sqrt, [1.0], workers=0)
+    assert pipe.getvalue() == ""
