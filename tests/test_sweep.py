@@ -367,3 +367,20 @@ def test_progress_bar_on_a_terminal_only(monkeypatch):
     monkeypatch.setattr(sys, "stderr", pipe)
     map_tasks(math.sqrt, [1.0], workers=0)
     assert pipe.getvalue() == ""
+
+
+def test_a_catalogue_of_drawings_and_meshes(tmp_path, capsys):
+    """A folder of a DXF, an SVG, an STL and a part file: every format pushplan reads is a
+    row; the DXF bracket's row equals that of the part file typed by hand from it."""
+    out = tmp_path / "drawings.parquet"
+    summary = _sweep(capsys, EXAMPLES / "drawings", out, "--mu-contact", "0.3", "--trials", "0",
+                     "--workers", "1")
+    assert summary["rows"] == 4 and summary["errors"] == 0
+    rows = {Path(r["part"]).name: r for r in _rows(out)}
+    assert set(rows) == {"cover-plate.svg", "sheet-bracket.dxf", "sheet-bracket.yaml",
+                         "wedge-block.stl"}
+    dxf, typed = rows["sheet-bracket.dxf"], rows["sheet-bracket.yaml"]
+    assert dxf["corner_index"] == typed["corner_index"]
+    for col in ("gamma_deg", "psi_deg", "scale_analytic", "scale_guaranteed",
+                "push_distance_mm"):
+        assert dxf[col] == pytest.approx(typed[col], rel=1e-9, abs=1e-9), col
