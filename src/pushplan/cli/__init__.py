@@ -32,6 +32,7 @@ COMMANDS = {
     "validate": "simulate",
     "figures": "figures",
     "report": "report",
+    "design": "design",
     "import": "cad_import",
     "explore": "explore",
     "sweep": "sweep",
