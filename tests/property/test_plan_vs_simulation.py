@@ -2,12 +2,11 @@
 
 For a random part, tool, nominal pose and uncertainty box (the strategies of
 ``test_planner_properties``; μ_c = 0, the planner choosing ψ) the push is planned with
-:func:`~pushplan.planning.plan_push`. Where the plan is ``ok`` and guaranteed (Fig. 11) and
-gives no warning, five poses of the box are pushed along the plan by the own quasi-static
-simulator: the four corners of a tetrahedron inscribed in the box (every coordinate at both
-of its extremes; which of the two tetrahedra is drawn) and one pose drawn inside it. Every
-push must succeed (the corner ends between the fingers), and every final pose must equal
-the prediction:
+:func:`~pushplan.planning.plan_push`. Where the plan is ``ok``, five poses of the box are
+pushed along the plan by the own quasi-static simulator: the four corners of a tetrahedron
+inscribed in the box (every coordinate at both of its extremes; which of the two tetrahedra
+is drawn) and one pose drawn inside it. Where every push succeeds (the corner ends between
+the fingers), every final pose must equal the prediction:
 
 * orientation: within 0.2° of the plan's final θ. Without finger friction ϑ_f does not
   depend on the start (eqs. 13–15), so the simulated finals have no spread of their own;
@@ -25,40 +24,23 @@ The pushes run twice the plan's push distance (the predicted pose then moves alo
 the tool by the extra distance: at rest the part goes with the fingers), so the check does
 not depend on how tight the distance bound is.
 
-Not drawn here (the planner's gaps rather than the simulator's: MuJoCo fails 5 of the 6
-examples of them tried as well): plans whose corner's facets may not carry the fingers. A
-plan is used only when
-
-(a) at rest each finger lies at least 5 % of its facet's length from both ends of the
-    facet;
-(b) at every orientation of the stage-3 domain (eqs. 14–15) both fingers would touch their
-    facets, not beyond their far ends (the paper's corner has unbounded facets);
-(c) the stage-3 entry orientations the plan expects (``guarantee_interval``) do not end at
-    an end of the stage-3 domain other than ϑ_f: the planner clips its bound on the entry
-    to the domain, so there the part may turn past the domain in stage 2 and the second
-    finger meet the part beyond its facet.
-
-Of 1,018 drawn plans that are ``ok``, guaranteed and without warning, 14 (1.4 %) fail in
-the simulator: 11 rest with a finger on the vertex C itself (ϑ_f at an end of the stage-3
-domain, a minimum of depth ~1e-9 L) and 3 within 2 % of a facet's far end, and the part
-slides off the finger (a). Random runs found two more: a part that turns to 61° in stage
-2 while the plan expects stage 3 to start by 27.9°, its second finger beyond the end of a
-25 mm facet (b), and one whose entry bound was clipped at the domain's end, 42°, while the
-part turned to 62° (c). The planner checks the facets only at the first contact and at
-rest. About half of the clean plans meet (a)–(c).
-
-The planner now names gaps (a)–(c) itself (a rest within 5 % of a facet's end is refused,
-the other two give a warning, so such plans are not drawn here either way). Without this
-filter, drawing every plan that is ``ok``, in Fig. 11's class and without warning, one such
-plan still failed one push of five: the paper's method is not a proof, and the planner
-now says ``capture: analytic`` for it (docs/planning.md), never ``guaranteed``. Even with
-the filter such plans turn up (a six-vertex part whose box corner (-, -, -) ends with a
-finger off the part, 54° from the plan). So the test asserts what the planner hands out:
-a drawn plan whose five pushes all succeed must predict their final poses (below); a drawn
-plan with a failed push must be refused by the check the planner runs by default
-(:func:`~pushplan.sim.verify.verify_plan`: 96 pushes over the box's corners, 8 poses inside
-it and six pressure models). Since "verified ⇒ the five pushes succeed" is the same claim
-as "a push fails ⇒ not verified", only the failing plans need the (costly) check.
+Every plan that comes out ``ok`` is drawn, whatever its guarantee class or warnings: the
+filter this test once applied (plans whose corner's facets might not carry the fingers:
+(a) a rest within 5 % of a facet's end, (b) a contact beyond a facet's far end somewhere in
+the stage-3 domain, (c) an entry bound clipped at the domain's end) is gone. The planner
+now refuses (a) itself and names (b) and (c); and since a plan whose push fails is not
+handed out when the planner's check refuses it, the test asserts what is handed out: a
+drawn plan whose five pushes all succeed within 0.2° of the plan must predict their final
+poses (below); a drawn plan with a failed push, or a push that ends farther off, must be
+refused by the check the planner runs by default (:func:`~pushplan.sim.verify.verify_plans`:
+96 pushes over the box's corners, 8 poses inside it and six pressure models; all of an
+example's such plans in one batch), unless all five pushes landed within the check's own
+tolerance of 0.5° (what a verified plan promises). Without the filter, the CI profile's
+draws include such a plan: a six-vertex part whose pushes all land 0.7–0.9° short of ϑ_f. Since
+"verified ⇒ the five pushes succeed" is the same claim as "a push fails ⇒ not verified",
+only the failing plans need the (costly) check. ``tests/property/test_soundness.py`` checks
+the other direction on its own family: every verified plan works under a wider pressure
+family.
 
 The draws are the same on every run (a fixed seed), so that ``make test`` does not depend
 on whether a run meets another gap of the planner; set ``PUSHPLAN_PROPERTY_RANDOM=1`` for
@@ -87,16 +69,15 @@ from hypothesis import strategies as st
 
 from pushplan.errors import InputError
 from pushplan.geometry import Pose
-from pushplan.mechanics.guarantee import Guarantee, two_contact_positions
-from pushplan.mechanics.stage3 import analyze_stage3, vertex_position
+from pushplan.mechanics.stage3 import vertex_position
 from pushplan.part import Part, PartCorner
 from pushplan.planning import PushPlan, plan_push
+from pushplan.sim.capture import ORIENTATION_TOLERANCE
 from pushplan.sim.plan_scene import scene_from_plan
 from pushplan.sim.pressure import make_pressure
 from pushplan.sim.quasistatic import simulate_batch
 from pushplan.sim.scene import PushScene
-from pushplan.sim.verify import verify_plan
-from pushplan.tool import Tool
+from pushplan.sim.verify import verify_plans
 
 from .test_planner_properties import POSES, SETTINGS, UNCERTAINTIES, maybe_parts, tools
 
@@ -112,8 +93,6 @@ EXAMPLES = 200
 #: Tolerances (see the module docstring).
 THETA_TOL = math.radians(0.2)
 POSITION_TOL = 1e-5  # × the part's size L
-#: The rest contacts must lie this fraction of their facet's length from its ends (a).
-FACET_MARGIN = 0.05
 
 #: The same draws on every run, a seed per test item (see the module docstring).
 FIXED = not os.environ.get("PUSHPLAN_PROPERTY_RANDOM")
@@ -127,36 +106,6 @@ def _plan(part: Part, tool, pose, unc) -> PushPlan | None:
         return plan_push(part, tool, pose, unc, mu_contact=0.0, psi_samples=31)
     except InputError:  # no corner the tool can hold
         return None
-
-
-def _facet_fractions(plan: PushPlan, pc: PartCorner) -> tuple[float, float]:
-    """Where the fingers touch the facets at the predicted rest: λ / L for M and N."""
-    b = plan.final_pose
-    n, m = plan.fingers_world(plan.push_distance)
-    fn, fm = pc.frame.inverse_apply(b.inverse_apply(np.array([n, m])))
-    lam_m = float(fm[0])  # the M facet is P's x axis
-    lam_n = float(fn @ np.array([math.cos(pc.alpha), math.sin(pc.alpha)]))
-    return lam_m / pc.length_m, lam_n / pc.length_n
-
-
-def _usable(plan: PushPlan, part: Part) -> bool:
-    """The plan claims a clean push, and the corner's facets carry the fingers wherever
-    stage 3 may take them (see the module docstring)."""
-    if not plan.ok or plan.guarantee is not Guarantee.GUARANTEED or plan.warnings:
-        return False
-    pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
-    if not all(FACET_MARGIN <= f <= 1 - FACET_MARGIN for f in _facet_fractions(plan, pc)):
-        return False
-    lo, hi = analyze_stage3(pc.corner, Tool(plan.finger_n, plan.finger_m)).domain
-    lam_m, lam_n = two_contact_positions(np.linspace(lo, hi, 181), pc.alpha, plan.finger_n,
-                                         plan.finger_m)
-    if not (np.all(lam_m <= pc.reach_m[1]) and np.all(lam_n <= pc.reach_n[1])):
-        return False
-    # (c): the stage-3 entry the plan expects is not its bound cut off at the domain's end.
-    a, b = plan.guarantee_interval
-    tiny = 1e-9
-    return not ((b >= hi - tiny and plan.theta_f < b - tiny) or
-                (a <= lo + tiny and plan.theta_f > a + tiny))
 
 
 def _rest_pose(plan: PushPlan, pc: PartCorner, theta_g: float, travel: float) -> Pose:
@@ -197,21 +146,19 @@ def _check(cases: list[tuple[Part, PushPlan, tuple[float, float, float], bool]])
     per_case = [_scenes(plan, part, inside, flip) for part, plan, inside, flip in cases]
     out = simulate_batch([s for sc in per_case for s in sc], record=False)
     k = len(per_case[0])
+    failed: list[tuple[Part, PushPlan, str, Any, bool]] = []
     for i, (part, plan, _, _) in enumerate(cases):
         rows = slice(k * i, k * (i + 1))
         what = (f"part {part.outline} com {part.com}, fingers {plan.finger_n} "
                 f"{plan.finger_m} r {plan.finger_radius}, pose {plan.pose}, "
                 f"uncertainty {plan.uncertainty}")
-        if not out.success[rows].all():
-            # The plan handed out is the verified one: the default check must refuse it.
-            checked = verify_plan(plan, part)
-            assert not checked.ok, ("a failed push passed the check", what)
-            continue
-        pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
         fp = plan.final_pose
         final = out.final_pose[rows]
         dtheta = np.remainder(final[:, 2] - fp.theta + np.pi, 2 * np.pi) - np.pi
-        assert np.max(np.abs(dtheta)) <= THETA_TOL, (np.degrees(dtheta), what)
+        if not (out.success[rows].all() and np.max(np.abs(dtheta)) <= THETA_TOL):
+            failed.append((part, plan, what, dtheta, bool(out.success[rows].all())))
+            continue
+        pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
         size = part.radius()
         # The map from a rest orientation to the pose gives the plan's own prediction at ϑ_f.
         at_f = _rest_pose(plan, pc, plan.theta_f, plan.push_distance)
@@ -224,6 +171,16 @@ def _check(cases: list[tuple[Part, PushPlan, tuple[float, float, float], bool]])
             rest = _rest_pose(plan, pc, theta_g, 2 * plan.push_distance)
             assert math.hypot(x - rest.x, y - rest.y) <= POSITION_TOL * size, (x, y, rest,
                                                                                  what)
+    # A plan with a failed push, or one ending off its prediction, is not handed out
+    # unless it keeps the planner's own promise: the check the planner runs by default
+    # (all such plans of the example in one batch) refuses it, or every push of the five
+    # succeeded within the check's tolerance (0.5°, ``ORIENTATION_TOLERANCE``).
+    checked = verify_plans([f[1] for f in failed], [f[0] for f in failed])
+    for (_, _, what, dtheta, landed), plan in zip(failed, checked, strict=True):
+        if plan.ok:
+            assert landed, ("a failed push passed the check", what)
+            assert np.max(np.abs(dtheta)) <= ORIENTATION_TOLERANCE, (
+                "a push off the plan passed the check", np.degrees(dtheta), what)
 
 
 @pytest.mark.parametrize("part", range(PARTS))
@@ -239,7 +196,7 @@ def test_predicted_final_pose_lies_in_the_simulated_range(part: int) -> None:
             if len(cases) == CASES or checked[0] + len(cases) >= total:
                 break
             plan = None if shape is None else _plan(shape, tool, pose, unc)
-            if shape is not None and plan is not None and _usable(plan, shape):
+            if shape is not None and plan is not None and plan.ok:
                 cases.append((shape, plan, inside, flip))
         if cases:
             _check(cases)
