@@ -171,6 +171,28 @@ def test_cli_json_keys_and_tool_file(tmp_path, capsys):
     assert "exists" in capsys.readouterr().err
 
 
+def test_workers_give_the_same_design(monkeypatch, capsys):
+    # Two local Dask workers through pushplan.sweep.map_tasks: the same tool and parts.
+    import pushplan.sweep
+
+    calls = []
+    real = pushplan.sweep.map_tasks
+
+    def spy(fn, items, **kw):
+        calls.append(kw.get("workers"))
+        return real(fn, items, **kw)
+
+    monkeypatch.setattr(pushplan.sweep, "map_tasks", spy)
+    argv = ["design", str(PARTS[3]), "--spread", "80,80", "--height", "0", "--json"]
+    out = []
+    for w in ("1", "2"):
+        assert main([*argv, "--workers", w]) == 0
+        out.append(json.loads(capsys.readouterr().out))
+    assert calls and set(calls) == {2}
+    assert out[0]["tool"] == out[1]["tool"] and out[0]["tool"]["finger_n_mm"] == [-40.0, 0.0]
+    assert out[0]["parts"] == out[1]["parts"]
+
+
 @pytest.mark.parametrize("extra, word", [
     (["--spread", "90,30"], "--spread"),
     (["--spread", "a,b"], "--spread"),

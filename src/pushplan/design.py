@@ -242,7 +242,7 @@ class DesignResult:
 
 def tool_from_m(x: float, y: float, finger_radius: float = 0.0) -> Tool:
     """The design's tool: M = (x, y), N = (−x, −y) in G at γ = 0."""
-    return Tool((-x, -y), (x, y), 0.0, finger_radius)
+    return Tool((0.0 - x, 0.0 - y), (x, y), 0.0, finger_radius)  # (0.0 - 0.0: no −0.0)
 
 
 def corner_scales(part: Part, tool: Tool, mu_contact: float = 0.0) -> tuple[CornerScale, ...]:
