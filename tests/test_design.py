@@ -179,7 +179,7 @@ def test_workers_give_the_same_design(monkeypatch, capsys):
     real = pushplan.sweep.map_tasks
 
     def spy(fn, items, **kw):
-        calls.append(kw.get("workers"))
+        calls.append((kw.get("workers"), kw.get("scheduler")))
         return real(fn, items, **kw)
 
     monkeypatch.setattr(pushplan.sweep, "map_tasks", spy)
@@ -188,9 +188,20 @@ def test_workers_give_the_same_design(monkeypatch, capsys):
     for w in ("1", "2"):
         assert main([*argv, "--workers", w]) == 0
         out.append(json.loads(capsys.readouterr().out))
-    assert calls and set(calls) == {2}
-    assert out[0]["tool"] == out[1]["tool"] and out[0]["tool"]["finger_n_mm"] == [-40.0, 0.0]
-    assert out[0]["parts"] == out[1]["parts"]
+    # And on a running cluster, by its address (started here on the loopback address).
+    import distributed
+
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster:
+        address = cluster.scheduler_address
+        assert main([*argv, "--scheduler", address]) == 0
+        out.append(json.loads(capsys.readouterr().out))
+    # One worker ran in this process; two workers and the address went through map_tasks.
+    assert {c for c in calls if c[1] is None} == {(2, None)}
+    assert any(c[1] == address for c in calls)
+    assert out[0]["tool"] == out[1]["tool"] == out[2]["tool"]
+    assert out[0]["tool"]["finger_n_mm"] == [-40.0, 0.0]
+    assert out[0]["parts"] == out[1]["parts"] == out[2]["parts"]
 
 
 @pytest.mark.parametrize("extra, word", [
