@@ -155,7 +155,7 @@ def _distance_source(plan: PushPlan) -> str:
     """Where the push distance comes from (the table's wording of ``push_distance_source``)."""
     bound = f"; bound {fmt(plan.push_distance_bound, 1)} mm"
     return {"capture-set": "capture set's settle distances + 10 %" + bound,
-            "verification": "settle distances of the checked pushes" + (
+            "verification": "2 × the settle distances of the checked pushes" + (
                 " (wiggled)" if plan.verified is not None and plan.verified.wiggle else "")
             + " + 10 %" + bound,
             "monte-carlo": "simulated worst settle distance + 10 %" + bound,

@@ -43,6 +43,12 @@ __all__ = ["verify_plan", "verify_plans", "verification_poses", "final_configura
 
 #: Poses drawn from inside the uncertainty box besides its eight corners.
 VERIFY_SAMPLES = 8
+#: A shortened push runs this many times the check's longest settle distance (before the
+#: margins of :func:`~pushplan.planning.distance_with_margin`): supports outside the check's
+#: family settle later. Under the ten models of ``VALIDATION_FAMILY`` the longest settle
+#: distance of 19 verified frictionless plans was 0.63–1.71 times the check's (median 1.03;
+#: ``docs/planning.md``).
+SETTLE_FACTOR = 2.0
 
 
 def verification_poses(plan: PushPlan, samples: int = VERIFY_SAMPLES, seed: int = 0,
@@ -138,9 +144,10 @@ def _judge(plan: PushPlan, part: Part, out: dict[str, Any], pressure_models: tup
         checked = replace(plan, verified=ver)
         if shorten and plan.push_distance_source == "bound":
             # Every push settled by settle_max, and a settled quasi-static push only moves
-            # on with the fingers, so a shorter push ends the same; the margins are those
-            # of the capture sets' distances (DISTANCE_MARGIN_*).
-            need = distance_with_margin(settle_max, part.radius())
+            # on with the fingers, so a shorter push ends the same; other supports settle
+            # later (SETTLE_FACTOR), and the margins are those of the capture sets'
+            # distances (DISTANCE_MARGIN_*).
+            need = distance_with_margin(SETTLE_FACTOR * settle_max, part.radius())
             if need < distance:
                 checked = replace(checked.with_push_distance(need, "verification"),
                                   push_distance_bound=distance)
