@@ -809,7 +809,9 @@ def robot_path(plan: PushPlan, part: Part, *, speed: float = 10.0,
     opened = np.array([open_n, open_m])
     outward = (opened - closed_f) / np.hypot(*(opened - closed_f).T)[:, None]
     for _ in range(10_000):
-        if float(np.min(_outline_distance(opened, final_outline))) - r >= gap:
+        # Relative slack: where the first opening lies exactly `gap` out, rounding must not
+        # decide whether one more step is taken (the path then scales with the part).
+        if float(np.min(_outline_distance(opened, final_outline))) - r >= gap * (1 - 1e-9):
             break
         opened = opened + back * outward
     else:
