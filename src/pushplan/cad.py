@@ -30,12 +30,11 @@ import numpy as np
 
 from .errors import FileFormatError, InputError, MissingExtraError
 from .geometry import FloatArray
-from .io import MAX_VERTICES, PartSpec
-from .part import Part, polygon_area, polygon_centroid
+from .part import MAX_VERTICES, Part, polygon_area, polygon_centroid
 
 __all__ = ["CAD_SUFFIXES", "UNITS_MM", "DEFAULT_CHORD_TOL", "MIN_CHORD_TOL", "Drawing",
            "read_drawing", "flatten_arc", "arc_steps", "bezier_steps", "drawing_part",
-           "part_document", "source_comment", "load_part_spec"]
+           "part_document", "source_comment"]
 
 PathLike = str | os.PathLike[str]
 
@@ -1177,9 +1176,3 @@ def source_comment(drawing: Drawing, doc: dict[str, Any]) -> str:
     lines += [f"  warning: {w}" for w in drawing.warnings]
     return "".join(f"# {line}\n" for line in lines)
 
-
-def load_part_spec(path: PathLike) -> PartSpec:
-    """A drawing or mesh as a part, read with the defaults of ``pushplan import``
-    (:func:`pushplan.io.load_part_spec` sends drawings here)."""
-    drawing = read_drawing(path)
-    return PartSpec(drawing_part(drawing))

@@ -41,7 +41,7 @@ from .errors import FileFormatError, InputError, MissingExtraError
 from .geometry import Pose, rotate
 from .mechanics.stage2 import MU_CONTACT_MAX
 from .output import write_atomic
-from .part import MassElement, Part, polygon_area
+from .part import MAX_VERTICES, MassElement, Part, polygon_area
 from .planning import PushPlan, plan_to_json
 from .tool import Tool
 
@@ -54,8 +54,6 @@ PathLike = str | os.PathLike[str]
 #: The largest part, tool or plan file read (a part file of MAX_VERTICES vertices is
 #: about 0.3 MiB); anything larger is refused before it is parsed.
 MAX_FILE_BYTES = 1 << 20
-#: The most vertices a part file's outline may have (simplify a finer CAD outline).
-MAX_VERTICES = 10_000
 
 
 @dataclass(frozen=True)
@@ -510,9 +508,9 @@ def load_part_spec(path: PathLike) -> PartSpec:
     mesh (STL, OBJ, PLY) by its suffix, as ``pushplan import`` reads it (:mod:`pushplan.cad`)."""
     name = str(path)
     if name.lower().endswith((".dxf", ".svg", ".stl", ".obj", ".ply")):
-        from .cad import load_part_spec as load_drawing  # the CAD libraries: only for these
+        from .cad import drawing_part, read_drawing  # the CAD libraries: only for these
 
-        return load_drawing(path)
+        return PartSpec(drawing_part(read_drawing(path)))
     data = _validate(name, read_document(path), "PartFile", "part")
     try:
         if data.com_mm is not None:

@@ -31,7 +31,10 @@ from .errors import InputError
 from .geometry import FloatArray, Pose, check_coordinates, check_finite, check_point, cross2
 
 __all__ = ["Part", "PartCorner", "MassElement", "polygon_area", "polygon_centroid",
-           "point_in_polygon", "effective_offset"]
+           "point_in_polygon", "effective_offset", "MAX_VERTICES"]
+
+#: The most vertices a part's outline may have in a file (simplify a finer CAD outline).
+MAX_VERTICES = 10_000
 
 #: Relative tolerance (to the outline's size) for collinear vertices and boundary tests.
 _REL_TOL = 1e-9
