@@ -36,10 +36,10 @@ import numpy as np
 
 from ._serialize import _plain
 from .errors import InputError, MissingExtraError, PushplanError
-from .geometry import FloatArray, Pose, rotate
+from .geometry import FloatArray, Pose
 from .io import PartSpec, ToolSpec, load_part_spec, load_tool
 from .output import write_atomic
-from .planning import PushPlan, plan_push, plan_to_json
+from .planning import PushPlan, plan_push, plan_to_json, uncertainty_band
 
 __all__ = ["Explorer", "create_app", "serve", "uncertainty_band", "capture_figure",
            "push_animation", "outcome_summary", "replan_outputs", "downloads", "Animation",
@@ -84,27 +84,6 @@ def _dash() -> Any:
 
 
 # --------------------------------------------------------------------------- geometry
-
-
-def uncertainty_band(plan: PushPlan, part: Any, num: int = 61) -> tuple[FloatArray, FloatArray]:
-    """The plan's uncertainty set mapped into (C_x, ϑ) of its corner, as a closed outline.
-
-    The box (±ε_x, ±ε_y, ±ε_θ) about the nominal pose puts the effective vertex C' at
-    C_x = (R(θ) C' + p − g)·u ± (ε_x |u_x| + ε_y |u_y|), u = (sin ψ, −cos ψ) the tool's x_G in
-    the world and g the tool's start, with ϑ = θ + φ − ψ + π/2 (φ the corner's x_P in the
-    body frame): the band of Fig. 4 that :func:`pushplan.plotting.plot_uncertainty_set`
-    draws (docs/planning.md). Returns (C_x, ϑ in degrees), each shape (2 num + 1,).
-    """
-    pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
-    ex, ey, et = plan.uncertainty
-    u = np.array([math.sin(plan.psi), -math.cos(plan.psi)])
-    th = plan.pose.theta + np.linspace(-et, et, num)
-    c = (rotate(np.asarray(pc.effective_vertex), th) + np.array([plan.pose.x, plan.pose.y])
-         - np.asarray(plan.path_start)) @ u
-    w = ex * abs(u[0]) + ey * abs(u[1])
-    vt = np.degrees(th + pc.frame.theta - plan.psi + math.pi / 2)
-    return (np.concatenate([c - w, (c + w)[::-1], [c[0] - w]]),
-            np.concatenate([vt, vt[::-1], [vt[0]]]))
 
 
 def _closed(points: FloatArray) -> FloatArray:

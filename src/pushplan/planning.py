@@ -92,6 +92,7 @@ __all__ = [
     "stage2_distance",
     "check_uncertainty",
     "plan_to_json",
+    "uncertainty_band",
     "clear_rest_rotation",
     "SCALE_MAX",
 ]
@@ -1191,6 +1192,28 @@ def final_orientation(plan: PushPlan, part: Part, *, wiggle: bool = False) -> Fi
     shift = theta - plan.theta_f
     lo, hi = (float(amb.interval[0]) + shift, float(amb.interval[1]) + shift)
     return FinalOrientation(theta, (min(lo, theta), max(hi, theta)), "finger friction (eq. 17)")
+
+
+def uncertainty_band(plan: PushPlan, part: Part, num: int = 61) -> tuple[FloatArray, FloatArray]:
+    """The plan's uncertainty set mapped into (C_x, ϑ) of its corner, as a closed outline.
+
+    The box (±ε_x, ±ε_y, ±ε_θ) about the nominal pose puts the effective vertex C' at
+    C_x = (R(θ) C' + p − g)·u ± (ε_x |u_x| + ε_y |u_y|), u = (sin ψ, −cos ψ) the tool's x_G in
+    the world and g the tool's start, with ϑ = θ + φ − ψ + π/2 (φ the corner's x_P in the
+    body frame): the band of Fig. 4 (docs/planning.md), drawn by
+    :func:`pushplan.plotting.plot_uncertainty_set` and the explorer. Returns (C_x, ϑ in
+    degrees), each shape (2 num + 1,).
+    """
+    pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
+    ex, ey, et = plan.uncertainty
+    u = np.array([math.sin(plan.psi), -math.cos(plan.psi)])
+    th = plan.pose.theta + np.linspace(-et, et, num)
+    c = (rotate(np.asarray(pc.effective_vertex), th) + np.array([plan.pose.x, plan.pose.y])
+         - np.asarray(plan.path_start)) @ u
+    w = ex * abs(u[0]) + ey * abs(u[1])
+    vt = np.degrees(th + pc.frame.theta - plan.psi + math.pi / 2)
+    return (np.concatenate([c - w, (c + w)[::-1], [c[0] - w]]),
+            np.concatenate([vt, vt[::-1], [vt[0]]]))
 
 
 def plan_to_json(plan: PushPlan) -> dict[str, Any]:

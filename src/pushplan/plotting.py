@@ -719,22 +719,12 @@ def _plan_geometry(plan: PushPlan, part: Part, tool: Tool) -> tuple[Any, Any]:
 
 def plot_uncertainty_set(plan: PushPlan, part: Part, ax: Axes | None = None, *,
                          color: str = "C3", num: int = 61) -> Axes:
-    """The plan's uncertainty set mapped exactly into (C_x, ϑ) of the chosen corner."""
-    from .geometry import rotate
+    """The plan's uncertainty set mapped exactly into (C_x, ϑ) of the chosen corner
+    (:func:`pushplan.planning.uncertainty_band`)."""
+    from .planning import uncertainty_band
 
     ax = _axes(ax)
-    pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
-    ex, ey, et = plan.uncertainty
-    psi = plan.psi
-    u = np.array([math.sin(psi), -math.cos(psi)])
-    th = plan.pose.theta + np.linspace(-et, et, num)
-    g = np.asarray(plan.path_start)
-    c = (rotate(np.asarray(pc.effective_vertex), th) + np.array([plan.pose.x, plan.pose.y])
-         - g) @ u
-    w = ex * abs(u[0]) + ey * abs(u[1])
-    vt = np.degrees(th + pc.frame.theta - psi + math.pi / 2)
-    xs = np.concatenate([c - w, (c + w)[::-1], [c[0] - w]])
-    ys = np.concatenate([vt, vt[::-1], [vt[0]]])
+    xs, ys = uncertainty_band(plan, part, num)
     ax.plot(xs, ys, color=color, lw=1.5, label="uncertainty set")
     ax.plot(*plan.nominal[:1], math.degrees(plan.nominal[1]), "+", color=color, ms=10)
     ax.legend(fontsize=8)
