@@ -12,12 +12,11 @@ from pushplan.io import (
     ToolSpec,
     load_part,
     load_part_spec,
-    load_plan,
     load_tool,
     save_part,
-    save_plan,
     save_tool,
 )
+from pushplan.plan_io import load_plan, save_plan
 from pushplan.planning import plan_push
 from pushplan.tool import Tool
 from tests.conftest import DATA, EXAMPLES

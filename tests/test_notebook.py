@@ -122,3 +122,41 @@ def test_monte_carlo_result_repr_html(plan):
     # H0 = log2 of the box over the cells: ±2 mm, ±2 mm, ±5° in 0.1 mm, 0.1 mm, 0.1°.
     assert f"{math.log2(40 * 40 * 100):.1f} bits" in html
     assert res.trials == 6
+
+
+def test_hooks_load_the_presentation_layer_on_first_use():
+    # docs/architecture.md: the results' modules do not import plotting or report; the
+    # first hook call loads them (the façade's loader), the same table as report's.
+    import subprocess
+    import sys
+    import textwrap
+
+    code = textwrap.dedent("""
+        import sys
+        from pushplan.part import Part
+        from pushplan.planning import plan_push
+        from pushplan.tool import Tool
+        plan = plan_push(Part([(0, 0), (100, 0), (100, 80), (0, 80)], (39.6, 30.2)),
+                         Tool((-28.5, -2.5), (29.4, -2.5)), (200, 100, 0.1), (2, 2, 0.05))
+        late = {'pushplan.plotting', 'pushplan.report', 'matplotlib'} & set(sys.modules)
+        assert not late, late
+        html = plan._repr_html_()
+        from pushplan.report import plan_table_html
+        assert html.startswith(plan_table_html(plan)), html
+        assert 'matplotlib' not in sys.modules
+        """)
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+
+
+def test_an_unregistered_hook_says_so():
+    from pushplan import _display
+    from pushplan.errors import HookNotRegisteredError
+
+    class Unshown:
+        pass
+
+    with pytest.raises(HookNotRegisteredError, match=r"plot: no implementation .*Unshown"):
+        _display.plot(Unshown(), None)
+    with pytest.raises(TypeError, match="repr_html"):
+        _display.repr_html(Unshown())

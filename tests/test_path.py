@@ -300,7 +300,7 @@ def test_path_refuses_to_overwrite(tmp_path, capsys):
 def test_mujoco_push_ends_where_the_path_says(tmp_path):
     """Physics check: MuJoCo pushes the plan's nominal scene (frictionless fingers, so the
     rest is unique) and the part ends with its two facets on the path's end-of-push fingers."""
-    from pushplan.io import load_plan
+    from pushplan.plan_io import load_plan
     from pushplan.sim.mujoco import MujocoSettings, run_push
     from pushplan.sim.plan_scene import scene_from_plan
 

@@ -17,6 +17,9 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+from . import _display
+from ._version import __version__
+
 if TYPE_CHECKING:
     from .corner import Corner
     from .errors import (
@@ -79,7 +82,17 @@ def __dir__() -> list[str]:
     return sorted(set(globals()) | set(_EXPORTS))
 
 
-__version__ = "0.1.0"
+def _register_display_hooks() -> None:
+    """Register the presentation layer's ``.plot()``, ``_repr_png_`` and ``_repr_html_``
+    (:mod:`pushplan._display`); runs at the first hook call, so import stays light."""
+    from . import plotting, report
+
+    plotting.register_hooks()
+    report.register_hooks()
+
+
+_display.add_loader(_register_display_hooks)
+
 
 __all__ = [
     "Corner",

@@ -15,6 +15,7 @@ __all__ = [
     "FileFormatError",
     "OutputExistsError",
     "MissingExtraError",
+    "HookNotRegisteredError",
 ]
 
 
@@ -79,3 +80,14 @@ class MissingExtraError(PushplanError, ImportError):
             f"this needs the optional package {package!r}; install it with "
             f"pip install 'pushplan[{extra}]'"
         )
+
+
+class HookNotRegisteredError(PushplanError, TypeError):
+    """A display hook (``.plot()``, ``_repr_png_``, ``_repr_html_``) was called for a type
+    that no presentation module registered (:mod:`pushplan._display`)."""
+
+    def __init__(self, hook: str, kind: type) -> None:
+        self.hook, self.kind = hook, kind
+        super().__init__(f"{hook}: no implementation is registered for {kind.__module__}."
+                         f"{kind.__qualname__}; a presentation module registers one with "
+                         f"pushplan._display.{hook}.register")

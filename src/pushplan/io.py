@@ -1,4 +1,4 @@
-"""Part, tool and plan files: YAML or JSON, validated with pydantic (the ``io`` extra).
+"""Part and tool files: YAML or JSON, validated with pydantic (the ``io`` extra).
 
 Every error names the file, the field (a dotted path inside the file) and what was
 expected, as a :class:`~pushplan.errors.FileFormatError`. The formats are documented in
@@ -36,17 +36,14 @@ from pathlib import Path
 from types import SimpleNamespace
 from typing import Any
 
-from ._serialize import SCHEMA_VERSION, _plain
 from .errors import FileFormatError, InputError, MissingExtraError
-from .geometry import Pose, rotate
-from .mechanics.stage2 import MU_CONTACT_MAX
+from .geometry import rotate
 from .output import write_atomic
 from .part import MAX_VERTICES, MassElement, Part, polygon_area
-from .planning import PushPlan, plan_to_json
-from .tool import Tool
+from .tool import MU_CONTACT_MAX, Tool
 
 __all__ = ["PartSpec", "ToolSpec", "load_part", "load_part_spec", "load_tool", "save_part",
-           "save_tool", "save_plan", "load_plan", "read_document", "MAX_FILE_BYTES",
+           "save_tool", "read_document", "MAX_FILE_BYTES",
            "MAX_VERTICES"]
 
 PathLike = str | os.PathLike[str]
@@ -600,46 +597,3 @@ def save_tool(spec: ToolSpec, path: PathLike, *, force: bool = False) -> Path:
     if spec.mu_contact is not None:
         data["mu_contact"] = spec.mu_contact
     return write_atomic(path, _dump(data, path), force=force)
-
-
-def save_plan(plan: PushPlan, path: PathLike, *, force: bool = False) -> Path:
-    """Write a plan as JSON: the command line's keys (mm, degrees) and the full plan."""
-    text = json.dumps(_plain(plan_to_json(plan)), indent=2, allow_nan=False) + "\n"
-    return write_atomic(path, text, force=force)
-
-
-#: The plan's fields that a robot program needs: they must be finite numbers in a plan file.
-_PLAN_FINITE = ("gamma", "psi", "tool_start", "finger_n", "finger_m", "finger_radius",
-                "path_start", "path_end", "push_distance", "theta_f", "final_pose")
-
-
-def load_plan(path: PathLike) -> PushPlan:
-    """Read a plan written by :func:`save_plan` or ``pushplan plan --json``.
-
-    The file's ``schema_version`` (at the top and in ``plan``) must be the current one, and
-    the tool path, the final pose and the push's angles must be finite numbers.
-    """
-    name = str(path)
-    data = read_document(path)
-    if isinstance(data, dict) and "plan" in data:
-        version = data.get("schema_version", SCHEMA_VERSION)
-        if version != SCHEMA_VERSION:
-            raise FileFormatError(name, "schema_version", version,
-                                  f"schema version {SCHEMA_VERSION}")
-        if not isinstance(data["plan"], dict):
-            raise FileFormatError(name, "plan", type(data["plan"]).__name__,
-                                  "a plan (a JSON object)")
-        data = data["plan"]
-    if not isinstance(data, dict):
-        raise FileFormatError(name, "", type(data).__name__, "a plan (a JSON object)")
-    try:
-        plan = PushPlan.from_dict(data)
-    except InputError as exc:
-        raise FileFormatError(name, exc.field, exc.value, exc.expected) from None
-    for key in _PLAN_FINITE:
-        value = getattr(plan, key)
-        numbers = (value.x, value.y, value.theta) if isinstance(value, Pose) else \
-            value if isinstance(value, tuple) else (value,)
-        if not all(math.isfinite(v) for v in numbers):
-            raise FileFormatError(name, key, data.get(key), "finite numbers")
-    return plan

@@ -78,7 +78,7 @@ from ._serialize import SCHEMA_VERSION, _plain, to_dict
 from .errors import InputError
 from .geometry import FloatArray, Pose, box_samples, check_finite, rotate, unit, wrap_angle
 from .part import point_in_polygon
-from .sim.scene import Wiggle
+from .tool import Wiggle
 
 if TYPE_CHECKING:  # pragma: no cover
     import os
@@ -897,7 +897,7 @@ def _pose3d(w: Waypoint) -> dict[str, float]:
 def path_header(path: RobotPath) -> dict[str, Any]:
     """What a path file is for: the part, the tool, the plan's status and warnings, and the
     version of pushplan that wrote it."""
-    from . import __version__
+    from ._version import __version__
 
     return {"pushplan_version": __version__, "part": path.part_name, "tool": path.tool_name,
             "status": path.status, "plan_warnings": list(path.plan_warnings)}

@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from . import _display
 from ._serialize import SCHEMA_VERSION, from_dict, to_dict
 from .capture_set import REST_MARGIN, CaptureSet, fingers_clear, rest_contacts_clear
 from .corner import Corner
@@ -357,18 +358,11 @@ class PushPlan:
 
         With ``part`` its outline is drawn at the start and final poses, else its frame.
         """
-        from .plotting import plot_push_world
-
-        return plot_push_world(self, part, ax)
+        return _display.plot(self, part, ax)
 
     def _repr_html_(self) -> str:
-        """The plan's numbers as an HTML table, for Jupyter."""
-        import html
-
-        from .report import plan_table_html
-
-        warn = "".join(f"<p>warning: {html.escape(w)}</p>" for w in self.warnings)
-        return plan_table_html(self) + warn
+        """The plan's numbers and warnings as an HTML table, for Jupyter."""
+        return _display.repr_html(self)
 
 
 # --------------------------------------------------------------------------- tool rotation
@@ -1220,7 +1214,7 @@ def plan_to_json(plan: PushPlan) -> dict[str, Any]:
     """The plan in files' and the command line's units (mm, degrees) with the full plan.
 
     The top-level keys are those of ``pushplan plan --json``; ``plan`` holds
-    :meth:`PushPlan.to_dict` (radians), from which :func:`pushplan.io.load_plan` rebuilds it.
+    :meth:`PushPlan.to_dict` (radians), from which :func:`pushplan.plan_io.load_plan` rebuilds it.
     """
     deg = math.degrees
     fp = plan.final_pose

@@ -52,6 +52,7 @@ __all__ = [
     "plot_tool",
     "figure_png",
     "repr_png",
+    "register_hooks",
     "plot_friction_ambiguity",
     "plot_push_outcomes",
     "plot_fig13_14",
@@ -277,6 +278,24 @@ def repr_png(draw: Any) -> bytes | None:
     out = draw()
     fig = out.figure if hasattr(out, "figure") and not hasattr(out, "savefig") else out
     return figure_png(fig)
+
+
+def register_hooks() -> None:
+    """Register the results' ``.plot()`` and ``_repr_png_`` (:mod:`pushplan._display`):
+    Fig. 4 for a capture region, Fig. 8 for stage 3, Fig. 11 for the friction ambiguity and
+    the push in the world for a plan."""
+    from . import _display
+    from .mechanics.friction import FrictionAmbiguity
+    from .mechanics.stage2 import CaptureRegion
+    from .planning import PushPlan
+
+    _display.plot.register(CaptureRegion, plot_capture_region)
+    _display.plot.register(Stage3Result, plot_com_height)
+    _display.plot.register(FrictionAmbiguity, plot_friction_ambiguity)
+    _display.plot.register(PushPlan, plot_push_world)
+    _display.repr_png.register(CaptureRegion,
+                               lambda region: repr_png(lambda: plot_capture_region(region)))
+    _display.repr_png.register(Stage3Result, lambda r: repr_png(lambda: plot_stage3(r)))
 
 
 def plot_wiggle_friction(data: dict[str, Any]) -> Any:

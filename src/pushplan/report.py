@@ -29,7 +29,8 @@ if TYPE_CHECKING:  # pragma: no cover
     from .tool import Tool
 
 __all__ = ["plan_rows", "plan_table_html", "report_html", "write_report", "Section",
-           "EngineRuns", "own_monte_carlo", "mujoco_monte_carlo", "monte_carlo_table_html"]
+           "EngineRuns", "own_monte_carlo", "mujoco_monte_carlo", "monte_carlo_table_html",
+           "register_hooks"]
 
 _CSS = """
 :root { --ok: #1a7f37; --warn: #9a6700; --bad: #cf222e; --muted: #57606a; --line: #d0d7de; }
@@ -125,6 +126,23 @@ def plan_table_html(plan: PushPlan) -> str:
     """The plan's numbers as an HTML table (also :meth:`PushPlan._repr_html_`)."""
     rows = "".join(f"<tr><th>{_e(k)}</th><td>{_e(v)}</td></tr>" for k, v in plan_rows(plan))
     return f'<table class="plan">{rows}</table>'
+
+
+def _plan_html(plan: PushPlan) -> str:
+    """:meth:`PushPlan._repr_html_`: the plan's table and its warnings."""
+    warn = "".join(f"<p>warning: {html.escape(w)}</p>" for w in plan.warnings)
+    return plan_table_html(plan) + warn
+
+
+def register_hooks() -> None:
+    """Register the results' ``_repr_html_`` (:mod:`pushplan._display`): a plan's table and
+    warnings, a Monte Carlo result's table."""
+    from . import _display
+    from .planning import PushPlan
+    from .sim.montecarlo import MonteCarloResult
+
+    _display.repr_html.register(PushPlan, _plan_html)
+    _display.repr_html.register(MonteCarloResult, lambda r: monte_carlo_table_html([r]))
 
 
 def _corners_table(plan: PushPlan) -> str:
@@ -303,7 +321,7 @@ def _download_section(plan: PushPlan) -> Section:
             f'href="data:application/json;base64,{data}">Download the plan (JSON)</a></p>'
             '<p class="note">The same JSON as <code>pushplan plan --json</code> (mm, degrees; '
             "the full plan in radians under <code>plan</code>); "
-            "<code>pushplan.io.load_plan</code> reads it back.</p>")
+            "<code>pushplan.plan_io.load_plan</code> reads it back.</p>")
     return Section("download", "The plan as JSON", body)
 
 
@@ -454,7 +472,7 @@ def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "too
     path_options : dict, optional
         Keywords of :func:`pushplan.path.robot_path` (speed, clearance, heights, wiggle).
     """
-    from . import __version__
+    from ._version import __version__
     from .plotting import figure_png, plan_figures, plot_part, plot_tool, pyplot
 
     if not isinstance(trials, int) or trials < 1:

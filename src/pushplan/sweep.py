@@ -290,7 +290,7 @@ class SweepOptions:
 
     def digest(self) -> str:
         """A hash of the options and of the versions of what the rows depend on."""
-        from . import __version__
+        from ._version import __version__
         from .sim.capture import CAPTURE_VERSION
 
         doc = {"options": [list(self.uncertainty), self.trials, self.seed, self.pressure,

@@ -18,7 +18,13 @@ import numpy as np
 from .errors import InputError
 from .geometry import FloatArray, check_finite, check_point, rotate
 
-__all__ = ["Tool", "check_tool"]
+__all__ = ["Tool", "check_tool", "MU_CONTACT_MAX", "Wiggle"]
+
+#: The largest finger friction μ_c accepted. Coulomb coefficients of real finger materials
+#: lie far below (the paper's example: 0.3); above 10 the friction angle arctan μ_c exceeds
+#: 84° and eqs. (2)–(7) no longer change (the cone has swallowed every pushing direction),
+#: so a larger value is a slip, most likely a friction angle given in degrees.
+MU_CONTACT_MAX = 10.0
 
 
 @dataclass(frozen=True)
@@ -133,3 +139,24 @@ def check_tool(finger_n: Any, finger_m: Any, rotation: Any = 0.0, finger_radius:
                          f"a radius of at most half the finger distance ({half:g}): round "
                          "fingers may not overlap")
     return n, m, g, r
+
+
+@dataclass(frozen=True)
+class Wiggle:
+    """Vertical oscillation of the fingers during the push (§II-C, Fig. 12).
+
+    The fingers' height is ``amplitude * sin(2π frequency t)`` while they advance at the
+    scene's ``speed``; the finger friction opposes the relative velocity at the contact,
+    vertical part included.
+    """
+
+    amplitude: float
+    frequency: float
+
+    def __post_init__(self) -> None:
+        a = check_finite("wiggle.amplitude", self.amplitude)
+        f = check_finite("wiggle.frequency", self.frequency)
+        if a <= 0:
+            raise InputError("wiggle.amplitude", self.amplitude, "an amplitude > 0")
+        if f <= 0:
+            raise InputError("wiggle.frequency", self.frequency, "a frequency > 0")

@@ -39,10 +39,8 @@ from pushplan.geometry import Pose
 from pushplan.io import (
     ToolSpec,
     load_part_spec,
-    load_plan,
     load_tool,
     save_part,
-    save_plan,
     save_tool,
 )
 from pushplan.mechanics.guarantee import Guarantee, GuaranteeResult, guaranteed_class
@@ -53,6 +51,7 @@ from pushplan.mechanics.stage2 import (
     recommended_spread,
 )
 from pushplan.part import Part
+from pushplan.plan_io import load_plan, save_plan
 from pushplan.planning import CornerRank, PlanStatus, PushPlan, plan_push
 from pushplan.tool import Tool
 

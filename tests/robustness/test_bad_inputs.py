@@ -6,7 +6,7 @@ Each row of ``CASES`` is one bad input: the command line (with placeholders for 
 it needs), the exact fragment its one-line message must contain (the field or option and
 what was expected), and the content of the file it reads, if any. Adding a case is one line;
 adding a command is a new argument tuple like ``PLAN`` below. Plan files have no command that reads them yet: their rows run
-:func:`pushplan.io.load_plan` (``args[0] == "load_plan"``) until ``validate PLAN`` exists.
+:func:`pushplan.plan_io.load_plan` (``args[0] == "load_plan"``) until ``validate PLAN`` exists.
 
 Placeholders, filled per test in a fresh folder: ``{part}``, ``{tool}`` the example part and
 tool; ``{file}`` the row's own file; ``{dir}`` the folder; ``{out}`` ``{dir}/out.json``;
@@ -34,7 +34,8 @@ import pytest
 
 from pushplan.cli import main
 from pushplan.errors import FileFormatError
-from pushplan.io import MAX_FILE_BYTES, MAX_VERTICES, load_plan
+from pushplan.io import MAX_FILE_BYTES, MAX_VERTICES
+from pushplan.plan_io import load_plan
 from tests.conftest import EXAMPLES
 
 PART = str(EXAMPLES / "parts" / "paper-alpha90-row5.yaml")

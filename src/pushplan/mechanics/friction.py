@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .. import _display
 from .._serialize import SCHEMA_VERSION, from_dict, to_dict
 from ..corner import Corner
 from ..errors import InputError
@@ -228,9 +229,7 @@ class FrictionAmbiguity:
 
     def plot(self, theta: float | None = None) -> Any:
         """Draw Fig. 11 for this result (needs the ``plot`` extra); returns the Figure."""
-        from ..plotting import plot_friction_ambiguity
-
-        return plot_friction_ambiguity(self, theta=theta)
+        return _display.plot(self, theta=theta)
 
 
 def _components(ok: BoolArray) -> list[tuple[int, int]]:

@@ -31,10 +31,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .. import _display
 from ..corner import Corner
 from ..errors import InputError
 from ..geometry import FloatArray, check_finite
-from ..tool import Tool
+from ..tool import MU_CONTACT_MAX, Tool
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..part import Part, PartCorner
@@ -51,12 +52,6 @@ __all__ = [
 ]
 
 _INF = math.inf
-
-#: The largest finger friction μ_c accepted. Coulomb coefficients of real finger materials
-#: lie far below (the paper's example: 0.3); above 10 the friction angle arctan μ_c exceeds
-#: 84° and eqs. (2)–(7) no longer change (the cone has swallowed every pushing direction),
-#: so a larger value is a slip, most likely a friction angle given in degrees.
-MU_CONTACT_MAX = 10.0
 
 
 def check_friction(name: str, value: Any) -> float:
@@ -248,15 +243,11 @@ class CaptureRegion:
 
     def plot(self, ax: Any = None, *, frictionless: bool = True) -> Any:
         """Draw Fig. 4 for this region (needs the ``plot`` extra); returns the Axes."""
-        from ..plotting import plot_capture_region
-
-        return plot_capture_region(self, ax, frictionless=frictionless)
+        return _display.plot(self, ax, frictionless=frictionless)
 
     def _repr_png_(self) -> bytes | None:
         """Fig. 4 for Jupyter (None without the ``plot`` extra)."""
-        from ..plotting import repr_png
-
-        return repr_png(lambda: self.plot())
+        return _display.repr_png(self)
 
     def frictionless(self) -> CaptureRegion:
         """The same region for μ_c = 0 (Fig. 4, dashed)."""

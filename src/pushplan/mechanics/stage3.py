@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .. import _display
 from .._serialize import SCHEMA_VERSION, from_dict, to_dict
 from ..corner import Corner
 from ..geometry import FloatArray, rotate, unit
@@ -542,15 +543,11 @@ class Stage3Result:
 
     def plot(self, ax: Any = None) -> Any:
         """Draw Fig. 8 for this result (needs the ``plot`` extra); returns the Axes."""
-        from ..plotting import plot_com_height
-
-        return plot_com_height(self, ax=ax)
+        return _display.plot(self, ax=ax)
 
     def _repr_png_(self) -> bytes | None:
         """Fig. 8 (a) and (b) for Jupyter (None without the ``plot`` extra)."""
-        from ..plotting import plot_stage3, repr_png
-
-        return repr_png(lambda: plot_stage3(self))
+        return _display.repr_png(self)
 
 
 def _brent_minimum(k: FloatArray, lo: float, hi: float) -> float:

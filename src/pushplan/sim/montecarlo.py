@@ -28,6 +28,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .. import _display
 from .._serialize import SCHEMA_VERSION, from_dict, to_dict
 from ..errors import InputError
 from ..geometry import FloatArray, Pose, check_finite, wrap_angle
@@ -167,9 +168,7 @@ class MonteCarloResult:
 
     def _repr_html_(self) -> str:
         """The result as a table, for Jupyter."""
-        from ..report import monte_carlo_table_html
-
-        return monte_carlo_table_html([self])
+        return _display.repr_html(self)
 
     def to_dict(self) -> dict[str, Any]:
         return to_dict(self)

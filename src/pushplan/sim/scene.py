@@ -19,30 +19,10 @@ import numpy as np
 
 from .._serialize import SCHEMA_VERSION, from_dict, to_dict
 from ..errors import InputError
-from ..geometry import FloatArray, Pose, check_finite
+from ..geometry import FloatArray, Pose
+from ..tool import Wiggle
 
 __all__ = ["Wiggle", "SupportPressure", "PushScene", "PushOutcome"]
-
-
-@dataclass(frozen=True)
-class Wiggle:
-    """Vertical oscillation of the fingers during the push (§II-C, Fig. 12).
-
-    The fingers' height is ``amplitude * sin(2π frequency t)`` while they advance at the
-    scene's ``speed``; the finger friction opposes the relative velocity at the contact,
-    vertical part included.
-    """
-
-    amplitude: float
-    frequency: float
-
-    def __post_init__(self) -> None:
-        a = check_finite("wiggle.amplitude", self.amplitude)
-        f = check_finite("wiggle.frequency", self.frequency)
-        if a <= 0:
-            raise InputError("wiggle.amplitude", self.amplitude, "an amplitude > 0")
-        if f <= 0:
-            raise InputError("wiggle.frequency", self.frequency, "a frequency > 0")
 
 
 @dataclass(frozen=True)
