@@ -19,8 +19,8 @@ SRC = Path(__file__).resolve().parent.parent / "src"
 #: is the package façade, ``"sim.*"`` every module of the package ``sim`` but its
 #: ``__init__``). A module may import only from its own layer or a lower one.
 LAYERS: dict[int, tuple[str, ...]] = {
-    0: ("errors", "geometry", "polygon", "_serialize", "output", "progress", "_version",
-        "_display", "reference"),
+    0: ("errors", "geometry", "polygon", "roots", "_serialize", "output", "progress",
+        "_version", "_display", "reference"),
     1: ("corner", "tool", "part", "io", "cad"),
     2: ("mechanics", "mechanics.*"),
     3: ("planning", "capture_set", "plan_io"),
