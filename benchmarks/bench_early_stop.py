@@ -37,7 +37,7 @@ DISTANCE = 300.0
 
 
 def _tool() -> Tool:
-    return TOOL.rotated(best_tool_rotation(CORNER, TOOL).gamma)
+    return TOOL.with_rotation(best_tool_rotation(CORNER, TOOL).gamma)
 
 
 def grid() -> list[PushScene]:

@@ -42,7 +42,7 @@ def setup(row: TableIRow) -> tuple[Corner, Tool, float, tuple[float, float]]:
     a = math.radians(row.alpha_deg)
     corner = Corner(a, (row.eta_mm, row.xi_mm))
     tool0 = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M, finger_radius=RADIUS)
-    tool = tool0.rotated(best_tool_rotation(corner, tool0).gamma)
+    tool = tool0.with_rotation(best_tool_rotation(corner, tool0).gamma)
     res = analyze_stage3(round_finger_corner(corner, RADIUS), tool)
     return corner, tool, res.theta_f, res.domain
 

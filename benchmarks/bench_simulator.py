@@ -79,7 +79,7 @@ def _accuracy_scenes(target: int, seed: int) -> tuple[list, list, list]:
     for row in TABLE_I:
         corner = Corner(math.radians(row.alpha_deg), (row.eta_mm, row.xi_mm))
         base = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M)
-        tool = base.rotated(best_tool_rotation(corner, base).gamma)
+        tool = base.with_rotation(best_tool_rotation(corner, base).gamma)
         s3 = analyze_stage3(corner, tool)
         lo, hi = s3.domain
         for kind in PRESSURE_KINDS:

@@ -107,7 +107,7 @@ def main() -> None:
             cs, _ = compute(part, tool, cache, corner=k, mu_contact=mu, resolution=res,
                             workers=args.workers, progress=False)
             r = cs.finger_radius
-            pc = part.corner(k, r, source=True)
+            pc = part.corner(k, r)
             tool_g = cs.tool
             rng = np.random.default_rng([args.seed, row, int(round(mu * 100))])
             cx, th, tries = draw_starts(cs, part, pc, args.starts, rng)

@@ -19,7 +19,7 @@ def main() -> None:
     row = TABLE_I[4]
     corner = Corner(math.radians(row.alpha_deg), (row.eta_mm, row.xi_mm))
     tool0 = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M, finger_radius=0.5)
-    tool = tool0.rotated(best_tool_rotation(corner, tool0).gamma)
+    tool = tool0.with_rotation(best_tool_rotation(corner, tool0).gamma)
     scene = corner_push(corner, tool, math.radians(23.0), push_distance=200.0,
                          mu_contact=0.3, speed=50.0)
     outcome = run_push(scene)

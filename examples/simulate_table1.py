@@ -27,7 +27,7 @@ def main() -> None:
     for row in TABLE_I:
         corner = Corner(math.radians(row.alpha_deg), (row.eta_mm, row.xi_mm))
         base = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M)
-        tool = base.rotated(best_tool_rotation(corner, base).gamma)
+        tool = base.with_rotation(best_tool_rotation(corner, base).gamma)
         parts.append((row, corner, tool, analyze_stage3(corner, tool)))
 
     print("Frictionless fingers: |simulated − analytic ϑ_f| (largest over 6 starts per "

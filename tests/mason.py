@@ -85,7 +85,7 @@ def plan_obeys_mason(plan, part, mu: float, *, shrink: float = 1.0, k: int = 300
     """Sample a plan's world uncertainty box (times ``shrink``), map each pose to the tool's
     start frame with plain trigonometry, and check it with :func:`valid_start` (finite facets,
     point fingers). Returns the boolean verdict per sample."""
-    pc = part.corner(plan.corner_index, source=True)
+    pc = part.corner(plan.corner_index)
     ex, ey, et = (shrink * u for u in plan.uncertainty)
     rng = np.random.default_rng(seed)
     x = plan.pose.x + rng.uniform(-ex, ex, k)

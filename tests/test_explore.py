@@ -103,7 +103,7 @@ def test_uncertainty_band_holds_every_pose_of_the_set(rng):
     plan, part, _ = _plan()
     bx, by = uncertainty_band(plan, part, num=401)
     band = Polygon(np.column_stack([bx, by]))
-    pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
+    pc = part.corner(plan.corner_index, plan.finger_radius)
     ex, ey, et = plan.uncertainty
     u = rng.uniform(-1, 1, size=(400, 3))
     u[:8] = [[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)]

@@ -98,7 +98,7 @@ def test_interval_matches_brute_force_equilibrium() -> None:
 def test_table1_intervals_match_brute_force(row: object) -> None:
     corner = Corner(math.radians(row.alpha_deg), (row.eta_mm, row.xi_mm))  # type: ignore
     tool = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M)
-    tool = tool.rotated(best_tool_rotation(corner, tool).gamma)
+    tool = tool.with_rotation(best_tool_rotation(corner, tool).gamma)
     r = friction_ambiguity(corner, tool, 0.2)
     assert r.status is AmbiguityStatus.OK
     lo, hi = r.interval

@@ -75,7 +75,7 @@ def _check_world(plan: PushPlan, part, pose, target):
         assert math.remainder(fp.theta - target, 2 * math.pi) == pytest.approx(0.0, abs=1e-9)
     # The start: the nominal vertex in the tool's start frame is the plan's (C_x, theta_0).
     start = np.asarray(pose[:2]) + _rot(pose[2]) @ np.asarray(
-        part.corner(i, plan.finger_radius).effective_vertex)
+        part.corner(plan.corner_index, plan.finger_radius).effective_vertex)
     local = _rot(psi - math.pi / 2).T @ (start - np.asarray(plan.path_start))
     assert local[0] == pytest.approx(plan.nominal[0], abs=1e-9)
     # Every part position in the set starts ahead of the fingers.

@@ -60,7 +60,7 @@ def test_fig4_region_matches_mason_rule(mu):
 @pytest.mark.parametrize("row", TABLE_I, ids=lambda r: f"row{r.row}")
 def test_every_table_row_matches_mason_rule_with_rotated_tool(row):
     corner = Corner(math.radians(row.alpha_deg), (row.eta_mm, row.xi_mm))
-    tool = TOOL.rotated(math.radians(row.gamma_deg))
+    tool = TOOL.with_rotation(math.radians(row.gamma_deg))
     reg = capture_region(corner, tool, 0.2)
     cx, th = _samples(reg, n_grid=30, n_rand=600, seed=row.row)
     mason = valid_start(cx, th, corner.alpha, corner.com, tool.n, tool.m, 0.2)

@@ -1091,7 +1091,8 @@ def _plate(drawing: Drawing, density: float | None, mass: float | None,
         if not drawing.cutouts and (density is not None or mass is not None):
             area = abs(polygon_area(outline)) - sum(math.pi * r * r for _, r in holes)
             rho = density if density is not None else mass / area  # type: ignore[operator]
-            part = Part.from_mass(outline, areal_density=rho, holes=holes, name=drawing.name)
+            part = Part.from_mass(outline, areal_density=rho, holes=holes, name=drawing.name,
+                                  mass_unit="g")
             body = {"areal_density_g_per_mm2": density} if density is not None else \
                 {"mass_g": mass}
             doc["mass"] = {"body": body, "holes": hole_rows} if holes else {"body": body}
@@ -1117,7 +1118,7 @@ def _plate(drawing: Drawing, density: float | None, mass: float | None,
         elif mass is not None:
             m = float(mass)
         part = Part(outline, (float(com[0]), float(com[1])), name=drawing.name, mass=m,
-                    holes=holes)
+                    holes=holes, mass_unit="g")
         doc["com_mm"] = list(part.com)
         return part, doc
     except InputError as exc:

@@ -365,7 +365,7 @@ class CaptureSet:
 
     def region(self, name: str, part: Part) -> GridRegion:
         """A tier as a region for the planner (:class:`GridRegion`)."""
-        pc = part.corner(self.corner_index, self.finger_radius, source=True)
+        pc = part.corner(self.corner_index, self.finger_radius)
         return GridRegion(np.asarray(self.vertex_x), np.asarray(self.theta), self.tier(name),
                           pc, self.tool, self.mu_contact)
 

@@ -77,6 +77,8 @@ __all__ = [
 REFERENCE_UNCERTAINTY = (1.0, 1.0, math.radians(1.0))
 #: The part's nominal pose for the scales: its file's frame at the world's origin.
 REFERENCE_POSE = Pose(0.0, 0.0, 0.0)
+#: The start clearance of the design's plans (mm, as the command line's plans).
+REFERENCE_CLEARANCE = 5.0
 #: The checks (own simulator, MuJoCo) push at this fraction of a corner's tolerated
 #: uncertainty: strictly inside the region (on its boundary the sense of rotation is
 #: undefined).
@@ -252,7 +254,7 @@ def corner_scales(part: Part, tool: Tool, mu_contact: float = 0.0) -> tuple[Corn
     """
     try:
         plan = plan_push(part, tool, REFERENCE_POSE, REFERENCE_UNCERTAINTY,
-                         mu_contact=mu_contact)
+                         mu_contact=mu_contact, clearance=REFERENCE_CLEARANCE)
     except InputError as exc:
         if exc.field in ("part", "finger_radius"):
             return ()
@@ -274,7 +276,7 @@ def _operating_plan(part: Part, tool: Tool, mu: float, corner: CornerScale) -> P
     unc = (REFERENCE_UNCERTAINTY[0] * k, REFERENCE_UNCERTAINTY[1] * k,
            REFERENCE_UNCERTAINTY[2] * k)
     return plan_push(part, tool, REFERENCE_POSE, unc, mu_contact=mu,
-                     corner=corner.corner_index)
+                     corner=corner.corner_index, clearance=REFERENCE_CLEARANCE)
 
 
 def check_corners(items: Sequence[tuple[Part, Tool, CornerScale]], *, mu_contact: float = 0.0,
@@ -637,7 +639,7 @@ def check_mujoco(score: ToolScore, parts: Sequence[Part], *,
         if pd.plan is None:
             continue
         part = by_name[pd.part]
-        pc = part.corner(pd.plan.corner_index, pd.plan.finger_radius, source=True)
+        pc = part.corner(pd.plan.corner_index, pd.plan.finger_radius)
         base = replace(scene_from_plan(pd.plan, part), corner_index=pc.index, speed=speed)
         for q in verification_poses(pd.plan, 0):
             scenes.append(replace(base, part_pose=Pose(float(q[0]), float(q[1]),

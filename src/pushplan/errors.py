@@ -19,6 +19,12 @@ __all__ = [
 ]
 
 
+#: The longest field name and expectation an :class:`InputError` message shows (the value
+#: is cut at 80 characters): a message stays under 1 kB whatever the input's size.
+MAX_FIELD = 200
+MAX_EXPECTED = 600
+
+
 class PushplanError(Exception):
     """Root of every exception that pushplan raises on purpose."""
 
@@ -45,7 +51,11 @@ class InputError(PushplanError, ValueError):
         shown = repr(value) if not isinstance(value, str) else repr(value)
         if len(shown) > 80:
             shown = shown[:77] + "..."
-        super().__init__(f"{field}: expected {expected}, got {shown}")
+        if len(field) > MAX_FIELD:
+            field = field[:MAX_FIELD - 3] + "..."
+        told = expected if len(expected) <= MAX_EXPECTED else \
+            expected[:MAX_EXPECTED - 3] + "..."
+        super().__init__(f"{field}: expected {told}, got {shown}")
 
 
 class FileFormatError(InputError):

@@ -418,7 +418,7 @@ class Explorer:
         return plan_push(spec.part, tool.tool, (x, y, math.radians(th)),
                          (ex, ey, math.radians(et)), mu_contact=float(mu_contact),
                          target=None if target_deg is None else math.radians(target_deg),
-                         corner=spec.corner)
+                         corner=spec.corner, clearance=CAPTURE_CLEARANCE)
 
     def region(self, part_key: str, tool_key: str, plan: PushPlan) -> Any:
         """The capture region (eqs. 2–7) of the plan's corner at its γ and μ_c, cached."""
@@ -427,8 +427,8 @@ class Explorer:
         key = (part_key, tool_key, plan.corner_index, plan.gamma, plan.mu_contact)
         if key not in self._regions:
             part, tool = self.part(part_key).part, self.tool(tool_key).tool
-            pc = part.corner(plan.corner_index, tool.finger_radius, source=True)
-            self._regions[key] = capture_region(pc, tool.rotated(0.0).rotated(plan.gamma),
+            pc = part.corner(plan.corner_index, tool.finger_radius)
+            self._regions[key] = capture_region(pc, tool.with_rotation(plan.gamma),
                                                 plan.mu_contact)
         return self._regions[key]
 

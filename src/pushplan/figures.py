@@ -114,7 +114,7 @@ def _load(ex: Path, part_file: str) -> tuple[Any, Any]:
 
 def _corner_of(spec: Any, r: float) -> Any:
     index = spec.corner if spec.corner is not None else spec.part.corners(r)[0].source_index
-    return spec.part.corner(index, r, source=True)
+    return spec.part.corner(index, r)
 
 
 def _figure_corner(ex: Path, part_file: str) -> tuple[Any, Any, Any, Any]:
@@ -163,7 +163,7 @@ def figure_4(examples: str | os.PathLike[str] | None = None) -> PaperFigure:
     ex = _examples(examples)
     part_file = FIGURE_PARTS["4"][0]
     _, tool, pc, rot = _figure_corner(ex, part_file)
-    tl = tool.tool.rotated(rot.gamma)
+    tl = tool.tool.with_rotation(rot.gamma)
     regions = [capture_region(pc, tl, mu, finite_facets=False) for mu in (FIG4_MU, 0.0)]
     sets = []
     for reg in regions:
@@ -200,7 +200,7 @@ def _rest_data(part_file: str, ex: Path) -> tuple[dict[str, Any], Any, Any]:
     from .planning import _icr
 
     spec, tool, pc, rot = _figure_corner(ex, part_file)
-    res = analyze_stage3(pc.corner, tool.tool.rotated(rot.gamma))
+    res = analyze_stage3(pc.corner, tool.tool.with_rotation(rot.gamma))
     th = res.theta_f
     outline_p = pc.to_part_frame(spec.part.vertices)
     outline_g = rotate(outline_p, th) + np.asarray(res.vertex)
@@ -268,7 +268,7 @@ def figures_9_10(examples: str | os.PathLike[str] | None = None) -> PaperFigure:
     ex = _examples(examples)
     part_file = FIGURE_PARTS["9-10"][0]
     _, tool, pc, rot = _figure_corner(ex, part_file)
-    fail = analyze_stage3(pc.corner, tool.tool.rotated(0.0))
+    fail = analyze_stage3(pc.corner, tool.tool.with_rotation(0.0))
     better = rot.stage3
     data = {"part": part_file, "tool": FIGURE_TOOL, "corner_index": pc.source_index,
             "fig9": _stage3_data(fail), "fig10": _stage3_data(better)}
@@ -362,7 +362,7 @@ def figure_11(examples: str | os.PathLike[str] | None = None) -> PaperFigure:
     ex = _examples(examples)
     part_file = FIGURE_PARTS["11"][0]
     spec, tool, pc, rot = _figure_corner(ex, part_file)
-    tl = tool.tool.rotated(rot.gamma)
+    tl = tool.tool.with_rotation(rot.gamma)
     fa = friction_ambiguity(pc.corner, tl, FIG11_MU)
     lo, hi = fa.domain
     th = np.linspace(lo, hi, 181)
@@ -438,7 +438,7 @@ def _push_runs(examples: str | os.PathLike[str] | None, starts_deg: tuple[float,
     ex = _examples(examples)
     part_file = FIGURE_PARTS["13-14"][0]
     spec, tool, pc, rot = _figure_corner(ex, part_file)
-    tl = tool.tool.rotated(rot.gamma)
+    tl = tool.tool.with_rotation(rot.gamma)
     region = capture_region(pc, tl, FIG13_MU)
     # ψ = ω + φ − ϑ_f + π/2 with ω = 0 (§III): the pushed corner's x_P ends at 0°.
     psi = pc.frame.theta - rot.stage3.theta_f + math.pi / 2

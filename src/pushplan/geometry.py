@@ -150,14 +150,42 @@ class Pose:
         return rotate(p, -self.theta)
 
     def inverse(self) -> Pose:
-        """The inverse pose: ``self.compose(self.inverse())`` is the identity."""
+        """The inverse pose: ``self.compose(self.inverse())`` is the identity.
+
+        Its angle is ``-theta`` (exactly, as given: :meth:`compose` wraps); its matrix is the
+        inverse of :meth:`matrix`.
+
+        Examples
+        --------
+        >>> q = Pose(1.0, 2.0, 0.5).inverse()
+        >>> np.allclose(q.matrix() @ Pose(1.0, 2.0, 0.5).matrix(), np.eye(3))
+        True
+        """
         q = rotate([-self.x, -self.y], -self.theta)
         return Pose(float(q[0]), float(q[1]), -self.theta)
 
     def compose(self, other: Pose) -> Pose:
-        """The pose ``self * other`` (apply ``other`` first, then ``self``)."""
+        """The pose ``self * other`` (apply ``other`` first, then ``self``); its angle is
+        wrapped to ``[-pi, pi)``, and its matrix is ``self.matrix() @ other.matrix()``."""
         p = self.apply([other.x, other.y])
-        return Pose(float(p[0]), float(p[1]), self.theta + other.theta)
+        theta = self.theta + other.theta
+        if not -np.pi <= theta < np.pi:  # (an angle in range keeps its every bit)
+            theta = float(wrap_angle(theta))
+        return Pose(float(p[0]), float(p[1]), theta)
+
+    def matrix(self) -> FloatArray:
+        """The 3×3 homogeneous transform ``[[R(theta), (x, y)], [0, 0, 1]]``, shape (3, 3):
+        it maps ``(px, py, 1)`` to ``apply((px, py))`` with its 1.
+
+        Examples
+        --------
+        >>> Pose(1.0, 2.0, 0.0).matrix()
+        array([[1., 0., 1.],
+               [0., 1., 2.],
+               [0., 0., 1.]])
+        """
+        c, s = np.cos(self.theta), np.sin(self.theta)
+        return np.array([[c, 0.0 - s, self.x], [s, c, self.y], [0.0, 0.0, 1.0]], dtype=float)
 
 
 def first_hits(outlines: ArrayLike, xs: ArrayLike) -> tuple[NDArray[np.int64], FloatArray]:

@@ -527,9 +527,9 @@ def load_part_spec(path: PathLike) -> PartSpec:
                                      "holes smaller than the outline's area")
                 rho = body.mass_g / area
             part = Part.from_mass(data.outline_mm, areal_density=rho, weights=weights,
-                                  holes=holes, name=data.name)
+                                  holes=holes, name=data.name, mass_unit="g")
         if data.corner is not None:
-            part.corner(data.corner, source=True)
+            part.corner(data.corner)
     except FileFormatError:
         raise
     except InputError as exc:

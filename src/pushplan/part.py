@@ -20,6 +20,7 @@ in the effective frame P' (origin C', axes of P). r = 0 gives the paper's point 
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -31,10 +32,13 @@ from .errors import InputError
 from .geometry import FloatArray, Pose, check_coordinates, check_finite, check_point, cross2
 
 __all__ = ["Part", "PartCorner", "MassElement", "polygon_area", "polygon_centroid",
-           "point_in_polygon", "effective_offset", "MAX_VERTICES"]
+           "point_in_polygon", "effective_offset", "MAX_VERTICES", "MASS_UNITS"]
 
 #: The most vertices a part's outline may have in a file (simplify a finer CAD outline).
 MAX_VERTICES = 10_000
+
+#: The units :attr:`Part.mass` may be given in, and each one in kilograms.
+MASS_UNITS = {"kg": 1.0, "g": 1e-3}
 
 #: Relative tolerance (to the outline's size) for collinear vertices and boundary tests.
 _REL_TOL = 1e-9
@@ -221,7 +225,8 @@ class MassElement:
     """A point or disc mass added to the part (an inserted weight), body frame B.
 
     A disc's centre of mass is its centre; ``radius`` matters for the support pressure, not
-    for the centre of mass. The mass is in any consistent unit (part files use grams).
+    for the centre of mass. The mass is in the part's :attr:`Part.mass_unit` (part files
+    use grams).
     """
 
     position: tuple[float, float]
@@ -284,9 +289,11 @@ class PartCorner:
     Attributes
     ----------
     index : int
-        The vertex's index in the part's (counter-clockwise) outline.
+        The vertex's position in :attr:`Part.outline` (counter-clockwise, collinear
+        vertices dropped; for indexing :attr:`Part.vertices`).
     source_index : int
-        Its index in the outline as it was given (a file's vertex list).
+        Its index in the outline as it was given (a file's vertex list): the public corner
+        index, which :meth:`Part.corner` takes.
     vertex : (x, y)
         The vertex C in B.
     alpha : float
@@ -390,7 +397,11 @@ class Part:
         The centre of mass in B; it must lie strictly inside the outline.
     name : str
     mass : float
-        The part's mass (NaN when unknown).
+        The part's mass in ``mass_unit`` (NaN when unknown).
+    mass_unit : str
+        The unit of ``mass`` and of the weights' masses, one of :data:`MASS_UNITS`
+        (default ``"kg"``; a part read from a file or a drawing has ``"g"``, as the files
+        give it). :attr:`mass_kg` converts.
     weights : tuple of MassElement
         Inserted weights (kept for the simulators' pressure models).
     holes : tuple of ((x, y), radius)
@@ -410,8 +421,12 @@ class Part:
     weights: tuple[MassElement, ...] = ()
     holes: tuple[tuple[tuple[float, float], float], ...] = ()
     source_index: tuple[int, ...] = field(default=(), compare=False)
+    mass_unit: str = "kg"
 
     def __post_init__(self) -> None:
+        if self.mass_unit not in MASS_UNITS:
+            raise InputError("mass_unit", self.mass_unit,
+                             f"one of {', '.join(MASS_UNITS)}")
         p, idx = check_outline(self.outline)
         object.__setattr__(self, "outline", tuple((float(x), float(y)) for x, y in p))
         if not self.source_index or len(self.source_index) != len(idx):
@@ -429,12 +444,13 @@ class Part:
     def from_mass(cls, outline: Any, *, areal_density: float,
                   weights: tuple[MassElement, ...] = (),
                   holes: tuple[tuple[tuple[float, float], float], ...] = (),
-                  name: str = "part") -> Part:
+                  name: str = "part", mass_unit: str = "kg") -> Part:
         """A part whose centre of mass follows from its mass elements.
 
         The body is a plate of uniform ``areal_density`` over the outline less the round
         ``holes``; each weight adds its mass at its centre (Table I's 50 g weight in a
-        drilled hole).
+        drilled hole). The mass comes out in ``mass_unit``: the density's and the weights'
+        mass unit (grams per mm² and grams in part files).
         """
         rho = check_finite("areal_density", areal_density)
         if rho <= 0:
@@ -468,7 +484,12 @@ class Part:
         if not mass > 0:
             raise InputError("mass", mass, "a positive total mass (holes larger than the part?)")
         return cls(tuple(map(tuple, p)), (float(com[0]), float(com[1])), name, mass,
-                   tuple(weights), tuple(holes), idx)
+                   tuple(weights), tuple(holes), idx, mass_unit)
+
+    @property
+    def mass_kg(self) -> float:
+        """The part's mass in kilograms (NaN when unknown)."""
+        return self.mass * MASS_UNITS[self.mass_unit]
 
     @property
     def vertices(self) -> FloatArray:
@@ -496,21 +517,40 @@ class Part:
         return tuple(self._corner(i, r, ang) for i in range(len(ang)) if ang[i] < np.pi)
 
     def corner(self, index: int, finger_radius: float = 0.0, *,
-               source: bool = False) -> PartCorner:
-        """The corner at outline vertex ``index`` (its source index if ``source``)."""
+               source: bool = True) -> PartCorner:
+        """The corner at the vertex ``index`` of the outline as given (a file's vertex list).
+
+        This is the one public corner index (``docs/api.md``): the one of
+        ``plan_push(corner=)``, :attr:`PushPlan.corner_index`, the ranking and
+        :attr:`PartCorner.source_index`, before collinear vertices are dropped and a
+        clockwise outline is reversed. ``source=False`` (deprecated) takes the position in
+        :attr:`outline` instead; :meth:`corner_at` does so without the warning.
+        """
+        if not source:
+            warnings.warn("Part.corner(i, source=False) is deprecated: Part.corner takes the "
+                          "outline's index as given; use Part.corner_at for a position in "
+                          "Part.outline", DeprecationWarning, stacklevel=2)
+            return self.corner_at(index, finger_radius)
+        if index not in self.source_index:
+            raise InputError("corner", index, f"a vertex index of the outline (0 to "
+                             f"{max(self.source_index)}, collinear vertices excluded)")
+        return self._corner_checked(self.source_index.index(index), finger_radius, index)
+
+    def corner_at(self, position: int, finger_radius: float = 0.0) -> PartCorner:
+        """The corner at ``position`` in :attr:`outline` (the stored, counter-clockwise
+        outline without collinear vertices; :attr:`PartCorner.index`)."""
         n = len(self.outline)
-        if source:
-            if index not in self.source_index:
-                raise InputError("corner", index, f"a vertex index of the outline (0 to "
-                                 f"{max(self.source_index)}, collinear vertices excluded)")
-            index = self.source_index.index(index)
-        if not 0 <= index < n:
-            raise InputError("corner", index, f"a vertex index from 0 to {n - 1}")
+        if not (isinstance(position, int | np.integer) and 0 <= position < n):
+            raise InputError("corner", position, f"a position in the outline from 0 to {n - 1}")
+        return self._corner_checked(int(position), finger_radius, None)
+
+    def _corner_checked(self, index: int, finger_radius: float,
+                        shown: int | None) -> PartCorner:
         ang = self.interior_angles()
         if ang[index] >= np.pi:
-            shown = self.source_index[index] if source else index
-            raise InputError("corner", shown, "a convex vertex (interior angle below 180 "
-                             f"degrees; this one is {math.degrees(ang[index]):.1f})")
+            raise InputError("corner", index if shown is None else shown,
+                             "a convex vertex (interior angle below 180 degrees; this one is "
+                             f"{math.degrees(ang[index]):.1f})")
         r = check_finite("finger_radius", finger_radius)
         if r < 0:
             raise InputError("finger_radius", finger_radius, "a radius >= 0")

@@ -89,7 +89,7 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["SweepHit", "sweep_contact", "segment_distance", "Waypoint", "Grasp", "RobotPath",
            "SegmentCheck", "robot_path", "check_segments", "check_workspace", "choose_grasp",
            "quaternion", "path_header", "path_to_json", "path_to_csv", "write_path",
-           "PATH_FORMATS", "CONTACT_SEGMENTS", "PART_HEIGHT_FRACTION"]
+           "PATH_FORMATS", "CONTACT_SEGMENTS", "PART_HEIGHT_FRACTION", "SPEED_FRACTION"]
 
 #: The file formats :func:`write_path` writes, by suffix.
 PATH_FORMATS = (".json", ".csv")
@@ -308,6 +308,9 @@ CONTACT_SEGMENTS = frozenset({("approach", "first-contact"), ("first-contact", "
                               ("end-of-push", "retreat"), ("pre-grasp", "grasp")})
 #: The part's height assumed when none is given, as a fraction of its largest extent.
 PART_HEIGHT_FRACTION = 0.25
+#: The push speed assumed when none is given: this fraction of the part's largest extent
+#: per second.
+SPEED_FRACTION = 0.1
 
 
 @dataclass(frozen=True)
@@ -446,7 +449,8 @@ def _pt(a: ArrayLike) -> tuple[float, float]:
 
 
 def choose_grasp(outline: ArrayLike, com: ArrayLike, finger_radius: float, *,
-                 clearance: float = 10.0, source_index: tuple[int, ...] | None = None,
+                 clearance: float | None = None,
+                 source_index: tuple[int, ...] | None = None,
                  directions: int = 180) -> tuple[Grasp, tuple[float, float], tuple[float, float]]:
     """The grasp on a placed outline (see the module's docstring for the rule).
 
@@ -457,8 +461,9 @@ def choose_grasp(outline: ArrayLike, com: ArrayLike, finger_radius: float, *,
     com : array_like, shape (2,)
         The centre of mass there.
     finger_radius : float
-    clearance : float
-        How far outside the outline the open fingers come down (the pre-grasp).
+    clearance : float, optional
+        How far outside the outline the open fingers come down (the pre-grasp). Default
+        L / 10, L the outline's largest extent (as :func:`robot_path`).
     source_index : tuple of int, optional
         The vertices' indices as given (for :attr:`Grasp.edges`).
     directions : int
@@ -486,6 +491,8 @@ def choose_grasp(outline: ArrayLike, com: ArrayLike, finger_radius: float, *,
                           np.linspace(0.0, math.pi, directions, endpoint=False)])
     d = unit(phi)  # (C, 2)
     size = float(np.max(np.ptp(p, axis=0)))
+    if clearance is None:
+        clearance = 0.1 * size
     tol = 1e-9 * max(size, 1.0)
     # The line T + s d crosses edge j at s; the nearest crossing on each side is where the
     # line leaves the part.
@@ -594,7 +601,7 @@ def check_segments(waypoints: tuple[Waypoint, ...], radius: float,
     return tuple(out)
 
 
-def robot_path(plan: PushPlan, part: Part, *, speed: float = 10.0,
+def robot_path(plan: PushPlan, part: Part, *, speed: float | None = None,
                wiggle: Wiggle | None = None, clearance: float | None = None,
                part_height: float | None = None, push_height: float | None = None,
                approach_height: float | None = None, transit_height: float | None = None,
@@ -611,8 +618,9 @@ def robot_path(plan: PushPlan, part: Part, *, speed: float = 10.0,
     plan : PushPlan
     part : Part
         The part the plan is for.
-    speed : float
-        Push speed (length per second), > 0.
+    speed : float, optional
+        Push speed (length per second), > 0. Default L / 10 per second (``SPEED_FRACTION``
+        × L; 10 mm/s for a part 100 mm across).
     wiggle : Wiggle or None
         Vertical finger oscillation during the push (§II-C, Fig. 12): the finger tips move
         as ``push_height + amplitude sin(2π f t)``, never below the support.
@@ -665,7 +673,7 @@ def robot_path(plan: PushPlan, part: Part, *, speed: float = 10.0,
     True
     """
     size = float(np.max(np.ptp(part.vertices, axis=0)))
-    v_speed = check_finite("speed", speed)
+    v_speed = SPEED_FRACTION * size if speed is None else check_finite("speed", speed)
     if v_speed <= 0:
         raise InputError("speed", speed, "a push speed > 0")
     gap = 0.1 * size if clearance is None else check_finite("clearance", clearance)
@@ -710,7 +718,7 @@ def robot_path(plan: PushPlan, part: Part, *, speed: float = 10.0,
     outline = part.vertices
     src = part.source_index
     nv = len(outline)
-    pc = part.corner(plan.corner_index, r, source=True)
+    pc = part.corner(plan.corner_index, r)
     m_facet = (src[pc.index], src[pc.m_neighbour])
     n_facet = (src[pc.index], src[pc.n_neighbour])
 

@@ -82,6 +82,7 @@ from .tool import Tool
 
 __all__ = [
     "PlanStatus",
+    "CornerStatus",
     "CornerRank",
     "PushPlan",
     "Verification",
@@ -89,6 +90,8 @@ __all__ = [
     "push_distance_bound",
     "FinalOrientation",
     "distance_with_margin",
+    "default_clearance",
+    "CLEARANCE_FRACTION",
     "final_orientation",
     "stage2_distance",
     "check_uncertainty",
@@ -112,6 +115,16 @@ DISTANCE_MARGIN_FRACTION = 0.10
 DISTANCE_MARGIN_RADIUS = 0.10
 
 
+#: The default start clearance of :func:`plan_push`, as a fraction of the part's radius ρ.
+CLEARANCE_FRACTION = 0.1
+
+
+def default_clearance(part: Part) -> float:
+    """The start clearance :func:`plan_push` uses by default: CLEARANCE_FRACTION · ρ, ρ the
+    part's radius (:meth:`Part.radius`), in the part's unit."""
+    return CLEARANCE_FRACTION * part.radius()
+
+
 def distance_with_margin(settle: float, rho: float) -> float:
     """A push distance from a simulated settle distance: + DISTANCE_MARGIN_FRACTION of it
     + DISTANCE_MARGIN_RADIUS ρ (the margins the capture sets' distances carry)."""
@@ -121,11 +134,40 @@ SETTLE_TOLERANCE = math.radians(0.1)
 _GAMMA_SAMPLES = 1801
 
 
-class PlanStatus(enum.Enum):
+class PlanStatus(enum.StrEnum):
     """Whether the whole uncertainty set fits the capture region of the chosen corner."""
 
     OK = "ok"
     NO_PLAN = "no-plan"
+
+
+class CornerStatus(enum.StrEnum):
+    """One corner's outcome in the ranking (str-valued: equal to its value, and written as
+    it in JSON)."""
+
+    #: The corner holds the whole uncertainty set.
+    OK = "ok"
+    #: It holds the set at a smaller uncertainty only.
+    NO_PLAN = "no-plan"
+    #: Its capture region holds none of the set.
+    NO_REGION = "no-region"
+    #: Stage 3 (eqs. 10–15) has no stable rest for any γ (Fig. 9).
+    NO_MINIMUM = "no-minimum"
+    #: The two-contact domain of eqs. (14)–(15) is empty.
+    EMPTY_DOMAIN = "empty-domain"
+    #: M = N, M not to the right of N, or parallel contact normals.
+    DEGENERATE_TOOL = "degenerate-tool"
+    #: A rest contact lies off its facet (the facet is shorter than the rest needs).
+    FACET_TOO_SHORT = "facet-too-short"
+    #: The rest hangs on (or next to) a facet's far vertex.
+    REST_AT_FACET_END = "rest-at-facet-end"
+    #: A finger meets another edge of the outline before the corner's facets.
+    APPROACH_BLOCKED = "approach-blocked"
+    #: The centre of mass lies outside the corner's wedge (a convex vertex of a non-convex
+    #: outline).
+    COM_OUTSIDE_WEDGE = "com-outside-wedge"
+    #: Not evaluated: another corner's capture set held the uncertainty set first.
+    NOT_EVALUATED = "not-evaluated"
 
 
 @dataclass(frozen=True)
@@ -137,29 +179,34 @@ class CornerRank:
     corner_index : int
         The vertex's index in the part's outline as given (the file's numbering).
     alpha : float
-    status : str
+    status : CornerStatus
         ``ok``, ``no-plan`` (fits at a smaller uncertainty), or why the corner cannot be
         pushed: a stage-3 status (``no-minimum``, ``empty-domain``, ``degenerate-tool``),
-        ``facet-too-short`` (a rest contact lies off its facet) or ``no-region``.
+        ``facet-too-short`` (a rest contact lies off its facet), ``no-region`` and the
+        other members of :class:`CornerStatus`.
     scale : float
         The largest uncertainty scale s that fits (0 if none).
     margin : float
         Lateral room (part's length unit) left at the given uncertainty (negative: short).
     gamma, theta_f, psi : float
         γ, ϑ_f and ψ for this corner (NaN if not pushable).
-    guarantee : str
+    guarantee : Guarantee
         ``guaranteed`` or ``may-fail`` (Fig. 11).
     """
 
     corner_index: int
     alpha: float
-    status: str
+    status: CornerStatus
     scale: float
     margin: float
     gamma: float
     theta_f: float
     psi: float
-    guarantee: str
+    guarantee: Guarantee
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "status", CornerStatus(self.status))
+        object.__setattr__(self, "guarantee", Guarantee(self.guarantee))
 
 
 @dataclass(frozen=True)
@@ -675,10 +722,29 @@ def _check_part_scale(part: Part, tool: Tool) -> None:
                      f"apart: {guess}? give millimetres)")
 
 
+#: The most corners an error message lists one by one (the rest are counted).
+_LISTED_CORNERS = 5
+
+
+def _corner_listing(items: list[tuple[int, str]]) -> str:
+    """``"0: no-minimum, 3: facet-too-short, … and 996 more (998 facet-too-short, 2
+    no-minimum)"``: at most _LISTED_CORNERS corners by name, the rest counted by reason, so
+    the message stays short for outlines of thousands of vertices."""
+    shown = ", ".join(f"{k}: {status}" for k, status in items[:_LISTED_CORNERS])
+    if len(items) <= _LISTED_CORNERS:
+        return shown
+    counts: dict[str, int] = {}
+    for _, status in items:
+        counts[status] = counts.get(status, 0) + 1
+    tally = ", ".join(f"{n} {status}" for status, n in sorted(counts.items(),
+                                                               key=lambda kv: -kv[1]))
+    return f"{shown}, … and {len(items) - _LISTED_CORNERS} more ({tally})"
+
+
 def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
               uncertainty: tuple[float, float, float], *, mu_contact: float = 0.0,
               target: float | None = None, corner: int | None = None,
-              clearance: float = 5.0, settle_tolerance: float = SETTLE_TOLERANCE,
+              clearance: float | None = None, settle_tolerance: float = SETTLE_TOLERANCE,
               psi_samples: int = 181,
               capture: Callable[[int, tuple[float, float] | None], CaptureSet] | None = None,
               ) -> PushPlan:
@@ -702,8 +768,10 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
         corner's P this is the paper's ω). None lets the planner choose ψ.
     corner : int or None
         Push only this vertex (its index in the outline as given).
-    clearance : float
-        Gap between the fingers and the nearest possible part position at the start.
+    clearance : float, optional
+        Gap between the fingers and the nearest possible part position at the start, in
+        the part's unit. Default :func:`default_clearance`: CLEARANCE_FRACTION of the
+        part's radius ρ (so a part given in metres plans in metres).
     settle_tolerance : float
         The push distance bound settles ϑ to within this of ϑ_f.
     psi_samples : int
@@ -726,6 +794,16 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
         ``status`` is ``no-plan`` when no corner holds the whole uncertainty set; the plan
         then describes the best corner at its largest tolerated uncertainty (``tolerated``).
 
+    Raises
+    ------
+    InputError
+        For input no plan can be made of (``docs/api.md``): an invalid value, a ``corner``
+        that is no convex vertex, a part far smaller than the tool (another unit), or a
+        part and tool of which no corner can be held at any uncertainty (no corner has a
+        capture region: the message gives the first corners' reasons and counts the rest).
+        Whenever some corner can be held, a plan is returned, ``no-plan`` if the
+        uncertainty does not fit.
+
     Examples
     --------
     >>> part = Part([(0, 0), (60, 0), (60, 50), (0, 50)], (28, 24))
@@ -743,6 +821,10 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
     unc = check_uncertainty(uncertainty)
     mu = check_friction("mu_contact", mu_contact)
     omega = None if target is None else check_finite("target", target)
+    if clearance is None:
+        clearance = default_clearance(part)
+    elif not check_finite("clearance", clearance) > 0:
+        raise InputError("clearance", clearance, "a clearance > 0")
     # Plan about the part's nominal position and move the result back at the end: the plan
     # then does not depend on where the world's origin lies, and far from it no precision
     # is lost on the part's own scale (translation invariance, tests/property).
@@ -751,10 +833,10 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
     pose = Pose(0.0, 0.0, pose.theta)
     r = tool.finger_radius
     if corner is not None:
-        pcs: tuple[PartCorner, ...] = (part.corner(corner, r, source=True),)
+        pcs: tuple[PartCorner, ...] = (part.corner(corner, r),)
     else:
         pcs = part.corners(r)
-    base = tool.rotated(0.0)
+    base = tool.with_rotation(0.0)
     # A convex vertex of a non-convex outline may not have the CoM inside its wedge: the
     # rotation-sense rules of stage 2 then do not apply, and it is no candidate.
     usable: list[PartCorner] = []
@@ -776,11 +858,11 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
             st = rot.stage3.status.value if not rot.stage3.stable else "no-minimum"
             cands.append(_Candidate(pc, rot, None, st))
             continue
-        if not bool(rest_contacts_clear(pc, base.rotated(rot.gamma), rot.stage3.theta_f,
+        if not bool(rest_contacts_clear(pc, base.with_rotation(rot.gamma), rot.stage3.theta_f,
                                         REST_MARGIN)):
             rot = clear_rest_rotation(pc, base, rot)
         s3 = rot.stage3
-        tool_g = base.rotated(rot.gamma)
+        tool_g = base.with_rotation(rot.gamma)
         lam_m, lam_n = two_contact_positions(s3.theta_f, pc.alpha, s3.finger_n, s3.finger_m)
         if not (pc.reach_m[0] <= lam_m <= pc.reach_m[1] and
                 pc.reach_n[0] <= lam_n <= pc.reach_n[1]):
@@ -826,17 +908,17 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
                                  _TIER_RANK.get(cr[0].tier, 0), cr[0].scale, cr[0].margin),
                  reverse=True)
     ranking = tuple(
-        CornerRank(c.pc.source_index, c.pc.alpha, c.status, c.scale, c.margin,
+        CornerRank(c.pc.source_index, c.pc.alpha, CornerStatus(c.status), c.scale, c.margin,
                    c.rot.gamma if c.s3 else math.nan, c.s3.theta_f if c.s3 else math.nan,
-                   c.psi, info.guarantee.value if info else Guarantee.MAY_FAIL.value)
+                   c.psi, info.guarantee if info else Guarantee.MAY_FAIL)
         for c, info in results) + tuple(
-        CornerRank(pc.source_index, pc.alpha, "com-outside-wedge", 0.0, -math.inf, math.nan,
-                   math.nan, math.nan, Guarantee.MAY_FAIL.value)
+        CornerRank(pc.source_index, pc.alpha, CornerStatus.COM_OUTSIDE_WEDGE, 0.0, -math.inf,
+                   math.nan, math.nan, math.nan, Guarantee.MAY_FAIL)
         for pc in pcs if pc.source_index in outside)
     best_c, best_info = results[0] if results else (None, None)
     if best_c is None or best_info is None:
         _check_part_scale(part, base)
-        every = ", ".join(f"{c.pc.source_index}: {c.status}" for c in cands)
+        every = _corner_listing([(c.pc.source_index, c.status) for c in cands])
         if r > 0 and all(c.status == "facet-too-short" for c in cands):
             raise InputError("finger_radius", r, "fingers small enough to touch both facets "
                              f"of a corner at rest (every corner: {every})")
@@ -918,7 +1000,7 @@ def clear_rest_rotation(pc: PartCorner, base: Tool, rot: ToolRotationResult,
     if not clear.any():
         return rot
     k = int(order[np.argmax(clear)])
-    s3 = analyze_stage3(corner, base.rotated(float(g[k])))
+    s3 = analyze_stage3(corner, base.with_rotation(float(g[k])))
     return ToolRotationResult(RotationStatus.UNBALANCED, float(g[k]), float(d[k]),
                               s3.theta_f, s3, (), MIN_DOMAIN, "symmetry-facet-clear")
 
@@ -943,7 +1025,7 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
     assert c.region is not None and c.s3 is not None and c.analytic is not None
     pc, s3, reg = c.pc, c.s3, c.region
     psi = c.psi
-    tool = base.rotated(c.rot.gamma)
+    tool = base.with_rotation(c.rot.gamma)
     n, m = tool.n, tool.m
     r = tool.finger_radius
     u = np.array([math.sin(psi), -math.cos(psi)])  # x_G in W
@@ -1181,7 +1263,7 @@ def final_orientation(plan: PushPlan, part: Part, *, wiggle: bool = False) -> Fi
         return FinalOrientation(theta, (theta, theta), "frictionless")
     from .mechanics.friction import friction_ambiguity
 
-    pc = part.corner(plan.corner_index, finger_radius=plan.finger_radius, source=True)
+    pc = part.corner(plan.corner_index, finger_radius=plan.finger_radius)
     amb = friction_ambiguity(pc.corner, Tool(plan.finger_n, plan.finger_m), plan.mu_contact)
     shift = theta - plan.theta_f
     lo, hi = (float(amb.interval[0]) + shift, float(amb.interval[1]) + shift)
@@ -1198,7 +1280,7 @@ def uncertainty_band(plan: PushPlan, part: Part, num: int = 61) -> tuple[FloatAr
     :func:`pushplan.plotting.plot_uncertainty_set` and the explorer. Returns (C_x, ϑ in
     degrees), each shape (2 num + 1,).
     """
-    pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
+    pc = part.corner(plan.corner_index, plan.finger_radius)
     ex, ey, et = plan.uncertainty
     u = np.array([math.sin(plan.psi), -math.cos(plan.psi)])
     th = plan.pose.theta + np.linspace(-et, et, num)

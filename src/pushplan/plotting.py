@@ -690,7 +690,7 @@ def plot_capture_set(cs: CaptureSet, ax: Axes | None = None, *,
     if plan is not None and part is not None:
         from .geometry import rotate
 
-        pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
+        pc = part.corner(plan.corner_index, plan.finger_radius)
         ex, ey, et = plan.uncertainty
         u = np.array([math.sin(plan.psi), -math.cos(plan.psi)])
         tt = plan.pose.theta + np.linspace(-et, et, 61)
@@ -731,8 +731,8 @@ def save_capture_figure(cs: CaptureSet, part: Part, path: str | os.PathLike[str]
 def _plan_geometry(plan: PushPlan, part: Part, tool: Tool) -> tuple[Any, Any]:
     from .mechanics.stage2 import capture_region
 
-    pc = part.corner(plan.corner_index, tool.finger_radius, source=True)
-    reg = capture_region(pc, tool.rotated(0.0).rotated(plan.gamma), plan.mu_contact)
+    pc = part.corner(plan.corner_index, tool.finger_radius)
+    reg = capture_region(pc, tool.with_rotation(plan.gamma), plan.mu_contact)
     return pc, reg
 
 
@@ -883,10 +883,10 @@ def plot_tool(tool: Tool, ax: Axes | None = None, *, gamma: float | None = None)
     """The tool in its frame G: the fingers at γ = 0 and, if given, after the rotation γ."""
     ax = _axes(ax)
     r = max(tool.finger_radius, 0.8)
-    base = tool.rotated(0.0)
+    base = tool.with_rotation(0.0)
     sets = [(base, "0.6", "γ = 0")]
     if gamma is not None:
-        sets.append((tool.rotated(gamma), "C0", f"γ = {math.degrees(gamma):.1f}°"))
+        sets.append((tool.with_rotation(gamma), "C0", f"γ = {math.degrees(gamma):.1f}°"))
     for t, col, label in sets:
         mid = 0.5 * (np.asarray(t.n, dtype=float) + np.asarray(t.m, dtype=float))
         for k, (f, name) in enumerate(((t.n, "N"), (t.m, "M"))):
@@ -926,7 +926,7 @@ def plan_figures(plan: PushPlan, part: Part, tool: Tool) -> dict[str, Any]:
     fig, ax = plt.subplots(figsize=(7, 6))
     plot_push_world(plan, part, ax)
     figs["push-world"] = fig
-    r = analyze_stage3(pc.corner, tool.rotated(plan.gamma))
+    r = analyze_stage3(pc.corner, tool.with_rotation(plan.gamma))
     figs["fig8-stage3"] = plot_stage3(r)
     return figs
 

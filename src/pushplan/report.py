@@ -204,7 +204,8 @@ def _part_section(plan: PushPlan, part: Part, tool: Tool, tool_name: str,
                   images: Callable[[str], bytes]) -> Section:
     rows = [("name", part.name), ("vertices", str(len(part.outline))),
             ("centre of mass (B)", f"({_f(part.com[0])}, {_f(part.com[1])}) mm"),
-            ("mass", _f(part.mass, 1, " g") if math.isfinite(part.mass) else "not given"),
+            ("mass", _f(part.mass_kg * 1e3, 1, " g") if math.isfinite(part.mass)
+             else "not given"),
             ("area", _f(part.area, 0, " mm²"))]
     trows = [("name", tool_name),
              ("finger N at γ = 0", f"({_f(tool.finger_n[0])}, {_f(tool.finger_n[1])}) mm"),
@@ -304,9 +305,9 @@ def _fig11(plan: PushPlan, part: Part, tool: Tool) -> Any:
     """Fig. 11 for the plan's corner, γ and μ_c (the effective corner for round fingers)."""
     from .mechanics.friction import friction_ambiguity
 
-    pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
+    pc = part.corner(plan.corner_index, plan.finger_radius)
     # A 0.5° scan (its ends refined by Brent) finds the interval as well, 15 times faster.
-    fa = friction_ambiguity(pc.corner, tool.rotated(plan.gamma), plan.mu_contact,
+    fa = friction_ambiguity(pc.corner, tool.with_rotation(plan.gamma), plan.mu_contact,
                             scan_step=math.radians(0.5))
     return fa.plot()
 

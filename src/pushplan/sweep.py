@@ -415,7 +415,8 @@ def sweep_row(task: SweepTask) -> dict[str, Any]:
     ex, ey, et = opt.uncertainty
     unc = (ex, ey, math.radians(et))
     part, tool, mu = task.part, task.tool, task.mu_contact
-    plan = plan_push(part, tool, (0.0, 0.0, 0.0), unc, mu_contact=mu, corner=task.corner)
+    plan = plan_push(part, tool, (0.0, 0.0, 0.0), unc, mu_contact=mu, corner=task.corner,
+                     clearance=5.0)  # mm, as ``pushplan plan``
     fine = (opt.resolution[0], math.radians(opt.resolution[1]))
     coarse = (opt.sim_resolution[0], math.radians(opt.sim_resolution[1]))
 
@@ -433,7 +434,7 @@ def sweep_row(task: SweepTask) -> dict[str, Any]:
 
     def tier_plan(provider: Callable[[int, tuple[float, float] | None], Any]) -> Any:
         return plan_push(part, tool, (0.0, 0.0, 0.0), unc, mu_contact=mu,
-                         corner=plan.corner_index, capture=provider)
+                         corner=plan.corner_index, capture=provider, clearance=5.0)
 
     scales = dict(tier_plan(guaranteed).tier_scales)
     simulated = opt.tier == "simulated"

@@ -10,6 +10,7 @@ M_y − N_y).
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -98,9 +99,34 @@ class Tool:
         """Height M_y − N_y along the pushing direction (after γ)."""
         return round(float(self.offset[1]), 12)
 
-    def rotated(self, gamma: float) -> Tool:
-        """The same tool turned to the rotation ``gamma`` (radians, absolute)."""
+    def with_rotation(self, gamma: float) -> Tool:
+        """The same tool at the rotation ``gamma`` (radians, absolute: the result's
+        :attr:`rotation` is ``gamma`` whatever this tool's was).
+
+        Examples
+        --------
+        >>> Tool((-1.0, 0.0), (1.0, 0.0), 0.3).with_rotation(0.5).rotation
+        0.5
+        """
         return replace(self, rotation=gamma)
+
+    def rotated_by(self, delta: float) -> Tool:
+        """The same tool turned further by ``delta`` (radians, relative: the result's
+        :attr:`rotation` is ``rotation + delta``).
+
+        Examples
+        --------
+        >>> Tool((-1.0, 0.0), (1.0, 0.0), 0.25).rotated_by(0.5).rotation
+        0.75
+        """
+        return replace(self, rotation=self.rotation + check_finite("delta", delta))
+
+    def rotated(self, gamma: float) -> Tool:
+        """Deprecated alias of :meth:`with_rotation` (absolute, despite its name)."""
+        warnings.warn("Tool.rotated(gamma) is deprecated: it sets the absolute rotation; use "
+                      "Tool.with_rotation(gamma), or Tool.rotated_by(delta) to turn further",
+                      DeprecationWarning, stacklevel=2)
+        return self.with_rotation(gamma)
 
     def translated(self, shift: Any) -> Tool:
         """The same tool with both fingers moved by ``shift`` (in G at γ = 0)."""

@@ -86,7 +86,7 @@ def test_gamma_near_the_collapse_of_the_domain(alpha_deg):
     c = Corner(a, (10.0, 40.0))
     limit = -(math.pi - a)
     for eps in (1e-3, 1e-6, 1e-9, 0.0, -1e-9, -1e-6):
-        t = Tool((-30.0, 0.0), (30.0, 0.0)).rotated(limit + eps)
+        t = Tool((-30.0, 0.0), (30.0, 0.0)).with_rotation(limit + eps)
         status = check_against_brute_force(c, t)
         if eps < 0:
             assert status is Stage3Status.EMPTY_DOMAIN

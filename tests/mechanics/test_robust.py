@@ -30,8 +30,8 @@ def _setup(row: int):
     path = next((ROOT / "examples" / "parts").glob(f"paper-alpha*-row{row}.yaml"))
     part = load_part(path)
     tool = load_tool(ROOT / "examples" / "tools" / "paper-tool.yaml").tool
-    pc = part.corner(0, tool.finger_radius, source=True)
-    return part, pc, tool.rotated(best_tool_rotation(pc.corner, tool).gamma)
+    pc = part.corner(0, tool.finger_radius)
+    return part, pc, tool.with_rotation(best_tool_rotation(pc.corner, tool).gamma)
 
 
 def _wrench(q: np.ndarray, w: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, float]:

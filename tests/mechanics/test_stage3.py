@@ -192,7 +192,7 @@ def test_degenerate_and_empty_statuses():
         Stage3Status.DEGENERATE_TOOL
     # α = 120°, β = −70°: ϑ_l = max(β, −30°, 0) = 0 > ϑ_h = min(π − α + β, ...) = −10°.
     c120 = Corner(math.radians(120), (10.0, 40.0))
-    t = Tool((-30.0, 0.0), (30.0, 0.0)).rotated(math.radians(-70))
+    t = Tool((-30.0, 0.0), (30.0, 0.0)).with_rotation(math.radians(-70))
     assert analyze_stage3(c120, t).status is Stage3Status.EMPTY_DOMAIN
 
 

@@ -158,7 +158,7 @@ def _check(cases: list[tuple[Part, PushPlan, tuple[float, float, float], bool]])
         if not (out.success[rows].all() and np.max(np.abs(dtheta)) <= THETA_TOL):
             failed.append((part, plan, what, dtheta, bool(out.success[rows].all())))
             continue
-        pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
+        pc = part.corner(plan.corner_index, plan.finger_radius)
         size = part.radius()
         # The map from a rest orientation to the pose gives the plan's own prediction at ϑ_f.
         at_f = _rest_pose(plan, pc, plan.theta_f, plan.push_distance)

@@ -270,7 +270,7 @@ def corner_scenes(draw: st.DrawFn):
     except InputError:
         assume(False)
     gamma = math.radians(draw(st.floats(-60, 60)))
-    return part, pc, tool.rotated(gamma), draw(st.sampled_from([0.0, 0.3, 10.0])), \
+    return part, pc, tool.with_rotation(gamma), draw(st.sampled_from([0.0, 0.3, 10.0])), \
         draw(st.floats(0, 20)), draw(st.booleans())
 
 

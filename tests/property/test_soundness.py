@@ -126,7 +126,7 @@ def _wider_check(plans: list[PushPlan], parts: list[Part], seeds: list[int],
         u = np.vstack([TETRAHEDRON, -TETRAHEDRON, inside]) * np.array(plan.uncertainty)
         p = plan.pose
         poses = np.array([p.x, p.y, p.theta]) + u
-        pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
+        pc = part.corner(plan.corner_index, plan.finger_radius)
         base = replace(scene_from_plan(plan, part), corner_index=pc.index)
         models = pressure_family(VALIDATION_FAMILY, part.outline, part.com)
         group = [replace(base, pressure=m, part_pose=Pose(*map(float, q)))

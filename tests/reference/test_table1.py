@@ -64,7 +64,7 @@ def test_alpha_120_paper_gamma_still_gives_a_stable_rest(row):
     # At the γ printed in Table I the part still comes to rest between the fingers: the
     # experiment was possible with that γ, only eq. (16) is not met there.
     corner = Corner(math.radians(row.alpha_deg), (row.eta_mm, row.xi_mm))
-    r = analyze_stage3(corner, TOOL.rotated(math.radians(row.gamma_deg)))
+    r = analyze_stage3(corner, TOOL.with_rotation(math.radians(row.gamma_deg)))
     assert r.stable
     assert r.symmetry > 5.0
 

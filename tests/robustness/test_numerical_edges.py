@@ -19,7 +19,7 @@ from pushplan.errors import InputError
 from pushplan.mechanics.stage2 import MU_CONTACT_MAX, capture_region
 from pushplan.mechanics.symmetry import MIN_DOMAIN
 from pushplan.part import Part
-from pushplan.planning import PlanStatus, PushPlan, plan_push
+from pushplan.planning import PlanStatus, PushPlan, default_clearance, plan_push
 from pushplan.reference import TABLE_I, TABLE_I_FINGER_M, TABLE_I_FINGER_N
 from pushplan.tool import Tool
 from tests._independent import brute_force_minimum, independent_com_height
@@ -132,7 +132,7 @@ def _no_gamma_holds(corner: Corner, tool: Tool) -> bool:
     minimum of eq. (13) clear of both domain ends."""
     com = np.asarray(corner.com)
     for g in np.radians(np.linspace(-89.5, 89.5, 359)):
-        t = tool.rotated(float(g))
+        t = tool.with_rotation(float(g))
         n, m = t.n, t.m
         lo, hi = _domain(corner.alpha, n, m)
         if hi - lo < MIN_DOMAIN:
@@ -148,7 +148,7 @@ def _no_gamma_holds(corner: Corner, tool: Tool) -> bool:
 def _check_plan(plan: PushPlan, part: Part, pose, target, mu: float) -> None:
     _check_world(plan, part, pose, target)
     # ϑ_f is the minimum of eq. (13) for the pushed (effective) corner and the fingers.
-    pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
+    pc = part.corner(plan.corner_index, plan.finger_radius)
     n, m = np.asarray(plan.finger_n), np.asarray(plan.finger_m)
     lo, hi = _domain(pc.alpha, n, m)
     x, _ = brute_force_minimum(pc.alpha, np.asarray(pc.corner.com), n, m, lo, hi)
@@ -235,7 +235,7 @@ def test_planner_edge_case(case):
         assert msg.startswith("part: expected a part with at least one corner that the tool "
                               "can hold (every corner: ")
         assert "\n" not in msg
-        pcs = [part.corner(corner, source=True)] if corner is not None else part.corners()
+        pcs = [part.corner(corner)] if corner is not None else part.corners()
         for pc in pcs:
             if f"{pc.source_index}: no-minimum" in msg:
                 assert _no_gamma_holds(pc.corner, tool), pc.source_index
@@ -254,15 +254,16 @@ def test_planner_refusals_are_the_expected_ones():
     assert not _no_gamma_holds(Part(RECT, (39.6, 30.2)).corner(0).corner, TOOL)
 
 
-def test_planner_fixed_clearance_is_absolute():
-    # The start clearance (5 part units by default) does not scale with the part: for a
-    # micro-part it dominates the push distance; passed scaled, the plan scales exactly.
+def test_planner_default_clearance_scales_with_the_part():
+    # The default start clearance is a fraction of the part's radius (docs/api.md): a
+    # micro-part plans the same push scaled; an explicit clearance is taken as given.
     big = plan_push(*_scaled(1.0), (0, 0, 0.1), (1, 1, DEG3), mu_contact=0.3, target=0.0,
                     corner=0)
     small = plan_push(*_scaled(1e-3), (0, 0, 0.1), (1e-3, 1e-3, DEG3), mu_contact=0.3,
-                      target=0.0, corner=0, clearance=5e-3)
+                      target=0.0, corner=0)
     assert small.push_distance == pytest.approx(1e-3 * big.push_distance, rel=1e-6)
     fixed = plan_push(*_scaled(1e-3), (0, 0, 0.1), (1e-3, 1e-3, DEG3), mu_contact=0.3,
-                      target=0.0, corner=0)
+                      target=0.0, corner=0, clearance=5.0)
     # Only the approach grows, by the difference of the clearances.
-    assert fixed.push_distance - small.push_distance == pytest.approx(5.0 - 5e-3, rel=1e-9)
+    gap = default_clearance(_scaled(1e-3)[0])
+    assert fixed.push_distance - small.push_distance == pytest.approx(5.0 - gap, rel=1e-9)

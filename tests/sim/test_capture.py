@@ -57,7 +57,7 @@ def test_tiers_nest(row5_set):
 def test_simulated_starts_hold_under_other_pressures(row5_set):
     # Independent: full-length pushes (no early stop) under two models outside the family.
     part = load_part(ROW5)
-    pc = part.corner(0, source=True)
+    pc = part.corner(0)
     tool = row5_set.tool
     s = row5_set.tier("simulated")
     ii, jj = np.nonzero(s)
@@ -94,7 +94,7 @@ def test_push_distance_settles_the_part(paper_first, source):
     assert plan.push_distance < plan.push_distance_bound
     rng = np.random.default_rng(11)
     u = rng.uniform(-1, 1, (12, 3)) * np.array(plan.uncertainty)
-    pc = part.corner(plan.corner_index, source=True)
+    pc = part.corner(plan.corner_index)
     base = replace(scene_from_plan(plan, part), corner_index=pc.index,
                    pressure=pressure_family(("random-9",), part.outline, part.com)[0])
     starts = [Pose(float(d[0]), float(d[1]), float(d[2])) for d in u]

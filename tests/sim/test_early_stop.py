@@ -29,7 +29,7 @@ CORNERS = (Corner(math.radians(90.0), (39.6, 30.2)),  # Table I, row 5
 
 def _grid(corner: Corner, mu_c: float, seed: int, count: int) -> list[PushScene]:
     tool = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M)
-    tool = tool.rotated(best_tool_rotation(corner, tool).gamma)
+    tool = tool.with_rotation(best_tool_rotation(corner, tool).gamma)
     rng = np.random.default_rng(seed)
     th0 = np.radians(rng.uniform(-15.0, 105.0, count))
     vx = rng.uniform(-45.0, 45.0, count)

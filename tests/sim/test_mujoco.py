@@ -43,7 +43,7 @@ def _table_setup(row: TableIRow) -> tuple[Corner, Tool, float, tuple[float, floa
     a = math.radians(row.alpha_deg)
     corner = Corner(a, (row.eta_mm, row.xi_mm))
     tool0 = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M, finger_radius=RADIUS)
-    tool = tool0.rotated(best_tool_rotation(corner, tool0).gamma)
+    tool = tool0.with_rotation(best_tool_rotation(corner, tool0).gamma)
     res = analyze_stage3(round_finger_corner(corner, RADIUS), tool)
     assert res.stable
     return corner, tool, res.theta_f, res.domain
@@ -388,7 +388,7 @@ def test_non_convex_part_comes_to_the_analytic_rest() -> None:
     centroid = polygon_centroid(outline)
     corner = Corner(math.pi / 2, (float(centroid[0]), float(centroid[1])))
     tool0 = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M, finger_radius=RADIUS)
-    tool = tool0.rotated(best_tool_rotation(corner, tool0).gamma)
+    tool = tool0.with_rotation(best_tool_rotation(corner, tool0).gamma)
     res = analyze_stage3(round_finger_corner(corner, RADIUS), tool)
     assert res.stable
     scene = replace(_start(corner, tool, res.theta_f + math.radians(15), push_distance=300.0),

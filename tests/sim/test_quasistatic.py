@@ -34,7 +34,7 @@ TOOL5 = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M, math.radians(14.8))
 def _table1(row: object) -> tuple[Corner, Tool]:
     corner = Corner(math.radians(row.alpha_deg), (row.eta_mm, row.xi_mm))  # type: ignore
     tool = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M)
-    return corner, tool.rotated(best_tool_rotation(corner, tool).gamma)
+    return corner, tool.with_rotation(best_tool_rotation(corner, tool).gamma)
 
 
 def _starts(lo: float, hi: float) -> tuple[float, float]:

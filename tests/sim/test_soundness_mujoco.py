@@ -64,7 +64,7 @@ def _worst_scenes(handed):
     """Each plan's push from its worst box corner (module docstring)."""
     scenes = []
     for part, plan in handed:
-        pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
+        pc = part.corner(plan.corner_index, plan.finger_radius)
         base = replace(scene_from_plan(plan, part,
                                        pressure=make_pressure("uniform", part.outline,
                                                               part.com)),

@@ -52,7 +52,7 @@ def test_the_refused_plan_fails_in_mujoco_too():
     from pushplan.sim.mujoco import run_pushes
 
     plan = plan_push(SLIPS, WIDE, (0, 0, 0), SLIPS_UNC, target=math.radians(19.4))
-    pc = SLIPS.corner(plan.corner_index, source=True)
+    pc = SLIPS.corner(plan.corner_index)
     scene = replace(scene_from_plan(plan, SLIPS), corner_index=pc.index)
     poses = verification_poses(plan, 0)[:2]
     out = run_pushes([replace(scene, part_pose=Pose(*map(float, q))) for q in poses],
@@ -72,7 +72,7 @@ def test_a_working_plan_passes_and_holds_under_other_pressures():
     # full-length pushes (no early stop), at the plan's distance.
     rng = np.random.default_rng(7)
     u = rng.uniform(-1, 1, (12, 3)) * np.array(plan.uncertainty)
-    pc = part.corner(plan.corner_index, source=True)
+    pc = part.corner(plan.corner_index)
     base = replace(scene_from_plan(plan, part), corner_index=pc.index)
     scenes = [replace(base, pressure=m, part_pose=Pose(float(d[0]), float(d[1]), float(d[2])))
               for m in pressure_family(("random-7", "points"), part.outline, part.com)

@@ -121,14 +121,14 @@ def run_analyze(args: argparse.Namespace) -> int:
     from ..mechanics.stage2 import check_friction
 
     mu = check_friction("--mu-contact", parse_number("--mu-contact", args.mu_contact))
-    r = analyze_stage3(corner, tool.rotated(gamma), method=args.method)
+    r = analyze_stage3(corner, tool.with_rotation(gamma), method=args.method)
     data = stage3_json(r, target)
     data["mu_contact"] = mu
     data["friction_interval_deg"] = [math.nan, math.nan]
     if mu > 0 and r.stable:
         from ..mechanics.friction import friction_ambiguity
 
-        amb = friction_ambiguity(corner, tool.rotated(gamma), mu)
+        amb = friction_ambiguity(corner, tool.with_rotation(gamma), mu)
         data["friction_interval_deg"] = [math.degrees(amb.interval[0]),
                                          math.degrees(amb.interval[1])]
     elif r.stable:

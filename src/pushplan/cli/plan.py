@@ -22,7 +22,11 @@ from ._common import emit, fmt, parse_count, parse_number, parse_numbers
 
 __all__ = ["register", "run", "add_plan_arguments", "add_path_arguments", "plan_from_args",
            "path_options_from_args", "wiggle_from_args",
-           "exit_status"]
+           "exit_status", "START_CLEARANCE_MM"]
+
+#: The fingers' start clearance behind the uncertainty set, mm (the library's default is
+#: relative to the part's size; the command line keeps its documented 5 mm).
+START_CLEARANCE_MM = 5.0
 
 
 def add_plan_arguments(p: argparse.ArgumentParser) -> None:
@@ -269,7 +273,7 @@ def load_part_and_tool(args: argparse.Namespace) -> tuple[Any, Any, float, int |
         except ValueError:
             raise InputError("--corner", args.corner, "a vertex index (an integer)") from None
         try:
-            spec.part.corner(corner, source=True)
+            spec.part.corner(corner)
         except InputError as exc:
             raise InputError("--corner", args.corner, exc.expected) from None
     return spec, tool, mu, corner
@@ -311,7 +315,7 @@ def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any,
     try:
         if getattr(args, "analytic", False):
             plan = plan_push(spec.part, tool.tool, pose, unc, mu_contact=mu, target=target,
-                             corner=corner)
+                             corner=corner, clearance=START_CLEARANCE_MM)
             if not getattr(args, "no_verify", False):
                 from ..sim.verify import verify_plan
 
@@ -321,7 +325,8 @@ def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any,
             from ..sim.verify import plan_checked
 
             plan = plan_checked(spec.part, tool.tool, pose, unc, mu_contact=mu, target=target,
-                                corner=corner, resolution=(dx, math.radians(dth)),
+                                corner=corner, clearance=START_CLEARANCE_MM,
+                                resolution=(dx, math.radians(dth)),
                                 cache=CaptureCache(enabled=not getattr(args, "no_cache", False)),
                                 verify=not getattr(args, "no_verify", False),
                                 paper_first=not getattr(args, "capture_sets", False),

@@ -59,7 +59,7 @@ BoolArray = NDArray[np.bool_]
 SCAN_STEP = math.radians(0.05)
 
 
-class AmbiguityStatus(enum.Enum):
+class AmbiguityStatus(enum.StrEnum):
     """Outcome of the friction analysis."""
 
     #: The frictionless ϑ_f exists; ``interval`` is the rest interval around it.

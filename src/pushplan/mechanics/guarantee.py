@@ -29,7 +29,7 @@ __all__ = ["Guarantee", "GuaranteeResult", "two_contact_positions", "inner_margi
            "guaranteed_class"]
 
 
-class Guarantee(enum.Enum):
+class Guarantee(enum.StrEnum):
     """Whether the CoM stays in the Fig. 11 region over the motion."""
 
     GUARANTEED = "guaranteed"

@@ -565,7 +565,7 @@ def _stage2(part: Part, corner_index: int, tool: Tool, mu: float, cx: FloatArray
     stage-3 domain (eqs. 14-15) on the other finger's side.
     """
     r = float(tool.finger_radius)
-    pc = part.corner(corner_index, r, source=True)
+    pc = part.corner(corner_index, r)
     corner = pc.corner
     a = pc.alpha
     n, m = tool.n, tool.m
@@ -682,7 +682,7 @@ def guaranteed_capture(part: Part, corner_index: int, tool: Tool, mu_contact: fl
     ----------
     part : Part
     corner_index : int
-        The vertex index in the outline as given (``part.corner(i, r, source=True)``).
+        The vertex index in the outline as given (``part.corner(i, r)``).
     tool : Tool
         Already rotated by γ; its finger radius r is used.
     mu_contact : float
@@ -706,7 +706,7 @@ def guaranteed_capture(part: Part, corner_index: int, tool: Tool, mu_contact: fl
                                  np.asarray(theta, dtype=float))
     shape = cx.shape
     r = float(tool.finger_radius)
-    pc = part.corner(corner_index, r, source=True)
+    pc = part.corner(corner_index, r)
     window = _stage3_window(pc.corner, tool, mu, pc.reach_m, pc.reach_n, rest_margin)
     if window is None or cx.size == 0:
         return np.zeros(shape, dtype=bool)

@@ -297,7 +297,7 @@ def capture_region(corner: Corner | PartCorner, tool: Tool, mu_contact: float = 
                          reach_n)
 
 
-class SpreadStatus(enum.Enum):
+class SpreadStatus(enum.StrEnum):
     """How the tool's finger width compares with the part (eq. 7's cross-sections)."""
 
     OK = "ok"

@@ -59,7 +59,7 @@ EMPTY_DOMAIN_WIDTH = 1e-9
 INTERIOR_TOLERANCE = 1e-9
 
 
-class Stage3Status(enum.Enum):
+class Stage3Status(enum.StrEnum):
     """Outcome of stage 3."""
 
     #: A stable interior minimum of ᴳT_y: the part comes to rest at ϑ_f.
@@ -72,7 +72,7 @@ class Stage3Status(enum.Enum):
     DEGENERATE_TOOL = "degenerate-tool"
 
 
-class DomainEnd(enum.Enum):
+class DomainEnd(enum.StrEnum):
     """An end of the stage-3 domain."""
 
     LOW = "low"  #: ϑ_l

@@ -49,7 +49,7 @@ __all__ = [
 MIN_DOMAIN = math.radians(5.0)
 
 
-class RotationStatus(enum.Enum):
+class RotationStatus(enum.StrEnum):
     """How the γ search ended."""
 
     #: A rotation with d = 0 and a stable interior minimum was found.
@@ -180,7 +180,7 @@ def best_tool_rotation(corner: Corner, tool: Tool, *, min_domain: float = MIN_DO
     """
     if criterion not in ("symmetry", "margin"):
         raise ValueError(f"criterion: expected 'symmetry' or 'margin', got {criterion!r}")
-    base = tool.rotated(0.0)
+    base = tool.with_rotation(0.0)
     if criterion == "margin":
         g = np.linspace(gamma_range[0], gamma_range[1], samples)
         sd, width = signed_symmetry(g, corner.alpha, corner.com, base.n, base.m)
@@ -216,7 +216,7 @@ def _max_margin(corner: Corner, base: Tool, g: FloatArray, valid: NDArray[np.boo
                               options={"xatol": 1e-10})
         if -float(res.fun) >= float(margin[i]):
             gamma = float(res.x)
-    s = analyze_stage3(corner, base.rotated(gamma))
+    s = analyze_stage3(corner, base.with_rotation(gamma))
     return ToolRotationResult(RotationStatus.MAX_MARGIN, gamma, s.symmetry, s.theta_f, s, (),
                               min_domain, "margin")
 
@@ -239,7 +239,7 @@ def best_tool_rotations(corners: Sequence[Corner], tool: Tool, *,
     """
     if not corners:
         return []
-    base = tool.rotated(0.0)
+    base = tool.with_rotation(0.0)
     n0, m0 = base.n, base.m
     alpha = np.array([c.alpha for c in corners])
     com = np.array([c.com for c in corners])
@@ -275,7 +275,7 @@ def best_tool_rotations(corners: Sequence[Corner], tool: Tool, *,
     # Stage 3 at every root of every corner, in one vectorised evaluation.
     fin = np.isfinite(roots)
     rf, cf = [float(r) for r in roots[fin]], ci[fin]
-    at_roots = analyze_stage3_many([corners[k] for k in cf], [base.rotated(r) for r in rf])
+    at_roots = analyze_stage3_many([corners[k] for k in cf], [base.with_rotation(r) for r in rf])
     out: list[ToolRotationResult] = []
     for k, corner in enumerate(corners):
         mine = np.flatnonzero(cf == k)
@@ -297,7 +297,7 @@ def best_tool_rotations(corners: Sequence[Corner], tool: Tool, *,
                                           zero, tuple(rk), min_domain))
             continue
         i = int(np.argmin(np.where(ok, np.abs(sd[k]), np.inf)))
-        res = analyze_stage3(corner, base.rotated(float(g[i])))
+        res = analyze_stage3(corner, base.with_rotation(float(g[i])))
         out.append(ToolRotationResult(RotationStatus.UNBALANCED, float(g[i]), res.symmetry,
                                       res.theta_f, res, tuple(rk), min_domain))
     return out

@@ -138,10 +138,10 @@ def capture_set(part: Part, tool: Tool, *, corner: int | None = None,
     mu = check_friction("mu_contact", mu_contact)
     r = tool.finger_radius
     k = default_corner(part, tool, mu) if corner is None else int(corner)
-    pc = part.corner(k, r, source=True)
-    base = tool.rotated(0.0)
+    pc = part.corner(k, r)
+    base = tool.with_rotation(0.0)
     rot = best_tool_rotations([pc.corner], base)[0]
-    if rot.stage3.stable and not bool(rest_contacts_clear(pc, base.rotated(rot.gamma),
+    if rot.stage3.stable and not bool(rest_contacts_clear(pc, base.with_rotation(rot.gamma),
                                                           rot.stage3.theta_f, REST_MARGIN)):
         from ..planning import clear_rest_rotation
 
@@ -149,7 +149,7 @@ def capture_set(part: Part, tool: Tool, *, corner: int | None = None,
     if not rot.stage3.stable:
         raise InputError("corner", k, "a corner with a stable rest between the fingers "
                          f"(stage 3 of this one: {rot.stage3.status.value})")
-    tool_g = base.rotated(rot.gamma)
+    tool_g = base.with_rotation(rot.gamma)
     theta_f = float(rot.stage3.theta_f)
     vx, th = start_grid(pc, tool_g, resolution, theta_window)
     cx, tt = np.meshgrid(vx, th)  # (I, J)
@@ -245,8 +245,8 @@ class CaptureCache:
     @staticmethod
     def key(part: Part, tool: Tool, options: dict[str, Any]) -> str:
         doc = {"version": CAPTURE_VERSION, "outline": part.outline, "com": part.com,
-               "name": part.name, "finger_n": tool.rotated(0.0).n.tolist(),
-               "finger_m": tool.rotated(0.0).m.tolist(), "radius": tool.finger_radius,
+               "name": part.name, "finger_n": tool.with_rotation(0.0).n.tolist(),
+               "finger_m": tool.with_rotation(0.0).m.tolist(), "radius": tool.finger_radius,
                "options": options}
         return hashlib.sha256(json.dumps(doc, sort_keys=True, default=repr).encode()
                               ).hexdigest()[:32]

@@ -101,7 +101,7 @@ def corner_push(corner: Corner, tool: Tool, theta0: float, *, push_distance: flo
     if start == "stage3":
         c = vertex_position(th, a, n, m) + to_real + np.array([0.0, gap])
     else:
-        pc = Part(outline, corner.com).corner(0, r)
+        pc = Part(outline, corner.com).corner_at(0, r)
         left, right = capture_region(pc, tool, mu_contact).bounds(th)
         lo, hi = float(left), float(right)
         if not lo < hi:
@@ -128,7 +128,8 @@ def starts_around(corner: Corner, tool: Tool, theta_f: float, *, offset: float =
     lo, hi = float(dom[0]), float(dom[1])
     if facet_length is None:
         facet_length = 2.5 * max(math.hypot(*corner.com), tool.spread)
-    pc = Part(corner_outline(corner, facet_length), corner.com).corner(0, tool.finger_radius)
+    pc = Part(corner_outline(corner, facet_length), corner.com).corner_at(
+        0, tool.finger_radius)
     reg = capture_region(pc, tool, mu_contact)
     out: list[tuple[float, str]] = []
     for sign, end in ((-1.0, lo), (1.0, hi)):

@@ -164,5 +164,5 @@ def random_corner_setups(rng: np.random.Generator, count: int, *,
         if not s3.stable or s3.depth < min_depth or \
                 s3.domain[1] - s3.domain[0] < math.radians(min_domain_deg):
             continue
-        out.append((corner, base.rotated(best.gamma)))
+        out.append((corner, base.with_rotation(best.gamma)))
     return out

@@ -49,7 +49,8 @@ def scene_from_plan(plan: PushPlan, part: Part, *, mu_support: float = 0.3,
         raise InputError("push_distance", distance, "a finite push distance > 0")
     if part.name != plan.part_name:
         raise InputError("part", part.name, f"the part the plan is for ({plan.part_name!r})")
-    mass = part.mass / 1000.0 if math.isfinite(part.mass) else 0.1  # files: grams
+    # The scene's mass is in kg (Part.mass is in its mass_unit; part files give grams).
+    mass = part.mass_kg if math.isfinite(part.mass) else 0.1
     return PushScene(
         outline=part.outline, com=part.com, part_pose=plan.pose, finger_n=plan.finger_n,
         finger_m=plan.finger_m, tool_start=plan.tool_start, push_distance=distance,

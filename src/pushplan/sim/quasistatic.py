@@ -912,7 +912,7 @@ def simulate_batch(scenes: Sequence[PushScene], settings: SimSettings | None = N
     >>> from pushplan.sim.corner_scene import corner_scene
     >>> from pushplan import Corner, Tool
     >>> corner, tool = Corner(math.radians(90), (39.6, 30.2)), Tool((-28.5, -2.5), (29.4, -2.5))
-    >>> scenes = [corner_scene(corner, tool.rotated(math.radians(14.8)), math.radians(40.0),
+    >>> scenes = [corner_scene(corner, tool.with_rotation(math.radians(14.8)), math.radians(40.0),
     ...                        push_distance=300.0, vertex_x=x) for x in (0.0, 35.0)]
     >>> full = simulate_batch(scenes, record=False)
     >>> fast = simulate_batch(scenes, record=False, stop_early=True)

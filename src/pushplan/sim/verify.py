@@ -27,6 +27,7 @@ from ..planning import (
     PlanStatus,
     PushPlan,
     Verification,
+    default_clearance,
     distance_with_margin,
     plan_push,
 )
@@ -69,7 +70,7 @@ def _allowed(plan: PushPlan, part: Part, tol: float) -> tuple[float, float]:
     """The deviations of the final orientation from the plan's that count as planned."""
     if plan.mu_contact <= 0:
         return (-tol, tol)
-    pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
+    pc = part.corner(plan.corner_index, plan.finger_radius)
     amb = friction_ambiguity(pc.corner, Tool(plan.finger_n, plan.finger_m), plan.mu_contact)
     lo, hi = amb.interval
     if not (math.isfinite(lo) and math.isfinite(hi)):
@@ -114,7 +115,7 @@ def _check_scenes(plan: PushPlan, part: Part, pressure_models: tuple[str, ...], 
     distance = plan.push_distance
     if not (math.isfinite(distance) and distance > 0):
         raise InputError("push_distance", distance, "a plan with a finite push distance")
-    pc = part.corner(plan.corner_index, plan.finger_radius, source=True)
+    pc = part.corner(plan.corner_index, plan.finger_radius)
     base = replace(scene_from_plan(plan, part, wiggle=wiggle), corner_index=pc.index)
     poses = verification_poses(plan, samples, seed)
     models = pressure_family(tuple(pressure_models), part.outline, part.com)
@@ -244,7 +245,7 @@ def verify_plan(plan: PushPlan, part: Part, *,
 def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
                  uncertainty: tuple[float, float, float], *, mu_contact: float = 0.0,
                  target: float | None = None, corner: int | None = None,
-                 clearance: float = 5.0,
+                 clearance: float | None = None,
                  resolution: tuple[float, float] = DEFAULT_RESOLUTION,
                  cache: CaptureCache | None = None, capture: bool = True,
                  verify: bool = True, progress: bool | None = None,
@@ -259,8 +260,12 @@ def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float]
     :class:`~pushplan.sim.capture.CaptureCache` in its default folder). ``capture=False``
     plans in the paper's region only (eqs. 2–7); ``paper_first=False`` goes to the capture
     sets at once; ``verify=False`` skips :func:`verify_plan`. Other keywords go to
-    :func:`~pushplan.planning.plan_push`.
+    :func:`~pushplan.planning.plan_push`; ``clearance`` defaults to
+    :func:`~pushplan.planning.default_clearance` of the part (for the plan and the capture
+    sets alike).
     """
+    if clearance is None:
+        clearance = default_clearance(part)
     if capture and verify and paper_first:
         # The paper's method first: where its region holds the band and the check in the
         # simulator passes, the plan needs no capture set (minutes of simulation).

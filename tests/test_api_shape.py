@@ -1,0 +1,210 @@
+"""The API's shape (docs/api.md): unit-free defaults, mass units, one corner index, str-valued
+enums, Tool's rotations, Pose's algebra and bounded error messages.
+
+Each test checks against an independent computation: the same scene in another unit, the
+file's own vertex list, numpy's matrix products, or a brute-force search.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from pushplan.errors import InputError
+from pushplan.geometry import Pose, wrap_angle
+from pushplan.mechanics.guarantee import Guarantee
+from pushplan.part import Part
+from pushplan.path import robot_path
+from pushplan.planning import CornerStatus, PlanStatus, plan_push, plan_to_json
+from pushplan.sim.plan_scene import scene_from_plan
+from pushplan.tool import Tool
+
+PLATE = [(0.0, 0.0), (100.0, 0.0), (100.0, 80.0), (0.0, 80.0)]
+COM = (39.6, 30.2)
+FINGERS = ((-28.5, -2.5), (29.4, -2.5))
+
+
+def _scaled_plan(k: float):  # type: ignore[no-untyped-def]
+    part = Part([(x * k, y * k) for x, y in PLATE], (COM[0] * k, COM[1] * k), name="plate")
+    tool = Tool((FINGERS[0][0] * k, FINGERS[0][1] * k), (FINGERS[1][0] * k, FINGERS[1][1] * k))
+    plan = plan_push(part, tool, (200.0 * k, 100.0 * k, 0.2), (2.0 * k, 2.0 * k, 0.1),
+                     target=0.0)
+    return part, plan
+
+
+def test_same_plate_in_metres_plans_the_same_push_scaled() -> None:
+    # The library's defaults (clearance, path speed and clearance) are relative to the
+    # part's size: the plate in metres gives the plan in millimetres times 1e-3.
+    part_mm, mm = _scaled_plan(1.0)
+    part_m, m = _scaled_plan(1e-3)
+    assert mm.ok and m.ok and mm.corner_index == m.corner_index
+    for name in ("gamma", "theta_f", "psi", "alpha", "scale"):
+        assert getattr(m, name) == pytest.approx(getattr(mm, name), rel=1e-9, abs=1e-12)
+    assert m.push_distance == pytest.approx(1e-3 * mm.push_distance, rel=1e-9)
+    for a, b in ((m.tool_start, mm.tool_start), (m.final_pose, mm.final_pose)):
+        assert (a.x, a.y) == pytest.approx((1e-3 * b.x, 1e-3 * b.y), rel=1e-9)
+        assert a.theta == pytest.approx(b.theta, abs=1e-12)
+    assert m.path_start == pytest.approx(tuple(1e-3 * v for v in mm.path_start), rel=1e-9)
+    # Under the old absolute default (5 units) the plan in metres started 5 m away.
+    assert m.push_distance < 1.0
+    p_mm, p_m = robot_path(mm, part_mm), robot_path(m, part_m)
+    assert p_m.speed == pytest.approx(1e-3 * p_mm.speed, rel=1e-12)
+    assert len(p_m.waypoints) == len(p_mm.waypoints)
+    for a, b in zip(p_m.waypoints, p_mm.waypoints, strict=True):
+        assert a.name == b.name
+        assert (a.tool.x, a.tool.y, a.z) == pytest.approx(
+            (1e-3 * b.tool.x, 1e-3 * b.tool.y, 1e-3 * b.z), rel=1e-9, abs=1e-12)
+        assert a.tool.theta == pytest.approx(b.tool.theta, abs=1e-12)
+        if math.isfinite(b.time):
+            assert a.time == pytest.approx(b.time, rel=1e-9, abs=1e-12)
+
+
+def test_an_explicit_clearance_is_the_start_gap() -> None:
+    part = Part(PLATE, COM)
+    tool = Tool(*FINGERS)
+    near = plan_push(part, tool, (0.0, 0.0, 0.0), (1.0, 1.0, 0.05), target=0.0, clearance=5.0)
+    far = plan_push(part, tool, (0.0, 0.0, 0.0), (1.0, 1.0, 0.05), target=0.0, clearance=15.0)
+    # The start moves back by the difference along the push; nothing else changes.
+    assert far.push_distance - near.push_distance == pytest.approx(10.0, rel=1e-9)
+    with pytest.raises(InputError, match="clearance"):
+        plan_push(part, tool, (0.0, 0.0, 0.0), (1.0, 1.0, 0.05), clearance=0.0)
+
+
+def test_mass_has_one_meaning() -> None:
+    grams = Part(PLATE, COM, mass=57.1, mass_unit="g")
+    kilos = Part(PLATE, COM, mass=0.0571)
+    assert kilos.mass_unit == "kg" and kilos.mass_kg == 0.0571
+    assert grams.mass_kg == pytest.approx(0.0571, rel=1e-15)
+    with pytest.raises(InputError, match="mass_unit"):
+        Part(PLATE, COM, mass=1.0, mass_unit="lb")
+    # The scene for the simulators is in kg, whichever unit the part was given in.
+    _, plan = _scaled_plan(1.0)
+    part = Part(PLATE, COM, name="plate", mass=57.1, mass_unit="g")
+    assert scene_from_plan(plan, part).mass == pytest.approx(0.0571, rel=1e-15)
+    part_kg = Part(PLATE, COM, name="plate", mass=0.0571)
+    assert scene_from_plan(plan, part_kg).mass == pytest.approx(0.0571, rel=1e-15)
+
+
+def test_part_files_give_grams(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from pushplan.io import load_part
+
+    f = tmp_path / "plate.yaml"
+    f.write_text("name: plate\noutline_mm: [[0, 0], [100, 0], [100, 80], [0, 80]]\n"
+                 "mass:\n  body: {mass_g: 80}\n")
+    part = load_part(f)
+    assert part.mass_unit == "g" and part.mass == pytest.approx(80.0)
+    assert part.mass_kg == pytest.approx(0.080)
+
+
+# A clockwise outline with a straight (collinear) vertex 2: the stored outline drops it and
+# runs counter-clockwise, so positions in Part.outline differ from the file's indices.
+CW = [(0.0, 0.0), (0.0, 60.0), (50.0, 60.0), (100.0, 60.0), (100.0, 0.0)]
+
+
+def test_corner_takes_the_files_index() -> None:
+    part = Part(CW, (50.0, 30.0))
+    assert len(part.outline) == 4
+    for i in (0, 1, 3, 4):
+        pc = part.corner(i)
+        assert pc.source_index == i and pc.vertex == CW[i]
+        # The position in the stored outline names the same vertex.
+        assert part.outline[pc.index] == CW[i]
+        assert part.corner_at(pc.index) == pc
+    with pytest.raises(InputError, match="collinear"):
+        part.corner(2)
+    with pytest.warns(DeprecationWarning):
+        old = part.corner(1, source=False)
+    assert old == part.corner_at(1)
+
+
+def test_plan_and_ranking_count_corners_as_the_file() -> None:
+    part = Part(CW, (50.0, 30.0))
+    tool = Tool(*FINGERS)
+    for i in (0, 1, 3, 4):
+        plan = plan_push(part, tool, (0.0, 0.0, 0.0), (1.0, 1.0, 0.05), corner=i)
+        assert plan.corner_index == i
+        assert part.corner(i).vertex == CW[i]
+    plan = plan_push(part, tool, (0.0, 0.0, 0.0), (1.0, 1.0, 0.05))
+    assert sorted(r.corner_index for r in plan.ranking) == [0, 1, 3, 4]
+
+
+def test_statuses_are_str_valued_enums() -> None:
+    _, plan = _scaled_plan(1.0)
+    assert plan.status is PlanStatus.OK and plan.status == "ok"
+    for r in plan.ranking:
+        assert isinstance(r.status, CornerStatus) and isinstance(r.guarantee, Guarantee)
+        assert r.status == r.status.value and r.guarantee == r.guarantee.value
+    doc = plan_to_json(plan)
+    text = json.dumps(doc)
+    row = json.loads(text)["corners"][0]
+    assert json.loads(text)["plan"]["ranking"][0]["status"] == plan.ranking[0].status.value
+    assert row["status"] == plan.ranking[0].status.value
+    assert row["guarantee"] == plan.ranking[0].guarantee.value
+
+
+def test_tool_rotations_absolute_and_relative() -> None:
+    tool = Tool(*FINGERS, rotation=0.3)
+    assert tool.with_rotation(0.5).rotation == 0.5
+    assert tool.rotated_by(0.5).rotation == pytest.approx(0.8)
+    # rotated_by turns the fingers further by delta (numpy's rotation matrix).
+    d = 0.5
+    rot = np.array([[math.cos(d), -math.sin(d)], [math.sin(d), math.cos(d)]])
+    assert np.allclose(tool.rotated_by(d).m, rot @ tool.m)
+    assert np.allclose(tool.rotated_by(d).n, rot @ tool.n)
+    with pytest.warns(DeprecationWarning):
+        assert tool.rotated(0.5) == tool.with_rotation(0.5)
+
+
+def _h(x: float, y: float, t: float) -> np.ndarray:
+    return np.array([[math.cos(t), -math.sin(t), x], [math.sin(t), math.cos(t), y],
+                     [0.0, 0.0, 1.0]])
+
+
+def test_pose_matrix_inverse_compose_against_numpy() -> None:
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        a = Pose(*rng.uniform(-50, 50, 2), rng.uniform(-10, 10))
+        b = Pose(*rng.uniform(-50, 50, 2), rng.uniform(-10, 10))
+        ma, mb = _h(a.x, a.y, a.theta), _h(b.x, b.y, b.theta)
+        assert np.allclose(a.matrix(), ma, atol=1e-12)
+        p = rng.uniform(-20, 20, 2)
+        assert np.allclose(a.matrix() @ np.r_[p, 1.0], np.r_[a.apply(p), 1.0])
+        c = a.compose(b)
+        assert np.allclose(c.matrix(), ma @ mb, atol=1e-9)
+        assert -math.pi <= c.theta < math.pi
+        inv = a.inverse()
+        assert np.allclose(inv.matrix(), np.linalg.inv(ma), atol=1e-9)
+        e = a.compose(inv)
+        assert np.allclose((e.x, e.y), (0.0, 0.0), atol=1e-9)
+        assert abs(float(wrap_angle(e.theta))) < 1e-12
+
+
+def test_compose_wraps_to_the_nearest_equivalent_angle() -> None:
+    # Brute force: of the angles theta_a + theta_b + 2πk, the one in [-π, π).
+    for ta in np.linspace(-7.0, 7.0, 29):
+        for tb in np.linspace(-7.0, 7.0, 29):
+            c = Pose(0.0, 0.0, float(ta)).compose(Pose(0.0, 0.0, float(tb)))
+            cands = [ta + tb + 2 * math.pi * k for k in range(-5, 6)]
+            want = next(x for x in cands if -math.pi <= x < math.pi)
+            assert c.theta == pytest.approx(want, abs=1e-12)
+
+
+def test_no_corner_message_stays_short_for_a_fine_outline() -> None:
+    # 1,000 vertices, none a corner the tool can hold: the message names a few corners and
+    # counts the rest.
+    a = np.linspace(0.0, 2 * math.pi, 1000, endpoint=False)
+    part = Part(np.c_[50 * np.cos(a), 30 * np.sin(a)], (0.0, 0.0))
+    with pytest.raises(InputError) as info:
+        plan_push(part, Tool(*FINGERS), (0.0, 0.0, 0.0), (2.0, 2.0, 0.1))
+    msg = str(info.value)
+    assert len(msg.encode()) < 1024
+    assert "and 995 more" in msg and "1000 no-minimum" in msg
+
+
+def test_every_input_error_is_bounded() -> None:
+    huge = [[float(i), 0.0] for i in range(100_000)]
+    e = InputError("x" * 5000, huge, "y" * 50_000)
+    assert len(str(e).encode()) < 1024
