@@ -22,7 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from pushplan.part import mass_centre, point_in_polygon
+from pushplan.part import mass_centre
+from pushplan.polygon import point_in_polygon
 from pushplan.reference import TABLE_I
 
 #: 6 mm Plexiglas (1.19 g/cm³): areal density in g/mm².

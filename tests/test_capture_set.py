@@ -22,7 +22,8 @@ from pushplan.capture_set import (
 )
 from pushplan.geometry import Pose, rotate
 from pushplan.mechanics.stage3 import vertex_position
-from pushplan.part import Part, point_in_polygon
+from pushplan.part import Part
+from pushplan.polygon import point_in_polygon
 from pushplan.tool import Tool
 
 PLATE = Part([(0, 0), (90, 0), (110, 40), (20, 70), (-10, 30)], (40, 30), name="plate")
@@ -45,7 +46,7 @@ def _outline_g(part: Part, pose: np.ndarray) -> np.ndarray:
 
 def _lowest_inside(poly: np.ndarray, x: float) -> float:
     """The lowest y at which (x, y) enters the polygon: a scan in 0.01 steps, then
-    bisection (part.point_in_polygon, an independent even-odd test); inf if never."""
+    bisection (polygon.point_in_polygon, an independent even-odd test); inf if never."""
     ys = np.arange(poly[:, 1].min() - 1.0, poly[:, 1].max() + 1.0, 0.01)
     inside = point_in_polygon(np.stack([np.full_like(ys, x), ys], axis=-1), poly)
     if not inside.any():

@@ -132,7 +132,7 @@ def test_paper_parts_reproduce_table_I_centres_of_mass(row):
     assert pc.com_p == pytest.approx((row.eta_mm, row.xi_mm), abs=1e-3)
     assert len(spec.part.holes) == 3 and spec.part.weights[0].mass == 50.0
     # Every hole lies inside the part.
-    from pushplan.part import point_in_polygon
+    from pushplan.polygon import point_in_polygon
 
     assert np.all(point_in_polygon(np.array([h[0] for h in spec.part.holes]),
                                    spec.part.vertices))

@@ -30,7 +30,8 @@ import numpy as np
 
 from .errors import FileFormatError, InputError, MissingExtraError
 from .geometry import FloatArray
-from .part import MAX_VERTICES, Part, polygon_area, polygon_centroid
+from .part import MAX_VERTICES, Part
+from .polygon import centroid, signed_area
 
 __all__ = ["CAD_SUFFIXES", "UNITS_MM", "DEFAULT_CHORD_TOL", "MIN_CHORD_TOL", "Drawing",
            "read_drawing", "flatten_arc", "arc_steps", "bezier_steps", "drawing_part",
@@ -336,7 +337,7 @@ class _Reader:
                                  "a closed loop with an area")
             poly = shapely.Polygon(lp.points)
             tiny = 1e-12 * max(1.0, poly.length) ** 2
-            if abs(polygon_area(lp.points)) <= tiny and (poly.is_valid or
+            if abs(float(signed_area(lp.points))) <= tiny and (poly.is_valid or
                                                          poly.buffer(0).area <= tiny):
                 raise self.error(lp.name, "a loop of zero area", "a closed loop with an area")
             if not poly.is_valid:
@@ -1089,7 +1090,7 @@ def _plate(drawing: Drawing, density: float | None, mass: float | None,
             doc["com_mm"] = list(part.com)
             return part, doc
         if not drawing.cutouts and (density is not None or mass is not None):
-            area = abs(polygon_area(outline)) - sum(math.pi * r * r for _, r in holes)
+            area = abs(float(signed_area(outline))) - sum(math.pi * r * r for _, r in holes)
             rho = density if density is not None else mass / area  # type: ignore[operator]
             part = Part.from_mass(outline, areal_density=rho, holes=holes, name=drawing.name,
                                   mass_unit="g")
@@ -1105,8 +1106,8 @@ def _plate(drawing: Drawing, density: float | None, mass: float | None,
         if drawing.cutouts:
             moment = com * total
             for cut in drawing.cutouts:
-                a = abs(polygon_area(cut))
-                moment = moment - a * polygon_centroid(cut)
+                a = abs(float(signed_area(cut)))
+                moment = moment - a * centroid(cut)
                 total -= a
             if not total > 0:
                 raise InputError("mass", total, "a plate with material left (holes smaller "

@@ -39,7 +39,8 @@ from typing import Any
 from .errors import FileFormatError, InputError, MissingExtraError
 from .geometry import rotate
 from .output import write_atomic
-from .part import MAX_VERTICES, MassElement, Part, polygon_area
+from .part import MAX_VERTICES, MassElement, Part
+from .polygon import signed_area
 from .tool import MU_CONTACT_MAX, Tool
 
 __all__ = ["PartSpec", "ToolSpec", "load_part", "load_part_spec", "load_tool", "save_part",
@@ -520,7 +521,7 @@ def load_part_spec(path: PathLike) -> PartSpec:
             if body.areal_density_g_per_mm2 is not None:
                 rho = body.areal_density_g_per_mm2
             else:
-                area = abs(polygon_area(data.outline_mm)) - sum(math.pi * r * r
+                area = abs(float(signed_area(data.outline_mm))) - sum(math.pi * r * r
                                                                 for _, r in holes)
                 if area <= 0:
                     raise InputError("mass.holes", len(holes),

@@ -30,9 +30,9 @@ from numpy.typing import ArrayLike
 from .corner import Corner
 from .errors import InputError
 from .geometry import FloatArray, Pose, check_coordinates, check_finite, check_point, cross2
+from .polygon import centroid, outline_distance, point_in_polygon, self_intersection, signed_area
 
-__all__ = ["Part", "PartCorner", "MassElement", "polygon_area", "polygon_centroid",
-           "point_in_polygon", "effective_offset", "MAX_VERTICES", "MASS_UNITS"]
+__all__ = ["Part", "PartCorner", "MassElement", "effective_offset", "MAX_VERTICES", "MASS_UNITS"]
 
 #: The most vertices a part's outline may have in a file (simplify a finer CAD outline).
 MAX_VERTICES = 10_000
@@ -42,103 +42,6 @@ MASS_UNITS = {"kg": 1.0, "g": 1e-3}
 
 #: Relative tolerance (to the outline's size) for collinear vertices and boundary tests.
 _REL_TOL = 1e-9
-
-
-def polygon_area(points: ArrayLike) -> float:
-    """Signed area of a closed polygon, shape (n, 2) (positive counter-clockwise)."""
-    p = np.asarray(points, dtype=float)
-    q = np.roll(p, -1, axis=0)
-    return float(0.5 * np.sum(p[:, 0] * q[:, 1] - q[:, 0] * p[:, 1]))
-
-
-def polygon_centroid(points: ArrayLike) -> FloatArray:
-    """The area centroid of a simple polygon, shape (2,)."""
-    p = np.asarray(points, dtype=float)
-    q = np.roll(p, -1, axis=0)
-    c = p[:, 0] * q[:, 1] - q[:, 0] * p[:, 1]
-    a = 0.5 * np.sum(c)
-    out = np.array([np.sum((p[:, 0] + q[:, 0]) * c), np.sum((p[:, 1] + q[:, 1]) * c)])
-    return np.asarray(out / (6.0 * a), dtype=float)
-
-
-def point_in_polygon(points: ArrayLike, polygon: ArrayLike) -> np.ndarray:
-    """Even-odd test of points, shape (..., 2), against a polygon (n, 2); boolean (...)."""
-    pts = np.asarray(points, dtype=float)
-    poly = np.asarray(polygon, dtype=float)
-    x, y = pts[..., 0, None], pts[..., 1, None]
-    x1, y1 = poly[:, 0], poly[:, 1]
-    x2, y2 = np.roll(x1, -1), np.roll(y1, -1)
-    crosses = (y1 > y) != (y2 > y)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        xi = x1 + (y - y1) * (x2 - x1) / (y2 - y1)
-    return np.asarray(np.sum(crosses & (x < xi), axis=-1) % 2 == 1)
-
-
-def _segment_distance(point: FloatArray, polygon: FloatArray) -> float:
-    """The smallest distance from ``point`` to the polygon's edges."""
-    a = polygon
-    b = np.roll(polygon, -1, axis=0)
-    ab = b - a
-    t = np.clip(np.sum((point - a) * ab, axis=1) / np.sum(ab * ab, axis=1), 0.0, 1.0)
-    d = a + t[:, None] * ab - point
-    return float(np.min(np.hypot(d[:, 0], d[:, 1])))
-
-
-def _self_intersection(p: FloatArray, chunk: int = 1 << 19) -> tuple[int, int] | None:
-    """The first pair of non-adjacent edges (i, j), i < j, that touch or cross, or None.
-
-    Only pairs whose bounding boxes overlap are tested (edges sorted by their smallest x,
-    a sweep), in vectorised blocks of at most ``chunk`` pairs.
-    """
-    n = len(p)
-    a = p
-    b = np.roll(p, -1, axis=0)
-    x_lo, x_hi = np.minimum(a[:, 0], b[:, 0]), np.maximum(a[:, 0], b[:, 0])
-    y_lo, y_hi = np.minimum(a[:, 1], b[:, 1]), np.maximum(a[:, 1], b[:, 1])
-    order = np.argsort(x_lo, kind="stable")
-    # For the edge at sorted position s, the candidates are the sorted positions s+1 .. end-1.
-    end = np.searchsorted(x_lo[order], x_hi[order], side="right")
-    counts = np.maximum(end - np.arange(n) - 1, 0)
-    total = np.cumsum(counts)
-    best: tuple[int, int] | None = None
-    start = 0
-    while start < n:
-        done = int(total[start - 1]) if start else 0
-        stop = max(int(np.searchsorted(total, done + chunk, side="right")), start + 1)
-        stop = min(stop, n)
-        rep = counts[start:stop]
-        s_pos = np.repeat(np.arange(start, stop), rep)
-        first = np.repeat(total[start:stop] - rep, rep)
-        t_pos = s_pos + 1 + (np.arange(s_pos.size) + done - first)
-        start = stop
-        if s_pos.size == 0:
-            continue
-        i, j = order[s_pos], order[t_pos]
-        i, j = np.minimum(i, j), np.maximum(i, j)
-        keep = ((i + 1) % n != j) & ((j + 1) % n != i)
-        keep &= np.maximum(y_lo[i], y_lo[j]) <= np.minimum(y_hi[i], y_hi[j])
-        i, j = i[keep], j[keep]
-        if i.size == 0:
-            continue
-        ui, uj = b[i] - a[i], b[j] - a[j]
-        d1 = cross2(ui, a[j] - a[i])
-        d2 = cross2(ui, b[j] - a[i])
-        d3 = cross2(uj, a[i] - a[j])
-        d4 = cross2(uj, b[i] - a[j])
-        hit = (d1 * d2 <= 0) & (d3 * d4 <= 0)
-        # Collinear, separated segments pass the sign test; check their overlap.
-        coll = (d1 == 0) & (d2 == 0)
-        if np.any(coll):
-            uu = np.sum(ui * ui, axis=1)
-            s1 = np.sum((a[j] - a[i]) * ui, axis=1) / uu
-            s2 = np.sum((b[j] - a[i]) * ui, axis=1) / uu
-            overlap = (np.maximum(s1, s2) >= 0) & (np.minimum(s1, s2) <= 1)
-            hit = np.where(coll, overlap, hit)
-        if np.any(hit):
-            k = int(np.lexsort((j[hit], i[hit]))[0])
-            pair = (int(i[hit][k]), int(j[hit][k]))
-            best = pair if best is None else min(best, pair)
-    return best
 
 
 def check_outline(outline: Any, *, field: str = "outline",
@@ -205,13 +108,13 @@ def check_outline(outline: Any, *, field: str = "outline",
             changed = True
     if len(p) < 3:
         raise InputError(field, outline, "a polygon with a non-zero area")
-    hit = _self_intersection(p)
+    hit = self_intersection(p)
     if hit is not None:
         i, j = (idx[hit[0]], idx[hit[1]])
         raise InputError(field, f"edges {i}-{idx[(hit[0] + 1) % len(p)]} and "
                          f"{j}-{idx[(hit[1] + 1) % len(p)]} cross",
                          "a simple polygon (no edge may cross or touch another)")
-    area = polygon_area(p)
+    area = float(signed_area(p))
     if abs(area) <= _REL_TOL * size * size:
         raise InputError(field, outline, "a polygon with a non-zero area")
     if area < 0:  # clockwise: reverse, keeping the first vertex first
@@ -259,12 +162,12 @@ def mass_centre(outline: ArrayLike, areal_density: float, *,
     mass : float
     """
     p = np.asarray(outline, dtype=float)
-    a = abs(polygon_area(p))
+    a = abs(float(signed_area(p)))
     # Absurd masses overflow to inf or NaN here; the caller checks (no warning reaches a
     # terminal).
     with np.errstate(all="ignore"):
         m_body = areal_density * a
-        moment = m_body * polygon_centroid(p)
+        moment = m_body * centroid(p)
         total = m_body
         for centre, radius in holes:
             mh = areal_density * math.pi * radius * radius
@@ -434,7 +337,7 @@ class Part:
         com = check_point("com", self.com)
         t = np.asarray(com)
         size = float(np.max(np.ptp(p, axis=0)))
-        if not bool(point_in_polygon(t, p)) or _segment_distance(t, p) <= _REL_TOL * size:
+        if not bool(point_in_polygon(t, p)) or float(outline_distance(t, p)) <= _REL_TOL * size:
             raise InputError("com", list(com), "a centre of mass strictly inside the outline")
         object.__setattr__(self, "com", com)
         if not isinstance(self.name, str) or not self.name:
@@ -462,7 +365,7 @@ class Part:
             centre = np.asarray(check_point(f"holes[{k}].center", c))
             if not check_finite(f"holes[{k}].radius", r) > 0:
                 raise InputError(f"holes[{k}].radius", r, "a radius > 0")
-            if not (bool(point_in_polygon(centre, p)) and _segment_distance(centre, p) > r):
+            if not (bool(point_in_polygon(centre, p)) and float(outline_distance(centre, p)) > r):
                 raise InputError(f"holes[{k}]", [centre.tolist(), r],
                                  "a hole inside the outline (its whole disc)")
             for j, (other, ro) in enumerate(discs):
@@ -473,7 +376,7 @@ class Part:
         for k, w in enumerate(weights):
             pos = np.asarray(w.position)
             if not (bool(point_in_polygon(pos, p)) and
-                    _segment_distance(pos, p) > max(w.radius, _REL_TOL * size)):
+                    float(outline_distance(pos, p)) > max(w.radius, _REL_TOL * size)):
                 raise InputError(f"weights[{k}]", list(w.position),
                                  "a weight on the part (its position, and its disc, inside "
                                  "the outline)")
@@ -498,7 +401,7 @@ class Part:
 
     @property
     def area(self) -> float:
-        return polygon_area(self.vertices)
+        return float(signed_area(self.vertices))
 
     def interior_angles(self) -> FloatArray:
         """The interior angle at every vertex (radians, > π at reflex vertices), shape (n,)."""

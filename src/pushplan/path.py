@@ -77,7 +77,7 @@ from numpy.typing import ArrayLike
 from ._serialize import SCHEMA_VERSION, _plain, to_dict
 from .errors import InputError
 from .geometry import FloatArray, Pose, box_samples, check_finite, rotate, unit, wrap_angle
-from .part import point_in_polygon
+from .polygon import outline_distance, signed_outline_distance
 from .tool import Wiggle
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -86,7 +86,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .part import Part
     from .planning import PushPlan
 
-__all__ = ["SweepHit", "sweep_contact", "segment_distance", "Waypoint", "Grasp", "RobotPath",
+__all__ = ["SweepHit", "sweep_contact", "Waypoint", "Grasp", "RobotPath",
            "SegmentCheck", "robot_path", "check_segments", "check_workspace", "choose_grasp",
            "quaternion", "path_header", "path_to_json", "path_to_csv", "write_path",
            "PATH_FORMATS", "CONTACT_SEGMENTS", "PART_HEIGHT_FRACTION", "SPEED_FRACTION"]
@@ -220,16 +220,6 @@ def sweep_contact(polygon: ArrayLike, centres: ArrayLike, radius: float,
     point = np.where(hit[..., None], at - r * normal, np.nan)
     normal = np.where(hit[..., None], normal, np.nan)
     return SweepHit(travel, edge, vertex, point, normal)
-
-
-def segment_distance(points: ArrayLike, polygon: ArrayLike) -> FloatArray:
-    """The distance from each point, shape (..., 2), to the nearest edge of a polygon."""
-    q = np.asarray(points, dtype=float)[..., None, :]
-    a = np.asarray(polygon, dtype=float)
-    ab = np.roll(a, -1, axis=0) - a
-    t = np.clip(np.sum((q - a) * ab, axis=-1) / np.sum(ab * ab, axis=-1), 0.0, 1.0)
-    d = a + t[..., None] * ab - q
-    return np.asarray(np.min(np.hypot(d[..., 0], d[..., 1]), axis=-1))
 
 
 @dataclass(frozen=True)
@@ -512,7 +502,7 @@ def choose_grasp(outline: ArrayLike, com: ArrayLike, finger_radius: float, *,
         s_e = np.where(valid, s_exit, 0.0)
         # The first free disc position beyond the exit, then close the finger from there.
         cs = (t + s_e[:, None] * d)[:, None, :] + offsets[None, :, None] * out[:, None, :]
-        free = segment_distance(cs, p) > r + tol  # (C, K)
+        free = outline_distance(cs, p) > r + tol  # (C, K)
         ok = valid & np.any(free, axis=1)
         start = cs[np.arange(len(phi)), np.argmax(free, axis=1)]
         hit = sweep_contact(p, start[:, None, :], r, -out)
@@ -521,7 +511,7 @@ def choose_grasp(outline: ArrayLike, com: ArrayLike, finger_radius: float, *,
         centre = start - np.where(ok, travel, 0.0)[:, None] * out
         open_c = centre + clearance * out
         back = sweep_contact(p, open_c[:, None, :], r, -out).travel[:, 0]
-        ok &= (segment_distance(open_c, p) > r + tol) & (back >= clearance - 1e-6 * size)
+        ok &= (outline_distance(open_c, p) > r + tol) & (back >= clearance - 1e-6 * size)
         cosang = np.clip(np.sum(hit.normal[:, 0] * out, axis=1), -1.0, 1.0)
         sides.append((ok, centre, open_c, hit.point[:, 0], np.arccos(np.where(ok, cosang, 1.0)),
                       hit.edge[:, 0], hit.vertex[:, 0]))
@@ -547,9 +537,8 @@ def choose_grasp(outline: ArrayLike, com: ArrayLike, finger_radius: float, *,
 def _outline_distance(points: FloatArray, outlines: FloatArray) -> FloatArray:
     """Distance from points (k, 2) to the nearest of several placed outlines (p, n, 2), < 0
     inside one (the plane's sweep test of :func:`check_segments`)."""
-    d = np.stack([segment_distance(points, o) for o in outlines])  # (p, k)
-    inside = np.stack([point_in_polygon(points, o) for o in outlines])
-    return np.asarray(np.min(np.where(inside, -d, d), axis=0))
+    d = np.stack([signed_outline_distance(points, o) for o in outlines])  # (p, k)
+    return np.asarray(np.min(d, axis=0))
 
 
 def check_segments(waypoints: tuple[Waypoint, ...], radius: float,

@@ -1,6 +1,6 @@
 """The outline checks against a plain all-pairs segment test (hypothesis).
 
-``part._self_intersection`` tests only edges whose bounding boxes overlap (a sweep over the
+``polygon.self_intersection`` tests only edges whose bounding boxes overlap (a sweep over the
 edges sorted by x) in vectorised blocks; here every pair of non-adjacent edges is tested
 one by one with exact orientation signs, on random polygons that often cross themselves,
 touch, or have collinear overlapping edges (integer vertices on a small grid).
@@ -12,7 +12,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pushplan.part import _self_intersection
+from pushplan.polygon import self_intersection
 
 
 def _orient(a, b, c) -> int:
@@ -53,5 +53,5 @@ def test_self_intersection_equals_all_pairs(points, chunk):
     p = [q for k, q in enumerate(points) if q != points[k - 1]] if len(set(points)) > 1 else []
     if len(p) < 3:
         return
-    ours = _self_intersection(np.asarray(p, dtype=float), chunk=chunk)
+    ours = self_intersection(np.asarray(p, dtype=float), chunk=chunk)
     assert ours == _all_pairs(p)

@@ -22,10 +22,10 @@ from pushplan import Corner, Tool, analyze_stage3, best_tool_rotation
 from pushplan.errors import InputError, MissingExtraError
 from pushplan.geometry import Pose, rotate, unit
 from pushplan.mechanics.stage3 import vertex_position
-from pushplan.part import point_in_polygon, polygon_area, polygon_centroid
+from pushplan.polygon import centroid as polygon_centroid
+from pushplan.polygon import convex_pieces, point_in_polygon, signed_area
 from pushplan.progress import progress
 from pushplan.reference import TABLE_I, TABLE_I_FINGER_M, TABLE_I_FINGER_N, TableIRow
-from pushplan.sim._convex import convex_pieces
 from pushplan.sim.corner_push import corner_push, round_finger_corner, starts_around
 from pushplan.sim.scene import PushScene, SupportPressure, Wiggle
 
@@ -115,8 +115,8 @@ def test_convex_pieces_tile_a_non_convex_outline() -> None:
             e = np.roll(pc, -1, axis=0) - pc
             turn = e[:, 0] * np.roll(e, -1, axis=0)[:, 1] - e[:, 1] * np.roll(e, -1, axis=0)[:, 0]
             assert np.all(turn >= -1e-9)
-        assert sum(polygon_area(pc) for pc in pieces) == pytest.approx(
-            polygon_area(outline), rel=1e-12)
+        assert sum(float(signed_area(pc)) for pc in pieces) == pytest.approx(
+            float(signed_area(outline)), rel=1e-12)
         pts = rng.uniform(-5, 65, size=(4000, 2))
         inside = point_in_polygon(pts, outline)
         in_piece = np.any([point_in_polygon(pts, pc) for pc in pieces], axis=0)

@@ -41,6 +41,7 @@ from .._serialize import SCHEMA_VERSION, from_dict, to_dict
 from ..corner import Corner
 from ..errors import InputError
 from ..geometry import FloatArray, check_finite, cross2
+from ..roots import illinois
 from ..tool import Tool
 from .stage3 import Stage3Status, analyze_stage3, com_path, orientation_domain
 
@@ -246,10 +247,10 @@ def _refine_rest_ends(brackets: FloatArray, alpha: float, com: tuple[float, floa
     """The last rest orientation of each bracket (ϑ_in, ϑ_out), shape (k, 2), where
     :func:`rest_margin` changes sign, to 1e-13 rad: all brackets at once.
 
-    Each step takes the Illinois variant of regula falsi (the margin is smooth within a
-    scan step) and evaluates the margin there and 5e-14 rad further out, which closes the
-    bracket as soon as the step lands on the boundary. A bracket whose inner end has no
-    positive margin, or whose outer end is not clearly outside, is its inner end.
+    The Illinois variant of regula falsi (:func:`pushplan.roots.illinois`; the margin is
+    smooth within a scan step) refines every bracket to 1e-13 rad and keeps its end with a
+    margin >= 0. A bracket whose inner end has no positive margin, or whose outer end is not
+    clearly outside, is its inner end.
     """
     if brackets.size == 0:
         return np.empty(0)
@@ -259,29 +260,14 @@ def _refine_rest_ends(brackets: FloatArray, alpha: float, com: tuple[float, floa
     f = rest_margin(unique.T.ravel(), alpha, com, finger_n, finger_m, mu)
     f_in, f_out = f[:k], f[k:]
     live = (f_in > 0.0) & (f_out < 0.0)
-    kept = np.zeros(k, dtype=int)  # +1: the inner end survived the last step, -1: the outer
-    for _ in range(100):
-        if not live.any():
-            break
-        with np.errstate(divide="ignore", invalid="ignore"):
-            w = f_in / (f_in - f_out)
-        x = inside + np.where(np.isfinite(w), np.clip(w, 0.0, 1.0), 0.5) * (outside - inside)
-        x2 = x + np.copysign(5e-14, outside - inside)
-        f = rest_margin(np.concatenate([x, x2]), alpha, com, finger_n, finger_m, mu)
-        f1, f2 = f[:k], f[k:]
-        rest = live & (f1 >= 0.0)
-        out = live & ~(f1 >= 0.0)
-        # Illinois: halve the value kept at an end that survives twice in a row.
-        f_out = np.where(rest & (kept == -1), 0.5 * f_out, f_out)
-        f_in = np.where(out & (kept == 1), 0.5 * f_in, f_in)
-        inside, f_in = np.where(rest, x, inside), np.where(rest, f1, f_in)
-        outside, f_out = np.where(out, x, outside), np.where(out, f1, f_out)
-        beyond_in = rest & (f2 >= 0.0)  # still at rest just beyond x
-        closes = rest & ~(f2 >= 0.0)    # the boundary lies between x and x2
-        inside, f_in = np.where(beyond_in, x2, inside), np.where(beyond_in, f2, f_in)
-        outside, f_out = np.where(closes, x2, outside), np.where(closes, f2, f_out)
-        kept = np.where(rest, -1, np.where(out, 1, kept))
-        live &= np.abs(outside - inside) >= 1e-13
+    if live.any():
+
+        def margin(x: FloatArray) -> FloatArray:
+            return rest_margin(x, alpha, com, finger_n, finger_m, mu)
+
+        r = illinois(margin, inside[live], outside[live], f_in[live], f_out[live], xtol=1e-13,
+                     maxiter=100)
+        inside[live] = np.where(r.f_root >= 0.0, r.root, r.other)
     return inside[back.ravel()]
 
 
@@ -291,7 +277,7 @@ def friction_ambiguity(corner: Corner, tool: Tool, mu_contact: float, *,
 
     The rest condition u(ϑ) <= ᴳT_x(ϑ) <= v(ϑ) (:func:`rest_margin` >= 0) is scanned over
     the stage-3 domain (ϑ_l, ϑ_h) with the step ``scan_step``, and each end of each run of
-    rest orientations is refined by bisection on the margin.
+    rest orientations is refined by the Illinois method on the margin.
 
     Parameters
     ----------
@@ -339,7 +325,7 @@ def friction_ambiguity(corner: Corner, tool: Tool, mu_contact: float, *,
     # Every end to refine is a bracket (a rest orientation, one outside) of the scan: the
     # ends of each run of rest orientations, and the first orientation on each side of ϑ_f
     # where rest stops being possible (ϑ_f itself admits rest: the frictionless forces lie
-    # inside the cones). All brackets are bisected at once.
+    # inside the cones). All brackets are refined at once.
     brackets: list[tuple[float, float]] = []
 
     def bracket(x_in: float, x_out: float) -> int:

@@ -23,6 +23,7 @@ from numpy.typing import ArrayLike
 
 from ..corner import Corner
 from ..geometry import FloatArray, unit
+from ..roots import illinois
 from .stage3 import orientation_domain, vertex_position
 
 __all__ = ["Guarantee", "GuaranteeResult", "two_contact_positions", "inner_margin",
@@ -109,8 +110,8 @@ def guaranteed_class(corner: Corner, finger_n: ArrayLike, finger_m: ArrayLike,
         The orientations the part passes through while both fingers touch (from the
         stage-3 entry to ϑ_f); default the whole domain (ϑ_l, ϑ_h) of eqs. (14)–(15).
     num : int
-        Sampling density over the interval; the leaving intervals' ends are refined by
-        bisection to 1e-10 rad.
+        Sampling density over the interval; the leaving intervals' ends are refined by the
+        Illinois method (:func:`pushplan.roots.illinois`) to 1e-14 rad.
 
     Returns
     -------
@@ -128,24 +129,24 @@ def guaranteed_class(corner: Corner, finger_n: ArrayLike, finger_m: ArrayLike,
     g = inner_margin(th, corner, n, m)
     bad = g <= 0.0
 
-    def edge(a: float, b: float) -> float:
-        # Bisection between a (side of value sign sa) and b.
-        fa = float(inner_margin(a, corner, n, m)) <= 0.0
-        for _ in range(40):
-            c = 0.5 * (a + b)
-            if (float(inner_margin(c, corner, n, m)) <= 0.0) == fa:
-                a = c
-            else:
-                b = c
-        return 0.5 * (a + b)
-
     leaves: list[tuple[float, float]] = []
     if np.any(bad):
         idx = np.flatnonzero(bad)
-        for run in np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1):
-            i0, i1 = int(run[0]), int(run[-1])
-            a = lo if i0 == 0 else edge(float(th[i0 - 1]), float(th[i0]))
-            b = hi if i1 == num - 1 else edge(float(th[i1]), float(th[i1 + 1]))
-            leaves.append((a, b))
+        runs = np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1)
+        # Each run's ends where the margin crosses 0 (sample i is bad, i − 1 or i + 1 not),
+        # all refined at once.
+        starts = np.array([int(r[0]) for r in runs])
+        stops = np.array([int(r[-1]) for r in runs])
+        s_in, e_in = starts > 0, stops < num - 1
+        ia = np.concatenate([starts[s_in] - 1, stops[e_in]])
+        ends = np.empty(0)
+        if ia.size:
+            ends = illinois(lambda x: inner_margin(x, corner, n, m), th[ia], th[ia + 1],
+                            g[ia], g[ia + 1], xtol=1e-14, maxiter=60).root
+        a_all = np.full(len(runs), lo)
+        b_all = np.full(len(runs), hi)
+        a_all[s_in] = ends[:int(s_in.sum())]
+        b_all[e_in] = ends[int(s_in.sum()):]
+        leaves = [(float(x), float(y)) for x, y in zip(a_all, b_all, strict=True)]
     status = Guarantee.MAY_FAIL if leaves else Guarantee.GUARANTEED
     return GuaranteeResult(status, (lo, hi), tuple(leaves), float(np.min(g)))

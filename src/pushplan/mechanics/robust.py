@@ -54,7 +54,8 @@ from numpy.typing import ArrayLike
 
 from ..corner import Corner
 from ..geometry import FloatArray
-from ..part import Part, point_in_polygon
+from ..part import Part
+from ..polygon import convex_hull, point_in_polygon, segment_segment_distance
 from ..tool import Tool
 from .friction import friction_ambiguity
 from .guarantee import Guarantee, guaranteed_class, inner_margin, two_contact_positions
@@ -97,7 +98,7 @@ def support_second_moment(points: ArrayLike, com: ArrayLike) -> float:
     """
     q = np.asarray(points, dtype=float) - np.asarray(com, dtype=float)
     rho2 = float(np.max(np.sum(q * q, axis=1)))
-    hull = _convex_hull(q)
+    hull = convex_hull(q)
     if len(hull) > _MAX_HULL:
         return rho2
     tri = np.array(list(combinations(range(len(hull)), 3)))
@@ -120,28 +121,6 @@ def support_second_moment(points: ArrayLike, com: ArrayLike) -> float:
     s = np.einsum("ki,kia,kib->kab", lam, pts, pts)
     top = np.linalg.eigvalsh(s)[:, -1]
     return float(min(rho2, np.max(top)))
-
-
-def _convex_hull(p: FloatArray) -> FloatArray:
-    """Andrew's monotone chain, counter-clockwise, shape (h, 2)."""
-    pts = np.unique(p, axis=0)
-    if len(pts) < 3:
-        return pts
-
-    def half(seq: FloatArray) -> list[FloatArray]:
-        out: list[FloatArray] = []
-        for v in seq:
-            while len(out) >= 2:
-                o, a = out[-2], out[-1]
-                if (a[0] - o[0]) * (v[1] - o[1]) - (a[1] - o[1]) * (v[0] - o[0]) > 0:
-                    break
-                out.pop()
-            out.append(v)
-        return out
-
-    lower = half(pts)
-    upper = half(pts[::-1])
-    return np.array(lower[:-1] + upper[:-1])
 
 
 def _radius_table() -> tuple[FloatArray, FloatArray]:
@@ -323,30 +302,6 @@ def _mason_sense(side: _Side, th: FloatArray, u: FloatArray) -> FloatArray:
     return np.asarray(np.where(zero & (np.abs(votes) < 2), 0.0, sense))
 
 
-def _segment_distance(p0: FloatArray, p1: FloatArray, a: FloatArray, b: FloatArray,
-                      ) -> FloatArray:
-    """Distance between segments p0p1 (shape (k, 2)) and ab (shape (E, 2)), shape (k, E)."""
-    P0, P1 = p0[:, None, :], p1[:, None, :]
-    A, B = a[None, :, :], b[None, :, :]
-
-    def point_seg(p: FloatArray, s0: FloatArray, s1: FloatArray) -> FloatArray:
-        d = s1 - s0
-        dd = np.sum(d * d, axis=-1)
-        t = np.clip(np.sum((p - s0) * d, axis=-1) / np.where(dd > 0, dd, 1.0), 0.0, 1.0)
-        e = s0 + t[..., None] * d - p
-        return np.asarray(np.hypot(e[..., 0], e[..., 1]))
-
-    def cross(u: FloatArray, v: FloatArray) -> FloatArray:
-        return np.asarray(u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0])
-
-    dist = np.minimum(np.minimum(point_seg(P0, A, B), point_seg(P1, A, B)),
-                      np.minimum(point_seg(A, P0, P1), point_seg(B, P0, P1)))
-    d1, d2 = cross(P1 - P0, A - P0), cross(P1 - P0, B - P0)
-    d3, d4 = cross(B - A, P0 - A), cross(B - A, P1 - A)
-    hit = (d1 * d2 < 0) & (d3 * d4 < 0)
-    return np.asarray(np.where(hit, 0.0, dist))
-
-
 def _other_finger(side: _Side, th: FloatArray, u: FloatArray) -> FloatArray:
     """The other finger N in P' when M is at u: (u, 0) − R(−ϑ)(M − N), shape (..., 2)."""
     dx = side.finger_m[0] - side.finger_n[0]
@@ -448,7 +403,7 @@ def _tube(side: _Side, th0: FloatArray, u0: FloatArray, sense: FloatArray,
             p0 = _other_finger(side, t_, box_lo)
             p1 = _other_finger(side, t_, live_hi)
             if edges.size:
-                dist = _segment_distance(p0, p1, edges[:, 0], edges[:, 1])
+                dist = segment_segment_distance(p0, p1, edges[:, 0], edges[:, 1])
                 fail |= np.min(dist, axis=1) <= side.r + delta
             fail |= point_in_polygon(p0, side.polygon)
         # Where the tube meets the contact curve u = λ_M(ϑ), the other finger must be on

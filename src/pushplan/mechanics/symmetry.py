@@ -24,6 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._serialize import SCHEMA_VERSION, from_dict, to_dict
 from ..corner import Corner
 from ..geometry import FloatArray, rotate
+from ..roots import illinois
 from ..tool import Tool
 from .stage3 import (
     Stage3Result,
@@ -256,22 +257,13 @@ def best_tool_rotations(corners: Sequence[Corner], tool: Tool, *,
     roots = np.where(exact, a, np.nan)
     keep = ~exact & (fb != 0)
     if np.any(keep):
-        ci_k, a_k, b_k, fa_k, fb_k = ci[keep], a[keep], b[keep], fa[keep], fb[keep]
-        done = np.zeros(a_k.shape, dtype=bool)
-        for _ in range(60):
-            x = b_k - fb_k * (b_k - a_k) / (fb_k - fa_k)
-            bad = ~(np.isfinite(x) & (x >= np.minimum(a_k, b_k)) & (x <= np.maximum(a_k, b_k)))
-            x = np.where(bad, 0.5 * (a_k + b_k), x)
-            fx, _ = signed_symmetry(x, alpha[ci_k], com[ci_k], n0, m0)
-            flip = fx * fb_k < 0  # the root lies between b and x: b becomes the other end
-            a_k = np.where(done, a_k, np.where(flip, b_k, a_k))
-            fa_k = np.where(done, fa_k, np.where(flip, fb_k, 0.5 * fa_k))  # Illinois
-            b_k = np.where(done, b_k, x)
-            fb_k = np.where(done, fb_k, fx)
-            done |= (np.abs(b_k - a_k) < 1e-14) | (fb_k == 0)
-            if np.all(done):
-                break
-        roots[keep] = b_k
+        ci_k = ci[keep]
+
+        def d_of(x: FloatArray) -> FloatArray:
+            return signed_symmetry(x, alpha[ci_k], com[ci_k], n0, m0)[0]
+
+        roots[keep] = illinois(d_of, a[keep], b[keep], fa[keep], fb[keep], xtol=1e-14,
+                               maxiter=60).root
     # Stage 3 at every root of every corner, in one vectorised evaluation.
     fin = np.isfinite(roots)
     rf, cf = [float(r) for r in roots[fin]], ci[fin]

@@ -8,7 +8,7 @@ The model (``docs/mujoco.md`` gives the derivations and the measurements behind 
 choice):
 
 * The part is a thin prism over its outline, cut into convex pieces for a non-convex outline
-  (:func:`pushplan.sim._convex.convex_pieces`). Its mass is a light uniform body plus a heavy
+  (:func:`pushplan.polygon.convex_pieces`). Its mass is a light uniform body plus a heavy
   insert (like the paper's 50 g weight, §III) placed so that the body's centre of mass is
   the scene's; :func:`check_com` compares MuJoCo's own CoM with the scene's.
 * The support, two models (``MujocoSettings.support``):
@@ -44,8 +44,15 @@ import numpy as np
 
 from ..errors import InputError, MissingExtraError, PushplanError
 from ..geometry import FloatArray, Pose, check_finite, wrap_angle
-from ..part import point_in_polygon, polygon_area, polygon_centroid
-from ._convex import convex_pieces, counter_clockwise, edge_distances
+from ..polygon import (
+    centroid,
+    convex_pieces,
+    counter_clockwise,
+    edge_distances,
+    grid_points,
+    point_in_polygon,
+    signed_area,
+)
 from .scene import PushOutcome, PushScene, SupportPressure
 
 __all__ = [
@@ -169,15 +176,10 @@ class MujocoSettings:
 
 def _grid_points(outline: FloatArray, count: int) -> FloatArray:
     """About ``count`` points on a square grid inside the outline."""
-    area = polygon_area(outline)
-    lo, hi = outline.min(axis=0), outline.max(axis=0)
+    area = float(signed_area(outline))
     h = math.sqrt(area / count)
     for _ in range(20):
-        xs = np.arange(lo[0] + h / 2, hi[0], h)
-        ys = np.arange(lo[1] + h / 2, hi[1], h)
-        gx, gy = np.meshgrid(xs, ys)
-        grid = np.stack([gx.ravel(), gy.ravel()], axis=-1)
-        pts: FloatArray = np.asarray(grid[point_in_polygon(grid, outline)], dtype=float)
+        pts = grid_points(outline, h)
         if len(pts) >= count:
             return pts
         h *= 0.85
@@ -305,12 +307,12 @@ def _prism_vertices(piece: FloatArray, z0: float, z1: float) -> FloatArray:
 
 def _insert(outline: FloatArray, com: FloatArray) -> tuple[float, FloatArray]:
     """The insert's share of the mass and its position: the lightest insert inside the part."""
-    centroid = polygon_centroid(outline)
+    mid = centroid(outline)
     for f in (0.25, 0.4, 0.5, 0.6, 0.75, 0.9, 0.95, 0.99):
-        q = (com - (1 - f) * centroid) / f
+        q = (com - (1 - f) * mid) / f
         if bool(point_in_polygon(q, outline)):
             return f, q
-    return 0.99, (com - 0.01 * centroid) / 0.99
+    return 0.99, (com - 0.01 * mid) / 0.99
 
 
 def _check_scene(scene: PushScene) -> None:
@@ -366,7 +368,7 @@ def build_push(scene: PushScene, settings: MujocoSettings | None = None) -> Mujo
             dt = min(dt, 1.0 / (freq * 100))
     pieces = convex_pieces(outline)
     f_ins, q_ins = _insert(outline, com)
-    areas = [polygon_area(pc) for pc in pieces]
+    areas = [float(signed_area(pc)) for pc in pieces]
     total = sum(areas)
     body_mass = (1 - f_ins) * mass
     ins_mass = f_ins * mass
@@ -740,14 +742,14 @@ def _success(push: MujocoPush, final: Pose, travel: float) -> bool:
     """
     sc = push.scene
     outline = counter_clockwise(sc.outline)
-    flipped = polygon_area(sc.outline) < 0
+    flipped = float(signed_area(sc.outline)) < 0
     size = push.settings.size / push.scale
     radius = push.finger_radius / push.scale
     tol = radius + 0.01 * size
     local = final.inverse_apply(sc.fingers_world(travel))
     edges = []
     for p in local:
-        dist = edge_distances(outline, p)
+        dist = edge_distances(p, outline)
         j = int(np.argmin(dist))
         if dist[j] > tol:
             return False

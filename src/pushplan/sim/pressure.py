@@ -48,7 +48,7 @@ from numpy.typing import ArrayLike
 
 from ..errors import InputError
 from ..geometry import FloatArray, check_finite, check_point, cross2
-from ._polygon import ccw, inside, signed_area
+from ..polygon import counter_clockwise, grid_points, point_in_polygon, signed_area
 from .scene import SupportPressure
 
 __all__ = [
@@ -87,9 +87,7 @@ def _outline(outline: ArrayLike) -> FloatArray:
     p = np.asarray(outline, dtype=float)
     if p.ndim != 2 or p.shape[1] != 2 or p.shape[0] < 3 or not np.all(np.isfinite(p)):
         raise InputError("outline", outline, "at least 3 finite (x, y) vertices")
-    if abs(float(signed_area(p))) <= 0.0:
-        raise InputError("outline", outline, "a polygon with a non-zero area")
-    return ccw(p)
+    return counter_clockwise(p)
 
 
 def part_size(outline: ArrayLike, com: ArrayLike) -> float:
@@ -177,15 +175,10 @@ def _check_com(com: ArrayLike) -> FloatArray:
 
 def _grid_inside(poly: FloatArray, count: int) -> FloatArray:
     area = abs(float(signed_area(poly)))
-    lo, hi = poly.min(axis=0), poly.max(axis=0)
     spacing = math.sqrt(area / count)
     pts = np.empty((0, 2))
     for _ in range(30):
-        xs = np.arange(lo[0] + spacing / 2, hi[0], spacing)
-        ys = np.arange(lo[1] + spacing / 2, hi[1], spacing)
-        gx, gy = np.meshgrid(xs, ys)
-        cand = np.stack([gx.ravel(), gy.ravel()], axis=-1)
-        pts = cand[inside(cand, poly)]
+        pts = grid_points(poly, spacing)
         if 0.8 * count <= len(pts) <= 1.25 * count:
             break
         spacing *= math.sqrt(max(len(pts), 1) / count)
@@ -282,7 +275,7 @@ def random_pressure(outline: ArrayLike, com: ArrayLike, *, rng: np.random.Genera
     pts = np.empty((0, 2))
     while len(pts) < count:
         cand = rng.uniform(lo, hi, size=(4 * count, 2))
-        pts = np.vstack([pts, cand[inside(cand, poly)]])
+        pts = np.vstack([pts, cand[point_in_polygon(cand, poly)]])
     pts = pts[:count]
     pts, w = _fit_inside(pts, rng.dirichlet(np.ones(count)), poly, c)
     return _pressure(pts, w, "random")

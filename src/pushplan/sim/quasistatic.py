@@ -38,7 +38,7 @@ import numpy as np
 from .._serialize import SCHEMA_VERSION, from_dict, to_dict
 from ..errors import InputError
 from ..geometry import FloatArray, Pose
-from ._polygon import Edges, ccw, edges, nearest_on_boundary, signed_area
+from ..polygon import Edges, counter_clockwise, edges, nearest_on_boundary, signed_area
 from .pressure import DEFAULT_COUNT, part_size, uniform_pressure
 from .scene import PushOutcome, PushScene
 
@@ -217,7 +217,7 @@ class _Batch:
             if g is None:
                 poly = np.asarray(sc.outline, dtype=float)
                 flips.append(bool(signed_area(poly) < 0))
-                poly = ccw(poly)
+                poly = counter_clockwise(poly)
                 size = part_size(poly, sc.com)
                 # The contact geometry: the outline with its convex vertices rounded by a
                 # radius ρ (the outline offset inwards by ρ, and a finger of radius r + ρ), so

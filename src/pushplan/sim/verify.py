@@ -31,6 +31,7 @@ from ..planning import (
     distance_with_margin,
     plan_push,
 )
+from ..polygon import edge_distances
 from ..tool import Tool
 from .capture import DEFAULT_RESOLUTION, ORIENTATION_TOLERANCE, CaptureCache
 from .montecarlo import simulate_parallel
@@ -82,8 +83,6 @@ def final_configuration(plan: PushPlan, part: Part, final_pose: np.ndarray,
                         travelled: float) -> str:
     """Where a push ended, in words: which corner lies between the fingers, or which facet
     lies flat against both, read from the fingers' nearest edges at the end."""
-    from ._convex import edge_distances
-
     fingers = plan.fingers_world(travelled)
     body = Pose(float(final_pose[0]), float(final_pose[1]), float(final_pose[2]))
     local = body.inverse_apply(fingers)
@@ -91,7 +90,7 @@ def final_configuration(plan: PushPlan, part: Part, final_pose: np.ndarray,
     size = part.radius()
     near = []
     for f in local:
-        d = edge_distances(outline, f)
+        d = edge_distances(f, outline)
         k = int(np.argmin(d))
         near.append(k if d[k] <= plan.finger_radius + 1e-3 * size else -1)
     n_edge, m_edge = near
