@@ -200,6 +200,7 @@ def decomposition(shapes: dict[str, FloatArray], quick: bool) -> None:
 
 def build(shapes: dict[str, FloatArray], quick: bool) -> None:
     from pushplan.errors import MissingExtraError
+    from pushplan.sim import _mujoco_model as model
     from pushplan.sim import mujoco as adapter
     from pushplan.sim.scene import PushScene
 
@@ -221,13 +222,13 @@ def build(shapes: dict[str, FloatArray], quick: bool) -> None:
         if quick and name.startswith("star"):
             old, ratio = "skipped", ""
         else:
-            saved = adapter.convex_pieces
-            adapter.convex_pieces = old_convex_pieces  # type: ignore[assignment]
+            saved = model.convex_pieces
+            model.convex_pieces = old_convex_pieces  # type: ignore[assignment]
             try:
                 t_old = best_of(lambda scene=scene: adapter.build_push(scene), seconds=0.0,
                                 at_most=1)
             finally:
-                adapter.convex_pieces = saved  # type: ignore[assignment]
+                model.convex_pieces = saved  # type: ignore[assignment]
             old, ratio = f"{t_old * 1e3:.0f} ms", f"{t_old / t_new:.0f}×"
         print(f"{name:<22}{len(p):>9}{t_new * 1e3:>8.0f} ms{old:>12}{ratio:>14}")
 
