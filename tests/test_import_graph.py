@@ -26,7 +26,7 @@ LAYERS: dict[int, tuple[str, ...]] = {
     3: ("planning", "capture_set", "plan_io"),
     4: ("path",),
     5: ("sim", "sim.*"),
-    6: ("plotting", "report", "figures", "explore", "design", "sweep"),
+    6: ("plotting", "plotting.*", "report", "figures", "explore", "design", "sweep"),
     7: ("cli", "cli.*", "__main__", ""),
 }
 

@@ -26,8 +26,8 @@ WRITERS = {"open": "", "write_text": None, "write_bytes": None, "savefig": None,
 #: The only places allowed to: the temporary file and its rename, and the writers handed to
 #: write_with (module, enclosing function).
 # figure_png saves into an in-memory buffer (images embedded in the report), not a file.
-ALLOWED = {("output.py", "write_with"), ("output.py", "_write"), ("plotting.py", "_w"),
-           ("plotting.py", "figure_png")}
+ALLOWED = {("output.py", "write_with"), ("output.py", "_write"), ("plotting/_common.py", "_w"),
+           ("plotting/_common.py", "figure_png"), ("plotting/pushes.py", "_w")}
 ANALYZE = ["analyze", "--alpha-deg", "90", "--com", "39.6,30.2", "--finger-n=-28.5,-2.5",
            "--finger-m=29.4,-2.5"]
 
@@ -67,12 +67,13 @@ def test_every_write_goes_through_pushplan_output():
         innermost.setdefault(key, set()).add(func)
     places = set()
     for (module, _line), funcs in innermost.items():
-        allowed = {f for f in funcs if (Path(module).name, f) in ALLOWED}
+        allowed = {f for f in funcs if (Path(module).as_posix(), f) in ALLOWED}
         places.add((module, min(allowed) if allowed else sorted(funcs)[0]))
-    assert {(Path(m).name, f) for m, f in places} <= ALLOWED, places
-    # ... and the plotting writer is only ever handed to write_with.
-    text = (SRC / "plotting.py").read_text(encoding="utf-8")
-    assert "write_with(path, _w" in text
+    assert {(Path(m).as_posix(), f) for m, f in places} <= ALLOWED, places
+    # ... and the plotting writers are only ever handed to write_with.
+    for module in ("_common.py", "pushes.py"):
+        text = (SRC / "plotting" / module).read_text(encoding="utf-8")
+        assert "write_with(path, _w" in text
 
 
 def _listing(folder: Path) -> dict[str, bytes]:
