@@ -24,6 +24,14 @@ T = TypeVar("T")
 
 
 def _plain(value: Any) -> Any:
+    kind = type(value)
+    if kind is str or kind is int or kind is bool or value is None:
+        return value  # the common leaves first (a plan of a fine outline has 10^5)
+    if kind is float:
+        if math.isfinite(value):
+            return value
+        # JSON has neither: NaN ("no value") becomes null, ±inf the strings "inf"/"-inf".
+        return None if math.isnan(value) else ("inf" if value > 0 else "-inf")
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         return to_dict(value)
     if isinstance(value, enum.Enum):
@@ -42,13 +50,18 @@ def _plain(value: Any) -> Any:
 
 def to_dict(obj: Any) -> dict[str, Any]:
     """A dataclass as a dict of JSON types, with its ``schema_version``."""
-    out: dict[str, Any] = {}
-    for f in dataclasses.fields(obj):
-        if f.name.startswith("_"):
-            continue
-        out[f.name] = _plain(getattr(obj, f.name))
+    names = _FIELD_NAMES.get(type(obj))
+    if names is None:
+        names = _FIELD_NAMES[type(obj)] = tuple(
+            f.name for f in dataclasses.fields(obj) if not f.name.startswith("_"))
+    out = {name: _plain(getattr(obj, name)) for name in names}
     out.setdefault("schema_version", SCHEMA_VERSION)
     return out
+
+
+#: The public field names of each dataclass written so far (a plan of a fine outline
+#: writes thousands of corner rankings).
+_FIELD_NAMES: dict[type, tuple[str, ...]] = {}
 
 
 def _build(tp: Any, value: Any, where: str) -> Any:

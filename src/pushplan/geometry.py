@@ -6,6 +6,7 @@ function broadcasts like a numpy ufunc. Angles are radians, counter-clockwise po
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -94,7 +95,7 @@ def check_finite(name: str, value: Any) -> float:
         x = float(value)
     except (TypeError, ValueError):
         raise InputError(name, value, "a number") from None
-    if not np.isfinite(x):
+    if not math.isfinite(x):
         raise InputError(name, value, "a finite number")
     return x
 
@@ -104,6 +105,11 @@ def check_point(name: str, value: Any) -> tuple[float, float]:
 
     Coordinates must not exceed :data:`MAX_COORDINATE` in magnitude.
     """
+    if type(value) is tuple and len(value) == 2 and all(type(v) is float for v in value):
+        # The common case (a pair made by pushplan itself), without an array.
+        x, y = value
+        if math.isfinite(x) and math.isfinite(y) and max(abs(x), abs(y)) <= MAX_COORDINATE:
+            return (x, y)
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -214,16 +220,27 @@ def first_hits(outlines: ArrayLike, xs: ArrayLike) -> tuple[NDArray[np.int64], F
     """
     a = np.asarray(outlines, dtype=float)
     b = np.roll(a, -1, axis=1)
-    x = np.asarray(xs, dtype=float)[None, :, None]
-    ax_, bx_ = a[:, None, :, 0], b[:, None, :, 0]
-    ay_, by_ = a[:, None, :, 1], b[:, None, :, 1]
-    cross = (np.minimum(ax_, bx_) <= x) & (x <= np.maximum(ax_, bx_)) & (ax_ != bx_)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (x - ax_) / (bx_ - ax_)
-    y = np.where(cross, ay_ + t * (by_ - ay_), np.inf)
-    edge = np.argmin(y, axis=-1)
-    ymin = np.min(y, axis=-1)
-    return np.asarray(np.where(np.isfinite(ymin), edge, -1)), np.asarray(ymin)
+    x = np.asarray(xs, dtype=float)
+    ax_, bx_ = a[:, :, 0], b[:, :, 0]
+    lo, hi = np.minimum(ax_, bx_)[:, None, :], np.maximum(ax_, bx_)[:, None, :]
+    # Only the edges a ray crosses are intersected (a fine outline has thousands of edges,
+    # a ray crosses a few).
+    s, f, k = np.nonzero((lo <= x[None, :, None]) & (x[None, :, None] <= hi)
+                         & (ax_ != bx_)[:, None, :])
+    xa, xb = ax_[s, k], bx_[s, k]
+    t = (x[f] - xa) / (xb - xa)
+    y = a[s, k, 1] + t * (b[s, k, 1] - a[s, k, 1])
+    shape = (a.shape[0], x.shape[0])
+    edge = np.full(shape, -1, dtype=np.int64)
+    ymin = np.full(shape, np.inf)
+    # The lowest hit per ray; among equal heights the first edge (as argmin would).
+    order = np.lexsort((k, y, f, s))
+    s, f, k, y = s[order], f[order], k[order], y[order]
+    first = np.ones(len(s), dtype=bool)
+    first[1:] = (s[1:] != s[:-1]) | (f[1:] != f[:-1])
+    edge[s[first], f[first]] = k[first]
+    ymin[s[first], f[first]] = y[first]
+    return edge, ymin
 
 
 def box_samples(pose: Pose, unc: tuple[float, float, float], num: int = 21) -> FloatArray:

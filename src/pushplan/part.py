@@ -22,15 +22,32 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from .corner import Corner
 from .errors import InputError
-from .geometry import FloatArray, Pose, check_coordinates, check_finite, check_point, cross2
-from .polygon import centroid, outline_distance, point_in_polygon, self_intersection, signed_area
+from .geometry import (
+    FloatArray,
+    Pose,
+    check_coordinates,
+    check_finite,
+    check_point,
+    cross2,
+    rotate,
+)
+from .polygon import (
+    centroid,
+    convex_hull,
+    hull_width,
+    outline_distance,
+    point_in_polygon,
+    self_intersection,
+    signed_area,
+)
 
 __all__ = ["Part", "PartCorner", "MassElement", "effective_offset", "MAX_VERTICES", "MASS_UNITS"]
 
@@ -235,7 +252,7 @@ class PartCorner:
         """The corner for point fingers (r = 0): (α, (η_T, ξ_T)) in P."""
         return Corner(self.alpha, self.com_p)
 
-    @property
+    @cached_property
     def corner(self) -> Corner:
         """The effective corner (α, (η', ξ')) a point finger at the finger's centre sees."""
         dx, dy = effective_offset(self.alpha, self.finger_radius)
@@ -394,10 +411,13 @@ class Part:
         """The part's mass in kilograms (NaN when unknown)."""
         return self.mass * MASS_UNITS[self.mass_unit]
 
-    @property
+    @cached_property
     def vertices(self) -> FloatArray:
-        """The outline, shape (n, 2), counter-clockwise."""
-        return np.asarray(self.outline, dtype=float)
+        """The outline, shape (n, 2), counter-clockwise (read-only; made once: every corner
+        of a fine outline reads it)."""
+        v = np.array(self.outline, dtype=float)
+        v.flags.writeable = False
+        return v
 
     @property
     def area(self) -> float:
@@ -417,7 +437,7 @@ class Part:
         if r < 0:
             raise InputError("finger_radius", finger_radius, "a radius >= 0")
         ang = self.interior_angles()
-        return tuple(self._corner(i, r, ang) for i in range(len(ang)) if ang[i] < np.pi)
+        return self._corners(np.flatnonzero(ang < np.pi), r, ang)
 
     def corner(self, index: int, finger_radius: float = 0.0, *,
                source: bool = True) -> PartCorner:
@@ -460,27 +480,42 @@ class Part:
         return self._corner(index, r, ang)
 
     def _corner(self, i: int, r: float, ang: FloatArray) -> PartCorner:
+        return self._corners(np.array([i]), r, ang)[0]
+
+    def _corners(self, idx: NDArray[np.intp], r: float, ang: FloatArray,
+                 ) -> tuple[PartCorner, ...]:
+        """The corners at the outline positions ``idx``, their frames computed at once (a
+        fine outline has thousands)."""
         p = self.vertices
         n = len(p)
-        c = p[i]
-        jm, jn = (i + 1) % n, (i - 1) % n
+        jm, jn = (idx + 1) % n, (idx - 1) % n
+        c = p[idx]
         em, en = p[jm] - c, p[jn] - c
-        frame = Pose(float(c[0]), float(c[1]), math.atan2(float(em[1]), float(em[0])))
-        t = frame.inverse_apply(self.com)
-        return PartCorner(
-            index=i, source_index=self.source_index[i], vertex=(float(c[0]), float(c[1])),
-            alpha=float(ang[i]), m_neighbour=jm, n_neighbour=jn,
-            length_m=float(np.hypot(*em)), length_n=float(np.hypot(*en)), frame=frame,
-            com_p=(float(t[0]), float(t[1])), far_angle_m=float(ang[jm]),
-            far_angle_n=float(ang[jn]), finger_radius=r,
-        )
+        phi = np.arctan2(em[:, 1], em[:, 0])
+        t = rotate(np.asarray(self.com) - c, -phi)  # the CoM in each frame P
+        lm, ln = np.hypot(em[:, 0], em[:, 1]), np.hypot(en[:, 0], en[:, 1])
+        return tuple(
+            PartCorner(
+                index=i, source_index=self.source_index[i], vertex=(cx, cy), alpha=a,
+                m_neighbour=m_, n_neighbour=n_, length_m=l_m, length_n=l_n,
+                frame=Pose(cx, cy, f), com_p=(tx, ty), far_angle_m=a_m, far_angle_n=a_n,
+                finger_radius=r)
+            for i, cx, cy, a, m_, n_, l_m, l_n, f, tx, ty, a_m, a_n in zip(
+                idx.tolist(), c[:, 0].tolist(), c[:, 1].tolist(), ang[idx].tolist(),
+                jm.tolist(), jn.tolist(), lm.tolist(), ln.tolist(), phi.tolist(),
+                t[:, 0].tolist(), t[:, 1].tolist(), ang[jm].tolist(), ang[jn].tolist(),
+                strict=True))
 
     def width(self, direction: ArrayLike) -> FloatArray:
         """The part's extent along the unit vectors at the B angles ``direction``, shape (...)."""
-        a = np.asarray(direction, dtype=float)
-        proj = self.vertices[:, 0] * np.cos(a)[..., None] + \
-            self.vertices[:, 1] * np.sin(a)[..., None]
-        return np.asarray(proj.max(axis=-1) - proj.min(axis=-1))
+        return hull_width(self.hull, direction)
+
+    @cached_property
+    def hull(self) -> FloatArray:
+        """The outline's convex hull, counter-clockwise, shape (h, 2) (read-only)."""
+        h = convex_hull(self.vertices)
+        h.flags.writeable = False
+        return h
 
     def radius(self) -> float:
         """The largest distance from the centre of mass to the outline (ρ)."""

@@ -557,7 +557,7 @@ class _Candidate:
     __slots__ = ("pc", "rot", "s3", "status", "scale", "margin", "margin_theta", "psi",
                  "shift", "region", "tier", "tier_scales", "analytic", "cset")
 
-    def __init__(self, pc: PartCorner, rot: ToolRotationResult, s3: Stage3Result | None,
+    def __init__(self, pc: PartCorner, rot: ToolRotationResult | None, s3: Stage3Result | None,
                  status: str, scale: float = 0.0, margin: float = -math.inf,
                  margin_theta: float = -math.inf, psi: float = math.nan,
                  shift: float = math.nan, region: Any = None) -> None:
@@ -850,10 +850,20 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
     if not usable:
         raise InputError("corner", outside, "a convex corner with the centre of mass inside "
                          "its wedge")
-    rots = best_tool_rotations([pc.corner for pc in usable], base)
+    # Fingers |M − N| apart cannot both rest on facets whose reaches sum to less (the
+    # triangle inequality, at every γ): such a corner is "facet-too-short" without the
+    # tool-rotation search, which fine outlines (flattened arcs) would pay at every vertex.
+    spread = math.dist(base.n, base.m)
+    short = [pc.reach_n[1] + pc.reach_m[1] < spread / (1.0 + 1e-9) for pc in usable]
+    rotations = iter(best_tool_rotations([pc.corner for pc, s in zip(usable, short, strict=True)
+                                      if not s], base))
     rho = part.radius() + r
     cands: list[_Candidate] = []
-    for pc, rot in zip(usable, rots, strict=True):
+    for pc, too_short in zip(usable, short, strict=True):
+        if too_short:
+            cands.append(_Candidate(pc, None, None, "facet-too-short"))
+            continue
+        rot = next(rotations)
         if rot.status is RotationStatus.NONE or not rot.stage3.stable:
             st = rot.stage3.status.value if not rot.stage3.stable else "no-minimum"
             cands.append(_Candidate(pc, rot, None, st))
@@ -909,7 +919,8 @@ def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
                  reverse=True)
     ranking = tuple(
         CornerRank(c.pc.source_index, c.pc.alpha, CornerStatus(c.status), c.scale, c.margin,
-                   c.rot.gamma if c.s3 else math.nan, c.s3.theta_f if c.s3 else math.nan,
+                   c.rot.gamma if c.s3 and c.rot else math.nan,
+                   c.s3.theta_f if c.s3 else math.nan,
                    c.psi, info.guarantee if info else Guarantee.MAY_FAIL)
         for c, info in results) + tuple(
         CornerRank(pc.source_index, pc.alpha, CornerStatus.COM_OUTSIDE_WEDGE, 0.0, -math.inf,
@@ -1023,9 +1034,11 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
     """Start pose, approach check and guarantee of a candidate; its push distance and final
     pose when asked (``_Finished.fields``)."""
     assert c.region is not None and c.s3 is not None and c.analytic is not None
+    assert c.rot is not None
+    rot = c.rot
     pc, s3, reg = c.pc, c.s3, c.region
     psi = c.psi
-    tool = base.with_rotation(c.rot.gamma)
+    tool = base.with_rotation(rot.gamma)
     n, m = tool.n, tool.m
     r = tool.finger_radius
     u = np.array([math.sin(psi), -math.cos(psi)])  # x_G in W
@@ -1151,7 +1164,7 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
                     + np.array([pose.x, pose.y]) - g) @ u)
         tolerated = (unc[0] * c.scale, unc[1] * c.scale, unc[2] * c.scale)
         fields = {
-            "gamma": c.rot.gamma, "psi": psi, "tool_start": tool_start,
+            "gamma": rot.gamma, "psi": psi, "tool_start": tool_start,
             "finger_n": (float(n[0]), float(n[1])), "finger_m": (float(m[0]), float(m[1])),
             "finger_radius": r, "path_start": (float(g[0]), float(g[1])),
             "path_end": (float(end[0]), float(end[1])), "push_distance": distance,

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+from collections import Counter
 from pathlib import Path
 from typing import Any
 
@@ -22,11 +23,14 @@ from ._common import emit, fmt, parse_count, parse_number, parse_numbers
 
 __all__ = ["register", "run", "add_plan_arguments", "add_path_arguments", "plan_from_args",
            "path_options_from_args", "wiggle_from_args",
-           "exit_status", "START_CLEARANCE_MM"]
+           "exit_status", "START_CLEARANCE_MM", "SIM_SPEED_MM_S"]
 
 #: The fingers' start clearance behind the uncertainty set, mm (the library's default is
 #: relative to the part's size; the command line keeps its documented 5 mm).
 START_CLEARANCE_MM = 5.0
+#: The simulated pushes' tool speed, mm/s (the library's default is relative to the part's
+#: size; the command line keeps 10 mm/s, the path's default ``--speed-mm-s``).
+SIM_SPEED_MM_S = 10.0
 
 
 def add_plan_arguments(p: argparse.ArgumentParser) -> None:
@@ -115,8 +119,12 @@ def register(sub: Any) -> None:
     p.set_defaults(func=run)
 
 
-def _table(plan: PushPlan, orientation: str) -> str:
-    d = plan_to_json(plan)
+#: The corners the text report lists (best first); the rest are counted by status.
+CORNER_ROWS = 20
+
+
+def _table(plan: PushPlan, orientation: str, d: dict[str, Any]) -> str:
+    """The text report of ``plan`` from its JSON ``d`` (:func:`plan_to_json`)."""
     fp = d["final_pose"]
     tol = d["tolerated_uncertainty"]
     rows = [
@@ -145,11 +153,16 @@ def _table(plan: PushPlan, orientation: str) -> str:
     out = "".join(f"{k:<{w}}  {v}\n" for k, v in rows)
     out += "\ncorners (best first):\n"
     out += f"  {'corner':>6} {'alpha':>6} {'scale':>6} {'margin':>7} {'γ':>7}  status\n"
-    for c in d["corners"]:
-        out += (f"  {c['corner_index']:>6} {c['alpha_deg']:>6.1f} {c['scale']:>6.2f} "
-                f"{fmt(c['margin'] if c['margin'] is not None else math.nan, 2):>7} "
-                f"{fmt(c['gamma_deg'] if c['gamma_deg'] is not None else math.nan, 1):>7}  "
-                f"{c['status']}\n")
+    shown = d["corners"][:CORNER_ROWS]
+    out += "".join(
+        f"  {c['corner_index']:>6} {c['alpha_deg']:>6.1f} {c['scale']:>6.2f} "
+        f"{fmt(c['margin'] if c['margin'] is not None else math.nan, 2):>7} "
+        f"{fmt(c['gamma_deg'] if c['gamma_deg'] is not None else math.nan, 1):>7}  "
+        f"{c['status']}\n" for c in shown)
+    rest = Counter(c["status"] for c in d["corners"][CORNER_ROWS:])
+    if rest:  # a fine outline has thousands of corners; --json lists every one
+        out += (f"  … and {sum(rest.values()):,} more: "
+                + ", ".join(f"{k:,} {st}" for st, k in rest.most_common()) + "\n")
     for wmsg in plan.warnings:
         out += f"warning: {wmsg}\n"
     return out
@@ -319,13 +332,14 @@ def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any,
             if not getattr(args, "no_verify", False):
                 from ..sim.verify import verify_plan
 
-                plan = verify_plan(plan, spec.part)
+                plan = verify_plan(plan, spec.part, speed=SIM_SPEED_MM_S)
         else:
             from ..sim.capture import CaptureCache
             from ..sim.verify import plan_checked
 
             plan = plan_checked(spec.part, tool.tool, pose, unc, mu_contact=mu, target=target,
                                 corner=corner, clearance=START_CLEARANCE_MM,
+                                speed=SIM_SPEED_MM_S,
                                 resolution=(dx, math.radians(dth)),
                                 cache=CaptureCache(enabled=not getattr(args, "no_cache", False)),
                                 verify=not getattr(args, "no_verify", False),
@@ -362,6 +376,7 @@ def run(args: argparse.Namespace) -> int:
 
         plan, worst = simulated_push_distance(plan, spec.part, trials=trials,
                                               wiggle=wiggle_from_args(args),
+                                              speed=SIM_SPEED_MM_S,
                                               progress=False if args.json else None)
         extra = {"simulated_worst_mm": worst, "distance_trials": trials}
     data = plan_to_json(plan)
@@ -380,7 +395,7 @@ def run(args: argparse.Namespace) -> int:
         except InputError as exc:  # name the option the user gave
             option = _PATH_FIELDS.get(exc.field, exc.field)
             raise InputError(option, exc.value, exc.expected) from None
-    emit(args, data, _table(plan, fo.describe()))
+    emit(args, data, "" if args.json else _table(plan, fo.describe(), data))
     if robot is not None:
         from ..path import write_path
 
