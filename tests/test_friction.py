@@ -163,6 +163,23 @@ def test_fig11_plot(tmp_path: object) -> None:
     from pushplan.plotting import save_figure
 
     r = friction_ambiguity(ROW5, TOOL5, 0.3)
+    fig = r.plot()
+    # What Fig. 11 shows, read back from the drawing: at each finger a dashed contact normal
+    # perpendicular to its facet and two cone edges at ±atan(μ_c) from it (Coulomb).
+    ax = fig.axes[0]
+    th = r.interval[1]
+    segments = [ln for ln in ax.lines if len(ln.get_xdata()) == 2]
+    for p, facet in ((r.finger_m, th), (r.finger_n, th + r.alpha)):
+        mine = [ln for ln in segments
+                if np.allclose([ln.get_xdata()[0], ln.get_ydata()[0]], p, atol=1e-9)]
+        direction = {ln: math.atan2(ln.get_ydata()[1] - ln.get_ydata()[0],
+                                    ln.get_xdata()[1] - ln.get_xdata()[0]) for ln in mine}
+        normal = [a for ln, a in direction.items() if ln.get_linestyle() == "--"]
+        edges = sorted(a for ln, a in direction.items() if ln.get_linestyle() == "-")
+        assert len(normal) == 1 and len(edges) == 2
+        assert math.cos(normal[0] - facet) == pytest.approx(0.0, abs=1e-12)
+        off = sorted(math.remainder(a - normal[0], 2 * math.pi) for a in edges)
+        assert off == pytest.approx([-math.atan(0.3), math.atan(0.3)], abs=1e-12)
     out = tmp_path / "fig11.png"  # type: ignore[operator]
-    save_figure(r.plot(), out)
-    assert out.stat().st_size > 10_000
+    save_figure(fig, out)
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

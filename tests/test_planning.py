@@ -11,7 +11,6 @@ from pushplan.corner import Corner
 from pushplan.errors import InputError
 from pushplan.io import load_part_spec, load_tool
 from pushplan.mechanics.guarantee import Guarantee, guaranteed_class, inner_margin
-from pushplan.mechanics.symmetry import best_tool_rotation
 from pushplan.planning import PlanStatus, PushPlan, plan_push
 from pushplan.reference import TABLE_I, TABLE_I_FINGER_M, TABLE_I_FINGER_N
 from pushplan.tool import Tool
@@ -23,21 +22,34 @@ PARTS = sorted((EXAMPLES / "parts").glob("*.yaml"))
 
 
 def test_vectorised_gamma_roots_equal_scipy_brentq():
-    # The vectorised Illinois iteration against scipy's Brent root finder on the same d(γ).
+    # The vectorised Illinois iteration against scipy's Brent root finder on d(γ) of eq. (16),
+    # with the CoM heights at the domain ends from independent geometry (tests/_independent).
     from scipy.optimize import brentq
 
-    from pushplan.mechanics.symmetry import best_tool_rotations, signed_symmetry
+    from pushplan.mechanics.stage3 import orientation_domain
+    from pushplan.mechanics.symmetry import RotationStatus, best_tool_rotations
+    from tests._independent import independent_com_height
 
     corners = [Corner(math.radians(r.alpha_deg), (r.eta_mm, r.xi_mm)) for r in TABLE_I]
     for c, fast in zip(corners, best_tool_rotations(corners, TOOL), strict=True):
-        ref = best_tool_rotation(c, TOOL)
-        assert fast.status is ref.status
+        def d(x, c=c):
+            t = TOOL.with_rotation(x)
+            n, m = np.asarray(t.n), np.asarray(t.m)
+            lo, hi = (float(v) for v in orientation_domain(c.alpha, n, m))
+            h = independent_com_height(np.array([lo, hi]), c.alpha, np.asarray(c.com), n, m)
+            return float(h[1] - h[0])
+
         for root in fast.candidates:
-            def d(x, c=c):
-                return float(signed_symmetry(np.array([x]), c.alpha, c.com, TOOL.n,
-                                             TOOL.m)[0][0])
             exact = brentq(d, root - 1e-3, root + 1e-3, xtol=1e-14)
             assert root == pytest.approx(exact, abs=1e-10)
+        # A balanced γ is one of the roots (§II-B); an unbalanced one has none to choose.
+        if fast.status is RotationStatus.BALANCED:
+            assert min(abs(fast.gamma - r) for r in fast.candidates) < 1e-12
+            assert abs(d(fast.gamma)) < 1e-9
+        else:
+            assert fast.status is RotationStatus.UNBALANCED
+    assert sum(r.status is RotationStatus.BALANCED
+               for r in best_tool_rotations(corners, TOOL)) >= 6  # rows 1–6 (Table I)
 
 
 def _rot(a):

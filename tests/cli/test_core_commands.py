@@ -12,7 +12,7 @@ import pytest
 
 from pushplan.cli import main
 from pushplan.reference import TABLE_I
-from tests._independent import brute_force_minimum
+from tests._independent import brute_force_minimum, independent_com_height
 from tests.conftest import EXAMPLES
 
 ROW5 = ["--alpha-deg", "90", "--com", "39.6,30.2", "--finger-n=-28.5,-2.5",
@@ -93,12 +93,26 @@ def test_analyze_plot_writes_png(tmp_path):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_analyze_plot_of_a_failure_draws_figs_9_10(tmp_path):
+def test_analyze_plot_of_a_failure_draws_fig_9(tmp_path, capsys):
     png = tmp_path / "fig9.png"
     argv = ["analyze", "--alpha-deg", "90", "--com", "120,5", "--finger-n=-10,0",
             "--finger-m=10,0", "--plot", str(png), "--json"]
-    assert main(argv) == 0
-    assert png.stat().st_size > 1000
+    data = run_json(capsys, argv[:-1])
+    assert data["status"] == "no-minimum" and data["falls_at"] == "low"
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # The drawing's ᴳT_y(ϑ) (panel b) is the independent geometric model's, and rises over
+    # the whole domain: Fig. 9's failure, the part falls out at ϑ_l.
+    from pushplan import Corner, Tool, analyze_stage3
+    from pushplan.plotting import plot_stage3
+
+    r = analyze_stage3(Corner(math.pi / 2, (120.0, 5.0)), Tool((-10.0, 0.0), (10.0, 0.0)))
+    line = plot_stage3(r).axes[1].lines[0]
+    th = np.radians(np.asarray(line.get_xdata(), dtype=float))
+    y = np.asarray(line.get_ydata(), dtype=float)
+    ref = independent_com_height(th, math.pi / 2, np.array([120.0, 5.0]),
+                                 np.array([-10.0, 0.0]), np.array([10.0, 0.0]))
+    np.testing.assert_allclose(y, ref, atol=1e-9)
+    assert np.all(np.diff(y) > 0) and th[0] == pytest.approx(0.0, abs=1e-12)
 
 
 BAD = [

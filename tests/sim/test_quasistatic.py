@@ -231,9 +231,25 @@ def test_figures_13_14_and_animation(tmp_path: object) -> None:
           for t in (20.0, 44.0, 81.0)]
     s2 = [replace(s, wiggle=Wiggle(2.0, 1.0)) for s in s1]
     o1, o2 = simulate_pushes(s1), simulate_pushes(s2)
+    fig = plot_fig13_14((s1, o1), (s2, o2))
+    # The figures' point (§IV): with finger friction the three starts rest at different
+    # orientations (Fig. 13); wiggled, they end in one pose (Fig. 14). Read back from the
+    # drawing: the dashed start outlines differ in both panels; the solid end outlines are
+    # apart in the first and coincide in the second.
+    spread = []
+    for ax in fig.axes:
+        starts = [np.c_[ln.get_xdata(), ln.get_ydata()] for ln in ax.lines
+                  if ln.get_linestyle() == "--"]
+        ends = [np.c_[ln.get_xdata(), ln.get_ydata()] for ln in ax.lines
+                if ln.get_linestyle() == "-" and len(ln.get_xdata()) == len(starts[0])]
+        assert len(starts) == len(ends) == 3
+        assert min(np.abs(a - b).max() for a, b in ((starts[0], starts[1]),
+                                                    (starts[1], starts[2]))) > 5.0
+        spread.append(max(np.abs(e - ends[0]).max() for e in ends[1:]))
+    assert spread[0] > 5.0 and spread[1] < 0.5
     path = tmp_path / "fig13_14.png"  # type: ignore[operator]
-    save_figure(plot_fig13_14((s1, o1), (s2, o2)), path)
-    assert path.stat().st_size > 10_000
+    save_figure(fig, path)
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     gif = tmp_path / "push.gif"  # type: ignore[operator]
     animate_push(s1[0], o1[0], gif, frames=8)
     assert gif.read_bytes()[:6] in (b"GIF89a", b"GIF87a")
