@@ -590,6 +590,244 @@ def check_segments(waypoints: tuple[Waypoint, ...], radius: float,
     return tuple(out)
 
 
+class _PathOptions(NamedTuple):
+    """The options of :func:`robot_path` checked, the defaults filled in from the part's
+    size L (its largest extent)."""
+
+    size: float
+    speed: float
+    clearance: float
+    part_height: float
+    part_height_assumed: bool
+    push_height: float
+    approach_height: float
+    transit_height: float
+
+
+def _path_options(part: Part, wiggle: Wiggle | None, speed: float | None,
+                  clearance: float | None, part_height: float | None,
+                  push_height: float | None, approach_height: float | None,
+                  transit_height: float | None) -> _PathOptions:
+    """The push speed, the clearance and the heights of :func:`robot_path`, each checked in
+    turn (InputError naming the option); the support, the push, the approach and the
+    transit heights in order."""
+    size = float(np.max(np.ptp(part.vertices, axis=0)))
+    v_speed = SPEED_FRACTION * size if speed is None else check_finite("speed", speed)
+    if v_speed <= 0:
+        raise InputError("speed", speed, "a push speed > 0")
+    gap = 0.1 * size if clearance is None else check_finite("clearance", clearance)
+    if gap <= 0:
+        raise InputError("clearance", clearance, "a clearance > 0")
+    height_assumed = part_height is None
+    h_part = PART_HEIGHT_FRACTION * size if part_height is None else \
+        check_finite("part_height", part_height)
+    if h_part <= 0:
+        raise InputError("part_height", part_height, "the part's height above the support > 0")
+    amp = 0.0 if wiggle is None else wiggle.amplitude
+    h_push = amp if push_height is None else check_finite("push_height", push_height)
+    if h_push < amp:
+        raise InputError("push_height", push_height,
+                         f"a height >= the wiggle's amplitude {amp:g} (the fingers must not "
+                         "go below the support)")
+    if h_push >= h_part:
+        raise InputError("push_height", h_push, f"a height below the part's height {h_part:g}")
+    h_approach = h_part + gap if approach_height is None else \
+        check_finite("approach_height", approach_height)
+    h_transit = h_part + 2 * gap if transit_height is None else \
+        check_finite("transit_height", transit_height)
+    if h_transit < h_part + gap * (1 - 1e-9):
+        raise InputError("transit_height", h_transit,
+                         f"a height >= the part's height + the clearance ({h_part + gap:g}): "
+                         "the tool turns at the transit height")
+    if not h_push <= h_approach <= h_transit:
+        raise InputError("approach_height", h_approach,
+                         f"a height between the push height {h_push:g} and the transit "
+                         f"height {h_transit:g}")
+    return _PathOptions(size, v_speed, gap, h_part, height_assumed, h_push, h_approach,
+                        h_transit)
+
+
+def _earliest_contact(plan: PushPlan, outline: FloatArray,
+                      samples: int) -> tuple[float, FloatArray]:
+    """The least tool travel at which a finger may meet the part over the plan's uncertainty
+    set (``samples`` orientations), and the sampled outlines in the world, shape
+    (k, n, 2)."""
+    poses = box_samples(plan.pose, plan.uncertainty, num=samples)
+    worlds = rotate(outline[None, :, :], poses[:, None, 2]) + poses[:, None, :2]
+    hits = sweep_contact(worlds, plan.fingers_world(0.0), plan.finger_radius, unit(plan.psi))
+    earliest = float(np.min(hits.travel))
+    if not math.isfinite(earliest):
+        raise InputError("plan", plan.part_name, "a plan whose fingers meet the part")
+    return earliest, worlds
+
+
+def _clear_back(plan: PushPlan, travel: float, obstacles: FloatArray, gap: float,
+                back: float) -> float:
+    """The tool travel ``travel`` or less, in steps of ``back``, where the fingers are at
+    least ``gap`` from the outlines ``obstacles`` in the plane (a finger may pass beside the
+    part), so the tool comes down or lifts off clear of it."""
+    r = plan.finger_radius
+    s = travel
+    for _ in range(10_000):
+        d = _outline_distance(plan.fingers_world(s), obstacles) - r
+        if float(np.min(d)) >= gap:
+            return s
+        s -= back
+    raise InputError("clearance", gap, "a clearance the fingers can reach behind the part")
+
+
+class _FirstContact(NamedTuple):
+    """Where the push first meets the part at the nominal pose."""
+
+    finger: str  # "N" or "M"
+    travel: float
+    edge: tuple[int, int]  # the file's vertex indices; (-1, -1) at a vertex
+    on_edge: bool
+    point: tuple[float, float]
+
+
+def _first_contact(plan: PushPlan, outline: FloatArray, src: tuple[int, ...]) -> _FirstContact:
+    """The finger that first meets the part at the plan's nominal pose, the travel, the
+    outline's edge (as in the file) and the point of contact."""
+    nominal = plan.pose.apply(outline)
+    hit = sweep_contact(nominal, plan.fingers_world(0.0), plan.finger_radius, unit(plan.psi))
+    k = int(np.argmin(hit.travel))
+    edge = int(hit.edge[k])
+    first_edge = (src[edge], src[(edge + 1) % len(outline)]) if edge >= 0 else (-1, -1)
+    return _FirstContact("NM"[k], float(hit.travel[k]), first_edge, edge >= 0,
+                         _pt(hit.point[k]))
+
+
+def _push_warnings(plan: PushPlan, wiggle: Wiggle | None, opts: _PathOptions,
+                   first: _FirstContact, m_facet: tuple[int, int],
+                   n_facet: tuple[int, int]) -> list[str]:
+    """The path's warnings about the push: a wiggle the plan was not checked with, an
+    assumed part height, a first contact off the finger's facet."""
+    warnings: list[str] = []
+    if wiggle is not None and (plan.verified is None or plan.verified.wiggle is None):
+        warnings.append("the push distance and the plan's check are for pushes without "
+                        "wiggling; `pushplan simulate --wiggle` or `--simulate-distance` "
+                        "with the wiggle options checks wiggled ones")
+    if opts.part_height_assumed:
+        warnings.append(f"the part's height was not given: {opts.part_height:g} assumed "
+                        f"({PART_HEIGHT_FRACTION:g} of its size; --part-height-mm)")
+    own = m_facet if first.finger == "M" else n_facet
+    if set(first.edge) != set(own):
+        warnings.append(f"at the nominal pose finger {first.finger} first meets the outline "
+                        f"at {'edge ' + str(first.edge) if first.on_edge else 'a vertex'}, "
+                        f"not its facet {own}")
+    return warnings
+
+
+def _finger_height(t: float, push_height: float, wiggle: Wiggle | None) -> float:
+    """The finger tips' height at time ``t`` of the push (§II-C: wiggled if ``wiggle``)."""
+    if wiggle is None:
+        return push_height
+    return float(push_height
+                 + wiggle.amplitude * math.sin(2 * math.pi * wiggle.frequency * t))
+
+
+def _push_pose(plan: PushPlan, travel: float) -> Pose:
+    """The tool's pose in the world after ``travel`` along the push."""
+    g = np.asarray(plan.path_start, dtype=float) + travel * unit(plan.psi)
+    return Pose(float(g[0]), float(g[1]), plan.psi - math.pi / 2 + plan.gamma)
+
+
+def _waypoint(name: str, tool: Pose, z: float, base: FloatArray, travel: float = math.nan,
+              t: float = math.nan, fingers: FloatArray | None = None) -> Waypoint:
+    """A waypoint of the tool at ``tool`` and height ``z``; the fingers are ``base`` (N, M
+    in G at γ = 0) moved by the tool unless given."""
+    f = tool.apply(base) if fingers is None else fingers
+    return Waypoint(name, float(travel), float(t), float(z), tool, _pt(f[0]), _pt(f[1]))
+
+
+def _push_waypoints(plan: PushPlan, base: FloatArray, stops: list[tuple[str, float]],
+                    times: list[float], opts: _PathOptions,
+                    wiggle: Wiggle | None) -> list[Waypoint]:
+    """Down at the approach from the transit height, then along the push: the approach,
+    the first contact, the end of the push and the retreat (``stops``, at ``times``)."""
+    start = _push_pose(plan, stops[0][1])
+    wps = [_waypoint("transit-start", start, opts.transit_height, base),
+           _waypoint("above-approach", start, opts.approach_height, base)]
+    for (name, s), t in zip(stops, times, strict=True):
+        z = _finger_height(t, opts.push_height, wiggle) \
+            if name in ("first-contact", "end-of-push") else opts.push_height
+        wps.append(_waypoint(name, _push_pose(plan, s), z, base, s, t))
+    return wps
+
+
+def _open_fingers(grasp: Grasp, opened: FloatArray, final_outline: FloatArray, r: float,
+                  gap: float, back: float) -> FloatArray:
+    """The open fingers (``opened``, N and M) further out along the grasp line, in steps of
+    ``back``, until they come down ``gap`` from the part in the plane as well."""
+    closed_f = np.array([grasp.finger_n, grasp.finger_m])
+    outward = (opened - closed_f) / np.hypot(*(opened - closed_f).T)[:, None]
+    for _ in range(10_000):
+        # Relative slack: where the first opening lies exactly `gap` out, rounding must not
+        # decide whether one more step is taken (the path then scales with the part).
+        if float(np.min(_outline_distance(opened, final_outline))) - r >= gap * (1 - 1e-9):
+            return opened
+        opened = opened + back * outward
+    raise InputError("clearance", gap, "a clearance the open fingers can keep at the grasp")
+
+
+def _grasp_pose(grasp: Grasp, base: FloatArray, fn: ArrayLike, fm: ArrayLike) -> Pose:
+    """The tool's pose that puts the fingers ``base`` (N, M in G at γ = 0) on the grasp
+    line with their midpoint at that of ``fn`` and ``fm``."""
+    base_n, base_m = base
+    base_axis = math.atan2(float(base_m[1] - base_n[1]), float(base_m[0] - base_n[0]))
+    mid0 = 0.5 * (base_n + base_m)
+    th = grasp.axis - base_axis
+    mid = 0.5 * (np.asarray(fn) + np.asarray(fm))
+    org = mid - rotate(mid0, th)
+    return Pose(float(org[0]), float(org[1]), th)
+
+
+def _grasp_waypoints(plan: PushPlan, part: Part, final_outline: FloatArray, retreat: Pose,
+                     base: FloatArray, opts: _PathOptions,
+                     back: float) -> tuple[Grasp, list[Waypoint]]:
+    """The grasp at the predicted final pose (:func:`choose_grasp`) and the moves to it
+    from the retreat: lift, over the open fingers at the transit height, down, close."""
+    r = plan.finger_radius
+    gap = opts.clearance
+    com = plan.final_pose.apply(np.asarray(part.com))
+    grasp, open_n, open_m = choose_grasp(final_outline[0], com, r, clearance=gap,
+                                         source_index=part.source_index)
+    opened = _open_fingers(grasp, np.array([open_n, open_m]), final_outline, r, gap, back)
+    open_pose = _grasp_pose(grasp, base, _pt(opened[0]), _pt(opened[1]))
+    closed = _grasp_pose(grasp, base, grasp.finger_n, grasp.finger_m)
+    return grasp, [
+        _waypoint("lift", retreat, opts.transit_height, base),
+        _waypoint("above-pre-grasp", open_pose, opts.transit_height, base, fingers=opened),
+        _waypoint("pre-grasp", open_pose, opts.push_height, base, fingers=opened),
+        Waypoint("grasp", math.nan, math.nan, opts.push_height, closed, grasp.finger_n,
+                 grasp.finger_m)]
+
+
+def _raise_unclear(segments: tuple[SegmentCheck, ...], gap: float) -> None:
+    """InputError for the first segment that comes within the clearance of the part."""
+    for seg in segments:
+        if not seg.clear:
+            raise InputError("clearance", gap,
+                             f"a path whose {seg.start} -> {seg.end} segment keeps the "
+                             f"fingers that far from the part (they come within "
+                             f"{seg.horizontal:.3g} of its {seg.obstacle} at height "
+                             f"{seg.lowest:.3g})")
+
+
+def _wiggle_profile(wiggle: Wiggle | None, duration: float, s_approach: float,
+                    speed: float, push_height: float) -> tuple[tuple[float, float, float], ...]:
+    """(time, travel, finger height) sampled over the push from the approach, enough
+    samples a wiggle period; empty without a wiggle."""
+    if wiggle is None:
+        return ()
+    count = int(min(_MAX_SAMPLES, max(2, math.ceil(duration * wiggle.frequency
+                                                   * _SAMPLES_PER_PERIOD) + 1)))
+    return tuple((float(t), float(s_approach + speed * t),
+                  _finger_height(float(t), push_height, wiggle))
+                 for t in np.linspace(0.0, duration, count))
+
+
 def robot_path(plan: PushPlan, part: Part, *, speed: float | None = None,
                wiggle: Wiggle | None = None, clearance: float | None = None,
                part_height: float | None = None, push_height: float | None = None,
@@ -661,193 +899,57 @@ def robot_path(plan: PushPlan, part: Part, *, speed: float | None = None,
     >>> min(w.z for w in path.waypoints) >= 0.0
     True
     """
-    size = float(np.max(np.ptp(part.vertices, axis=0)))
-    v_speed = SPEED_FRACTION * size if speed is None else check_finite("speed", speed)
-    if v_speed <= 0:
-        raise InputError("speed", speed, "a push speed > 0")
-    gap = 0.1 * size if clearance is None else check_finite("clearance", clearance)
-    if gap <= 0:
-        raise InputError("clearance", clearance, "a clearance > 0")
-    height_assumed = part_height is None
-    h_part = PART_HEIGHT_FRACTION * size if part_height is None else \
-        check_finite("part_height", part_height)
-    if h_part <= 0:
-        raise InputError("part_height", part_height, "the part's height above the support > 0")
-    amp = 0.0 if wiggle is None else wiggle.amplitude
-    h_push = amp if push_height is None else check_finite("push_height", push_height)
-    if h_push < amp:
-        raise InputError("push_height", push_height,
-                         f"a height >= the wiggle's amplitude {amp:g} (the fingers must not "
-                         "go below the support)")
-    if h_push >= h_part:
-        raise InputError("push_height", h_push, f"a height below the part's height {h_part:g}")
-    h_approach = h_part + gap if approach_height is None else \
-        check_finite("approach_height", approach_height)
-    h_transit = h_part + 2 * gap if transit_height is None else \
-        check_finite("transit_height", transit_height)
-    if h_transit < h_part + gap * (1 - 1e-9):
-        raise InputError("transit_height", h_transit,
-                         f"a height >= the part's height + the clearance ({h_part + gap:g}): "
-                         "the tool turns at the transit height")
-    if not h_push <= h_approach <= h_transit:
-        raise InputError("approach_height", h_approach,
-                         f"a height between the push height {h_push:g} and the transit "
-                         f"height {h_transit:g}")
+    opts = _path_options(part, wiggle, speed, clearance, part_height, push_height,
+                         approach_height, transit_height)
+    gap = opts.clearance
     distance = plan.push_distance
     if not math.isfinite(distance):
         raise InputError("plan.push_distance", distance, "a finite push distance")
     r = plan.finger_radius
-    psi = plan.psi
-    v = unit(psi)  # y_G in W
-    g0 = np.asarray(plan.path_start, dtype=float)
     gamma = plan.gamma
-    base_n = rotate(plan.finger_n, -gamma)
-    base_m = rotate(plan.finger_m, -gamma)
-    base = np.array([base_n, base_m])
+    base = np.array([rotate(plan.finger_n, -gamma), rotate(plan.finger_m, -gamma)])
     outline = part.vertices
     src = part.source_index
-    nv = len(outline)
     pc = part.corner(plan.corner_index, r)
     m_facet = (src[pc.index], src[pc.m_neighbour])
     n_facet = (src[pc.index], src[pc.n_neighbour])
-
-    def fingers(travel: float) -> FloatArray:
-        return plan.fingers_world(travel)
-
-    # The earliest possible contact over the uncertainty set.
-    poses = box_samples(plan.pose, plan.uncertainty, num=samples)
-    f0 = fingers(0.0)
-    worlds = rotate(outline[None, :, :], poses[:, None, 2]) + poses[:, None, :2]
-    earliest = float(np.min(sweep_contact(worlds, f0, r, v).travel))
-    if not math.isfinite(earliest):
-        raise InputError("plan", plan.part_name, "a plan whose fingers meet the part")
+    earliest, worlds = _earliest_contact(plan, outline, samples)
     final_outline = plan.final_pose.apply(outline)[None]
     # The approach and the retreat: `clearance` of travel, and further back along the push
-    # until the fingers are `clearance` from the part in the plane as well (a finger may
-    # pass beside the part), so the tool comes down and lifts off clear of it.
+    # until the fingers are `clearance` from the part in the plane as well.
     back = gap / 8
-
-    def clear_back(s: float, sign: float, obstacles: FloatArray) -> float:
-        for _ in range(10_000):
-            d = _outline_distance(fingers(s), obstacles) - r
-            if float(np.min(d)) >= gap:
-                return s
-            s += sign * back
-        raise InputError("clearance", gap, "a clearance the fingers can reach behind the part")
-
-    s_approach = clear_back(earliest - gap, -1.0, worlds)
-    s_retreat = clear_back(distance - gap, -1.0, final_outline)
-    # The first contact at the nominal pose.
-    nominal = plan.pose.apply(outline)
-    hit = sweep_contact(nominal, f0, r, v)
-    k = int(np.argmin(hit.travel))
-    first_finger = "NM"[k]
-    s_first = float(hit.travel[k])
-    edge = int(hit.edge[k])
-    first_edge = (src[edge], src[(edge + 1) % nv]) if edge >= 0 else (-1, -1)
-    warnings: list[str] = []
-    if wiggle is not None and (plan.verified is None or plan.verified.wiggle is None):
-        warnings.append("the push distance and the plan's check are for pushes without "
-                        "wiggling; `pushplan simulate --wiggle` or `--simulate-distance` "
-                        "with the wiggle options checks wiggled ones")
-    if height_assumed:
-        warnings.append(f"the part's height was not given: {h_part:g} assumed "
-                        f"({PART_HEIGHT_FRACTION:g} of its size; --part-height-mm)")
-    own = m_facet if first_finger == "M" else n_facet
-    if set(first_edge) != set(own):
-        warnings.append(f"at the nominal pose finger {first_finger} first meets the outline "
-                        f"at {'edge ' + str(first_edge) if edge >= 0 else 'a vertex'}, not "
-                        f"its facet {own}")
-    stops = [("approach", s_approach), ("first-contact", s_first), ("end-of-push", distance),
-             ("retreat", s_retreat)]
+    s_approach = _clear_back(plan, earliest - gap, worlds, gap, back)
+    s_retreat = _clear_back(plan, distance - gap, final_outline, gap, back)
+    first = _first_contact(plan, outline, src)
+    warnings = _push_warnings(plan, wiggle, opts, first, m_facet, n_facet)
+    stops = [("approach", s_approach), ("first-contact", first.travel),
+             ("end-of-push", distance), ("retreat", s_retreat)]
     # Times: at the push speed from the approach; the retreat follows the end.
-    times = [(s - s_approach) / v_speed for _, s in stops[:3]]
-    times.append(times[2] + (distance - s_retreat) / v_speed)
-
-    def height(t: float) -> float:
-        if wiggle is None:
-            return h_push
-        return float(h_push + wiggle.amplitude * math.sin(2 * math.pi * wiggle.frequency * t))
-
-    def push_pose(travel: float) -> Pose:
-        g = g0 + travel * v
-        return Pose(float(g[0]), float(g[1]), psi - math.pi / 2 + gamma)
-
-    def at(name: str, tool: Pose, z: float, travel: float = math.nan, t: float = math.nan,
-           fingers: FloatArray | None = None) -> Waypoint:
-        f = tool.apply(base) if fingers is None else fingers
-        return Waypoint(name, float(travel), float(t), float(z), tool, _pt(f[0]), _pt(f[1]))
-
-    start = push_pose(s_approach)
-    wps: list[Waypoint] = [at("transit-start", start, h_transit),
-                           at("above-approach", start, h_approach)]
-    for (name, s), t in zip(stops, times, strict=True):
-        z = height(t) if name in ("first-contact", "end-of-push") else h_push
-        wps.append(at(name, push_pose(s), z, s, t))
-    # The grasp at the predicted final pose.
-    com = plan.final_pose.apply(np.asarray(part.com))
-    grasp, open_n, open_m = choose_grasp(final_outline[0], com, r, clearance=gap,
-                                         source_index=src)
+    times = [(s - s_approach) / opts.speed for _, s in stops[:3]]
+    times.append(times[2] + (distance - s_retreat) / opts.speed)
+    wps = _push_waypoints(plan, base, stops, times, opts, wiggle)
+    grasp, to_grasp = _grasp_waypoints(plan, part, final_outline, wps[-1].tool, base, opts,
+                                       back)
     if grasp.friction_needed > plan.mu_contact + 1e-9:
         warnings.append(f"the grasp needs finger friction {grasp.friction_needed:.2f}, more "
                         f"than μ_c = {plan.mu_contact:g}")
-    base_axis = math.atan2(float(base_m[1] - base_n[1]), float(base_m[0] - base_n[0]))
-    mid0 = 0.5 * (base_n + base_m)
-
-    def grasp_pose(fn: ArrayLike, fm: ArrayLike) -> Pose:
-        th = grasp.axis - base_axis
-        mid = 0.5 * (np.asarray(fn) + np.asarray(fm))
-        org = mid - rotate(mid0, th)
-        return Pose(float(org[0]), float(org[1]), th)
-
-    # The open fingers further out along the grasp line until they come down `clearance`
-    # from the part in the plane as well.
-    closed_f = np.array([grasp.finger_n, grasp.finger_m])
-    opened = np.array([open_n, open_m])
-    outward = (opened - closed_f) / np.hypot(*(opened - closed_f).T)[:, None]
-    for _ in range(10_000):
-        # Relative slack: where the first opening lies exactly `gap` out, rounding must not
-        # decide whether one more step is taken (the path then scales with the part).
-        if float(np.min(_outline_distance(opened, final_outline))) - r >= gap * (1 - 1e-9):
-            break
-        opened = opened + back * outward
-    else:
-        raise InputError("clearance", gap, "a clearance the open fingers can keep at the grasp")
-    open_n, open_m = _pt(opened[0]), _pt(opened[1])
-    retreat = wps[-1].tool
-    open_pose = grasp_pose(open_n, open_m)
-    wps += [at("lift", retreat, h_transit),
-            at("above-pre-grasp", open_pose, h_transit, fingers=opened),
-            at("pre-grasp", open_pose, h_push, fingers=opened)]
-    closed = grasp_pose(grasp.finger_n, grasp.finger_m)
-    wps.append(Waypoint("grasp", math.nan, math.nan, h_push, closed, grasp.finger_n,
-                        grasp.finger_m))
+    wps += to_grasp
     segments = check_segments(tuple(wps), r, worlds, final_outline, clearance=gap,
-                              part_height=h_part, step=max(gap / 4, 1e-6 * size))
-    for seg in segments:
-        if not seg.clear:
-            raise InputError("clearance", gap,
-                             f"a path whose {seg.start} -> {seg.end} segment keeps the "
-                             f"fingers that far from the part (they come within "
-                             f"{seg.horizontal:.3g} of its {seg.obstacle} at height "
-                             f"{seg.lowest:.3g})")
-    profile: list[tuple[float, float, float]] = []
-    if wiggle is not None:
-        duration = times[2]
-        count = int(min(_MAX_SAMPLES, max(2, math.ceil(duration * wiggle.frequency
-                                                       * _SAMPLES_PER_PERIOD) + 1)))
-        for t in np.linspace(0.0, duration, count):
-            profile.append((float(t), float(s_approach + v_speed * t), height(float(t))))
+                              part_height=opts.part_height,
+                              step=max(gap / 4, 1e-6 * opts.size))
+    _raise_unclear(segments, gap)
     result = RobotPath(
         part_name=plan.part_name, corner_index=plan.corner_index, m_facet=m_facet,
-        n_facet=n_facet, push_direction=psi, gamma=gamma, finger_radius=r, speed=v_speed,
-        wiggle=wiggle, clearance=gap, earliest_contact=earliest, first_finger=first_finger,
-        first_contact=_pt(hit.point[k]), first_edge=first_edge, start_pose=plan.pose,
-        final_pose=plan.final_pose, waypoints=tuple(wps), profile=tuple(profile),
+        n_facet=n_facet, push_direction=plan.psi, gamma=gamma, finger_radius=r,
+        speed=opts.speed, wiggle=wiggle, clearance=gap, earliest_contact=earliest,
+        first_finger=first.finger, first_contact=first.point, first_edge=first.edge,
+        start_pose=plan.pose, final_pose=plan.final_pose, waypoints=tuple(wps),
+        profile=_wiggle_profile(wiggle, times[2], s_approach, opts.speed, opts.push_height),
         grasp=grasp, warnings=tuple(warnings), status=plan.status.value,
-        plan_warnings=plan.warnings, tool_name=tool_name, part_height=h_part,
-        part_height_assumed=height_assumed, push_height=h_push, approach_height=h_approach,
-        transit_height=h_transit, segments=segments, workspace=workspace)
+        plan_warnings=plan.warnings, tool_name=tool_name, part_height=opts.part_height,
+        part_height_assumed=opts.part_height_assumed, push_height=opts.push_height,
+        approach_height=opts.approach_height, transit_height=opts.transit_height,
+        segments=segments, workspace=workspace)
     if workspace is not None:
         check_workspace(result, workspace)
     return result
