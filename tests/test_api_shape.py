@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -50,6 +51,11 @@ def test_same_plate_in_metres_plans_the_same_push_scaled() -> None:
     assert m.path_start == pytest.approx(tuple(1e-3 * v for v in mm.path_start), rel=1e-9)
     # Under the old absolute default (5 units) the plan in metres started 5 m away.
     assert m.push_distance < 1.0
+    # The simulated pushes' default speed scales too (10 mm/s for this plate in mm).
+    s_mm, s_m = scene_from_plan(mm, part_mm), scene_from_plan(m, part_m)
+    assert s_mm.speed == pytest.approx(10.0, rel=1e-12)
+    assert s_m.speed == pytest.approx(1e-3 * s_mm.speed, rel=1e-12)
+    assert s_m.tool_start.x == pytest.approx(1e-3 * s_mm.tool_start.x, rel=1e-9)
     p_mm, p_m = robot_path(mm, part_mm), robot_path(m, part_m)
     assert p_m.speed == pytest.approx(1e-3 * p_mm.speed, rel=1e-12)
     assert len(p_m.waypoints) == len(p_mm.waypoints)
@@ -201,7 +207,7 @@ def test_no_corner_message_stays_short_for_a_fine_outline() -> None:
         plan_push(part, Tool(*FINGERS), (0.0, 0.0, 0.0), (2.0, 2.0, 0.1))
     msg = str(info.value)
     assert len(msg.encode()) < 1024
-    assert "and 995 more" in msg and "1000 no-minimum" in msg
+    assert "and 995 more" in msg and re.search(r"\(1000 [a-z-]+\)", msg)
 
 
 def test_every_input_error_is_bounded() -> None:

@@ -79,6 +79,8 @@ REFERENCE_UNCERTAINTY = (1.0, 1.0, math.radians(1.0))
 REFERENCE_POSE = Pose(0.0, 0.0, 0.0)
 #: The start clearance of the design's plans (mm, as the command line's plans).
 REFERENCE_CLEARANCE = 5.0
+#: The tool speed of the design's checks in the simulator (mm/s, as the command line's).
+REFERENCE_SPEED = 10.0
 #: The checks (own simulator, MuJoCo) push at this fraction of a corner's tolerated
 #: uncertainty: strictly inside the region (on its boundary the sense of rotation is
 #: undefined).
@@ -292,7 +294,7 @@ def check_corners(items: Sequence[tuple[Part, Tool, CornerScale]], *, mu_contact
     plans = [_operating_plan(part, tool, mu_contact, corner) for part, tool, corner in items]
     checked = verify_plans(plans, [it[0] for it in items], shorten=True,
                            pressure_models=PRESSURE_FAMILY if full else CHECK_MODELS,
-                           samples=VERIFY_SAMPLES if full else 0)
+                           samples=VERIFY_SAMPLES if full else 0, speed=REFERENCE_SPEED)
     return [c if p.ok and c.ok else None for p, c in zip(plans, checked, strict=True)]
 
 
@@ -640,7 +642,7 @@ def check_mujoco(score: ToolScore, parts: Sequence[Part], *,
             continue
         part = by_name[pd.part]
         pc = part.corner(pd.plan.corner_index, pd.plan.finger_radius)
-        base = replace(scene_from_plan(pd.plan, part), corner_index=pc.index, speed=speed)
+        base = replace(scene_from_plan(pd.plan, part, speed=speed), corner_index=pc.index)
         for q in verification_poses(pd.plan, 0):
             scenes.append(replace(base, part_pose=Pose(float(q[0]), float(q[1]),
                                                        float(q[2]))))

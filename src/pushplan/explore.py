@@ -63,6 +63,8 @@ REPORT_TRIALS = 32
 #: with these options is drawn on the capture map.
 CAPTURE_RESOLUTION = (5.0, math.radians(5.0))
 CAPTURE_CLEARANCE = 5.0
+#: The simulated pushes' tool speed (mm/s, as the command line's).
+SIM_SPEED = 10.0
 
 #: What the page's plan rests on (docs/planning.md's tiers), by the plan's status.
 VERDICT = {
@@ -224,7 +226,7 @@ def push_animation(plan: PushPlan, part: Any, *, starts: int = ANIMATION_STARTS,
     from .sim.quasistatic import simulate_pushes
     from .sim.verify import verification_poses
 
-    scene = scene_from_plan(plan, part)
+    scene = scene_from_plan(plan, part, speed=SIM_SPEED)
     draws = verification_poses(plan, samples=max(starts - 1, 0), seed=seed)[8:]
     poses = np.vstack([[plan.pose.x, plan.pose.y, plan.pose.theta], draws])[:starts]
     scenes = [replace(scene, part_pose=Pose(*map(float, p))) for p in poses]
@@ -500,7 +502,7 @@ def _mujoco_check(plan: PushPlan, part: Any, trials: int, seed: int, job: _Job) 
     from .sim.plan_scene import scene_from_plan
     from .sim.verify import verification_poses
 
-    scene = scene_from_plan(plan, part)
+    scene = scene_from_plan(plan, part, speed=SIM_SPEED)
     draws = verification_poses(plan, samples=max(trials - 1, 0), seed=seed)[8:]
     poses = np.vstack([[plan.pose.x, plan.pose.y, plan.pose.theta], draws])
     outcomes = []
@@ -516,7 +518,7 @@ def _own_check(plan: PushPlan, part: Any, job: _Job) -> str:
 
     if not plan.ok:
         raise InputError("plan", plan.status.value, "an ok plan (only those are checked)")
-    v = verify_plan(plan, part).verified
+    v = verify_plan(plan, part, speed=SIM_SPEED).verified
     assert v is not None
     with job.lock:
         job.done = 1

@@ -349,18 +349,19 @@ class EngineRuns:
 
 
 def own_monte_carlo(plan: PushPlan, part: Part, trials: int, seed: int,
-                    wiggle: Any = None) -> Any:
+                    wiggle: Any = None, speed: float | None = None) -> Any:
     """The plan's Monte Carlo in the own quasi-static simulator: start poses uniform on the
     uncertainty box, a random support pressure distribution per push (condition 4)."""
     from .sim.montecarlo import DEFAULT_PRESSURE, monte_carlo
     from .sim.plan_scene import scene_from_plan
 
-    return monte_carlo(scene_from_plan(plan, part, wiggle=wiggle), plan.uncertainty,
+    return monte_carlo(scene_from_plan(plan, part, wiggle=wiggle, speed=speed), plan.uncertainty,
                        trials=trials, seed=seed, pressure=DEFAULT_PRESSURE)
 
 
 def mujoco_monte_carlo(plan: PushPlan, part: Part, trials: int, seed: int,
-                       wiggle: Any = None) -> tuple[Any, EngineRuns]:
+                       wiggle: Any = None, speed: float | None = None,
+                       ) -> tuple[Any, EngineRuns]:
     """The same draws of start poses (the seed's first ``trials``) pushed in MuJoCo."""
     from dataclasses import replace
 
@@ -372,7 +373,8 @@ def mujoco_monte_carlo(plan: PushPlan, part: Part, trials: int, seed: int,
 
     cfg = MujocoSettings(speed=MUJOCO_SPEED)
     unc = Uncertainty(*plan.uncertainty)
-    scenes = sample_scenes(scene_from_plan(plan, part, wiggle=wiggle), unc, trials, seed)
+    scenes = sample_scenes(scene_from_plan(plan, part, wiggle=wiggle, speed=speed), unc, trials,
+                           seed)
     outs = run_pushes(scenes, cfg, desc="mujoco")
     pose = np.array([[o.final_pose.x, o.final_pose.y, o.final_pose.theta] for o in outs])
     com = np.array([o.final_pose.apply(np.asarray(part.com)) for o in outs])
@@ -416,17 +418,17 @@ def _mujoco_available() -> bool:
 
 
 def _simulation_section(plan: PushPlan, part: Part, tool: Tool, trials: int, seed: int,
-                        mujoco_trials: int, wiggle: Any = None,
+                        mujoco_trials: int, wiggle: Any = None, speed: float | None = None,
                         ) -> tuple[Section, dict[str, bytes], list[Any]]:
     notes: list[str] = []
     if not math.isfinite(plan.push_distance):
         return Section("simulation", "Monte Carlo simulation",
                        '<p class="note">No finite push distance: nothing to simulate.</p>'), \
             {}, []
-    results = [own_monte_carlo(plan, part, trials, seed, wiggle)]
+    results = [own_monte_carlo(plan, part, trials, seed, wiggle, speed)]
     runs: list[EngineRuns] = []
     if mujoco_trials > 0 and _mujoco_available():
-        res, run = mujoco_monte_carlo(plan, part, mujoco_trials, seed, wiggle)
+        res, run = mujoco_monte_carlo(plan, part, mujoco_trials, seed, wiggle, speed)
         results.append(res)
         runs.append(run)
     elif mujoco_trials > 0:
@@ -454,7 +456,8 @@ def _simulation_section(plan: PushPlan, part: Part, tool: Tool, trials: int, see
 
 def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "tool",
                 trials: int = 200, seed: int = 0, mujoco_trials: int = 20,
-                path_options: dict[str, Any] | None = None) -> str:
+                path_options: dict[str, Any] | None = None,
+                sim_speed: float | None = None) -> str:
     """The report page for ``plan`` of ``part`` with ``tool`` (at γ = 0) as one HTML string.
 
     Parameters
@@ -472,6 +475,9 @@ def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "too
         Monte Carlo pushes in MuJoCo where it is installed (0: none).
     path_options : dict, optional
         Keywords of :func:`pushplan.path.robot_path` (speed, clearance, heights, wiggle).
+    sim_speed : float, optional
+        The simulated pushes' tool speed (default relative to the part's size,
+        :func:`pushplan.sim.plan_scene.scene_from_plan`).
     """
     from ._version import __version__
     from .plotting import figure_png, plan_figures, plot_part, plot_tool, pyplot
@@ -493,7 +499,7 @@ def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "too
     # the simulator; `pushplan simulate --wiggle` runs them), as the plan's check does.
     wiggle = None
     sim, sim_pngs, results = _simulation_section(plan, part, tool, trials, seed,
-                                                 mujoco_trials, wiggle)
+                                                 mujoco_trials, wiggle, sim_speed)
     pngs.update(sim_pngs)
     sections = [_part_section(plan, part, tool, tool_name, pngs.__getitem__),
                 _plan_section(plan), _path_section(plan, part, path_options or {}),

@@ -463,7 +463,8 @@ def sweep_row(task: SweepTask) -> dict[str, Any]:
         spread = math.dist(plan.finger_n, plan.finger_m)
         travel = min(plan.push_distance, 4.0 * (part.radius() + spread))
         row["push_distance_mc_travel_mm"] = travel
-        mc = monte_carlo(scene_from_plan(plan, part, push_distance=travel), plan.uncertainty,
+        mc = monte_carlo(scene_from_plan(plan, part, push_distance=travel, speed=10.0),
+                         plan.uncertainty,
                          trials=opt.trials,
                          seed=opt.seed, pressure=opt.pressure, workers=1, progress=False)
         row.update(success_rate=mc.success_rate, entropy_bits=mc.entropy_bits,

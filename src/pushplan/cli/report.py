@@ -8,6 +8,7 @@ from typing import Any
 
 from ._common import MAX_SEED, MAX_TRIALS, parse_count
 from .plan import (
+    SIM_SPEED_MM_S,
     add_path_arguments,
     add_plan_arguments,
     exit_status,
@@ -61,9 +62,10 @@ def run(args: argparse.Namespace) -> int:
         from ..sim.plan_scene import simulated_push_distance
 
         dtrials = parse_count("--distance-trials", args.distance_trials, 1, 100_000)
-        plan, _ = simulated_push_distance(plan, spec.part, trials=dtrials)
+        plan, _ = simulated_push_distance(plan, spec.part, trials=dtrials, speed=SIM_SPEED_MM_S)
     text = report_html(plan, spec.part, tool.tool, tool_name=tool.name, trials=trials,
-                       seed=seed, mujoco_trials=mujoco_trials, path_options=path_options)
+                       seed=seed, mujoco_trials=mujoco_trials, path_options=path_options,
+                       sim_speed=SIM_SPEED_MM_S)
     write_report(text, args.output, force=args.force)
     sys.stdout.write(f"{args.output}\n")
     return exit_status(plan)

@@ -14,7 +14,13 @@ from typing import Any
 from ..planning import final_orientation
 from ..sim.montecarlo import DEFAULT_PRESSURE
 from ._common import MAX_SEED, MAX_TRIALS, emit, fmt, parse_count
-from .plan import add_plan_arguments, exit_status, plan_from_args, wiggle_from_args
+from .plan import (
+    SIM_SPEED_MM_S,
+    add_plan_arguments,
+    exit_status,
+    plan_from_args,
+    wiggle_from_args,
+)
 
 __all__ = ["register"]
 
@@ -58,7 +64,7 @@ def _setup(args: argparse.Namespace) -> tuple[Any, Any, Any, Any, int, int]:
     seed = parse_count("--seed", args.seed, 0, MAX_SEED)
     spec, tool, plan = plan_from_args(args)
     wiggle = wiggle_from_args(args)
-    scene = scene_from_plan(plan, spec.part, wiggle=wiggle)
+    scene = scene_from_plan(plan, spec.part, wiggle=wiggle, speed=SIM_SPEED_MM_S)
     return spec, tool, plan, scene, trials, seed
 
 

@@ -11,6 +11,7 @@ import math
 from typing import TYPE_CHECKING
 
 from ..errors import InputError
+from ..path import SPEED_FRACTION
 from .scene import PushScene, SupportPressure, Wiggle
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -22,7 +23,8 @@ __all__ = ["scene_from_plan", "simulated_push_distance"]
 
 def scene_from_plan(plan: PushPlan, part: Part, *, mu_support: float = 0.3,
                     wiggle: Wiggle | None = None, pressure: SupportPressure | None = None,
-                    speed: float = 10.0, push_distance: float | None = None) -> PushScene:
+                    speed: float | None = None,
+                    push_distance: float | None = None) -> PushScene:
     """The nominal push of ``plan``: the part at the plan's nominal pose, the tool at its start.
 
     Parameters
@@ -35,8 +37,10 @@ def scene_from_plan(plan: PushPlan, part: Part, *, mu_support: float = 0.3,
     wiggle : Wiggle or None
     pressure : SupportPressure or None
         None: uniform over the outline.
-    speed : float
-        Tool speed (length per second).
+    speed : float, optional
+        Tool speed (length per second); default ``SPEED_FRACTION`` (0.1) of the part's
+        largest extent per second, as :func:`pushplan.path.robot_path`. It sets the times and,
+        with a wiggle, the travel per wiggle period.
     push_distance : float, optional
         The tool's travel; default the plan's bound.
 
@@ -49,6 +53,9 @@ def scene_from_plan(plan: PushPlan, part: Part, *, mu_support: float = 0.3,
         raise InputError("push_distance", distance, "a finite push distance > 0")
     if part.name != plan.part_name:
         raise InputError("part", part.name, f"the part the plan is for ({plan.part_name!r})")
+    if speed is None:
+        ext = [max(v[k] for v in part.outline) - min(v[k] for v in part.outline) for k in (0, 1)]
+        speed = SPEED_FRACTION * max(ext)
     # The scene's mass is in kg (Part.mass is in its mass_unit; part files give grams).
     mass = part.mass_kg if math.isfinite(part.mass) else 0.1
     return PushScene(
@@ -63,7 +70,8 @@ def scene_from_plan(plan: PushPlan, part: Part, *, mu_support: float = 0.3,
 def simulated_push_distance(plan: PushPlan, part: Part, *, trials: int = 200, seed: int = 0,
                             pressure: str = "random", workers: int | None = None,
                             progress: bool | None = None,
-                            wiggle: Wiggle | None = None) -> tuple[PushPlan, float]:
+                            wiggle: Wiggle | None = None,
+                            speed: float | None = None) -> tuple[PushPlan, float]:
     """The plan with its push distance from simulation: the worst case plus a margin.
 
     With ``wiggle`` the pushes wiggle as the robot will (a wiggled part turns on towards ϑ_f
@@ -88,7 +96,7 @@ def simulated_push_distance(plan: PushPlan, part: Part, *, trials: int = 200, se
     from ..planning import distance_with_margin
     from .montecarlo import monte_carlo
 
-    scene = scene_from_plan(plan, part, wiggle=wiggle)
+    scene = scene_from_plan(plan, part, wiggle=wiggle, speed=speed)
     r = monte_carlo(scene, plan.uncertainty, trials=trials, seed=seed, pressure=pressure,
                     workers=workers, progress=progress)
     worst = float(r.push_distance.max)

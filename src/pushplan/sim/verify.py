@@ -108,14 +108,15 @@ def final_configuration(plan: PushPlan, part: Part, final_pose: np.ndarray,
 
 
 def _check_scenes(plan: PushPlan, part: Part, pressure_models: tuple[str, ...], samples: int,
-                  seed: int, wiggle: Wiggle | None) -> list[Any]:
+                  seed: int, wiggle: Wiggle | None, speed: float | None = None) -> list[Any]:
     """The pushes of a plan's check: every pose of :func:`verification_poses` under every
     pressure model, along the plan's tool path and push distance."""
     distance = plan.push_distance
     if not (math.isfinite(distance) and distance > 0):
         raise InputError("push_distance", distance, "a plan with a finite push distance")
     pc = part.corner(plan.corner_index, plan.finger_radius)
-    base = replace(scene_from_plan(plan, part, wiggle=wiggle), corner_index=pc.index)
+    base = replace(scene_from_plan(plan, part, wiggle=wiggle, speed=speed),
+                   corner_index=pc.index)
     poses = verification_poses(plan, samples, seed)
     models = pressure_family(tuple(pressure_models), part.outline, part.com)
     return [replace(base, pressure=model, part_pose=Pose(float(q[0]), float(q[1]),
@@ -176,7 +177,8 @@ def verify_plans(plans: list[PushPlan], parts: list[Part], *,
                  samples: int = VERIFY_SAMPLES, seed: int = 0,
                  tolerance: float = ORIENTATION_TOLERANCE,
                  settings: SimSettings | None = None, workers: int = 1,
-                 shorten: bool = False, wiggle: Wiggle | None = None) -> list[PushPlan]:
+                 shorten: bool = False, wiggle: Wiggle | None = None,
+                 speed: float | None = None) -> list[PushPlan]:
     """:func:`verify_plan` for many plans (each with its part), their pushes simulated
     together: the vectorised simulator's cost is mostly per step, so pushes are cheap in
     bulk. Plans that are not ``ok`` come back unchanged."""
@@ -185,7 +187,7 @@ def verify_plans(plans: list[PushPlan], parts: list[Part], *,
     if len(plans) != len(parts):
         raise InputError("parts", len(parts), f"one part per plan ({len(plans)})")
     todo = [i for i, plan in enumerate(plans) if plan.ok]
-    per = [_check_scenes(plans[i], parts[i], pressure_models, samples, seed, wiggle)
+    per = [_check_scenes(plans[i], parts[i], pressure_models, samples, seed, wiggle, speed)
            for i in todo]
     scenes = [sc for group in per for sc in group]
     out = simulate_parallel(scenes, settings or SimSettings(), workers=workers,
@@ -205,7 +207,8 @@ def verify_plan(plan: PushPlan, part: Part, *,
                 samples: int = VERIFY_SAMPLES, seed: int = 0,
                 tolerance: float = ORIENTATION_TOLERANCE,
                 settings: SimSettings | None = None, workers: int = 1,
-                shorten: bool = False, wiggle: Wiggle | None = None) -> PushPlan:
+                shorten: bool = False, wiggle: Wiggle | None = None,
+                speed: float | None = None) -> PushPlan:
     """The plan with its check in the simulator (:class:`~pushplan.planning.Verification`).
 
     Parameters
@@ -229,6 +232,9 @@ def verify_plan(plan: PushPlan, part: Part, *,
         For a plan whose push distance is the analytic bound: push only as far as the
         checked pushes needed, with the capture sets' margins (never further than the
         bound; ``push_distance_source`` becomes ``verification``).
+    speed : float, optional
+        The pushes' tool speed (default: :func:`~pushplan.sim.plan_scene.scene_from_plan`'s,
+        relative to the part's size).
 
     Returns
     -------
@@ -238,7 +244,7 @@ def verify_plan(plan: PushPlan, part: Part, *,
     """
     return verify_plans([plan], [part], pressure_models=pressure_models, samples=samples,
                         seed=seed, tolerance=tolerance, settings=settings, workers=workers,
-                        shorten=shorten, wiggle=wiggle)[0]
+                        shorten=shorten, wiggle=wiggle, speed=speed)[0]
 
 
 def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
@@ -249,7 +255,7 @@ def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float]
                  cache: CaptureCache | None = None, capture: bool = True,
                  verify: bool = True, progress: bool | None = None,
                  paper_first: bool = True, wiggle: Wiggle | None = None,
-                 **options: Any) -> PushPlan:
+                 speed: float | None = None, **options: Any) -> PushPlan:
     """Plan a push and check it in the simulator: in the paper's region (eqs. 2–7) when a
     plan there passes the check, else in the capture sets.
 
@@ -261,7 +267,7 @@ def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float]
     sets at once; ``verify=False`` skips :func:`verify_plan`. Other keywords go to
     :func:`~pushplan.planning.plan_push`; ``clearance`` defaults to
     :func:`~pushplan.planning.default_clearance` of the part (for the plan and the capture
-    sets alike).
+    sets alike); ``speed`` is the checked pushes' (:func:`verify_plan`).
     """
     if clearance is None:
         clearance = default_clearance(part)
@@ -271,7 +277,7 @@ def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float]
         quick = plan_push(part, tool, pose, uncertainty, mu_contact=mu_contact,
                           target=target, corner=corner, clearance=clearance, **options)
         if quick.ok:
-            quick = verify_plan(quick, part, shorten=True, wiggle=wiggle)
+            quick = verify_plan(quick, part, shorten=True, wiggle=wiggle, speed=speed)
             if quick.ok:
                 return quick
     store = cache if cache is not None else CaptureCache()
@@ -285,5 +291,5 @@ def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float]
                      capture=provider if capture else None, **options)
     if verify:
         plan = verify_plan(plan, part, pressure_models=plan.pressure_models or PRESSURE_FAMILY,
-                           wiggle=wiggle)
+                           wiggle=wiggle, speed=speed)
     return plan
