@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from pushplan.cli import main
+from tests._independent import independent_com_height
 from tests.conftest import DATA, EXAMPLES
 
 PART = str(EXAMPLES / "parts" / "paper-alpha90-row5.yaml")
@@ -41,6 +44,22 @@ def test_table_and_plots(tmp_path, capsys):
     names = sorted(p.name for p in out.iterdir())
     assert names == ["fig4-capture-region.png", "fig8-stage3.png", "push-world.png"]
     assert all((out / n).read_bytes()[:4] == b"\x89PNG" for n in names)
+    # What the Fig. 8 the plan draws shows: panel (b)'s ᴳT_y(ϑ) is the independent geometric
+    # model's for the plan's corner and fingers, with its minimum at the plan's ϑ_f.
+    from pushplan.io import load_part_spec, load_tool
+    from pushplan.planning import plan_push
+    from pushplan.plotting import plan_figures
+
+    spec, tool = load_part_spec(PART), load_tool(TOOL)
+    plan = plan_push(spec.part, tool.tool, (0.0, 0.0, 0.0), (1.0, 1.0, math.radians(3)),
+                     mu_contact=tool.mu_contact or 0.0)
+    line = plan_figures(plan, spec.part, tool.tool)["fig8-stage3"].axes[1].lines[0]
+    th = np.radians(np.asarray(line.get_xdata(), dtype=float))
+    pc = spec.part.corner(plan.corner_index)
+    ref = independent_com_height(th, pc.alpha, np.asarray(pc.corner.com),
+                                 np.asarray(plan.finger_n), np.asarray(plan.finger_m))
+    np.testing.assert_allclose(np.asarray(line.get_ydata(), dtype=float), ref, atol=1e-9)
+    assert th[int(np.argmin(ref))] == pytest.approx(plan.theta_f, abs=np.ptp(th) / 100)
     # Refuses to overwrite without --force.
     assert main(["plan", "--analytic", "--no-verify",
                  PART, "--tool", TOOL, "--pose", "0,0,0", "--uncertainty", "1,1,3",
