@@ -437,8 +437,9 @@ def test_page_loads_with_the_plan(page):
         math.degrees(plan.psi), abs=0.006)
     assert "analytic" in driver.find_element("id", "verdict").text
     assert "4 vertices" in driver.find_element("id", "part-info").text
-    legend = driver.execute_script(
-        "return document.querySelector('#capture-map .js-plotly-plot').data.map(t => t.name)")
+    legend = _wait(lambda: driver.execute_script(
+        "const g = document.querySelector('#capture-map .js-plotly-plot');"
+        "return g && g.data ? g.data.map(t => t.name) : null;"), what="the capture map")
     assert "uncertainty band" in legend
     _quiet_and_local(driver, url)
 
