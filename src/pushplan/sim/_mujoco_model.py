@@ -285,6 +285,209 @@ def _check_scene(scene: PushScene) -> None:
             raise InputError(name, getattr(scene, name), "a number >= 0")
 
 
+@dataclass(frozen=True)
+class _Sizes:
+    """A push's lengths in metres and times in seconds, MuJoCo's units (:func:`_sizes`)."""
+
+    scale: float  # metres per part unit
+    speed: float  # m/s
+    duration: float  # s
+    radius: float  # m, the fingers'
+    amplitude: float  # m, the wiggle's
+    frequency: float  # Hz, the wiggle's
+    thickness: float  # m, the part's
+
+
+def _sizes(scene: PushScene, st: MujocoSettings, outline: FloatArray) -> _Sizes:
+    """The scale (``st.size`` over the part's extent), the push's speed and duration, the
+    fingers' radius, the wiggle and the part's thickness."""
+    extent = float(np.max(np.ptp(outline, axis=0)))
+    scale = st.size / extent
+    speed_units = st.speed if st.speed is not None else scene.speed
+    speed = speed_units * scale
+    time_factor = speed_units / scene.speed
+    duration = scene.push_distance / speed_units
+    radius = scene.finger_radius * scale
+    if radius <= 0:
+        # The paper's point fingers (condition 6): a thin cylinder.
+        radius = 0.002 * st.size
+    amp = scene.wiggle.amplitude * scale if scene.wiggle is not None else 0.0
+    freq = scene.wiggle.frequency * time_factor if scene.wiggle is not None else 0.0
+    thickness = max(0.1 * st.size, 2.5 * amp)
+    return _Sizes(scale=scale, speed=speed, duration=duration, radius=radius, amplitude=amp,
+                  frequency=freq, thickness=thickness)
+
+
+def _timestep(st: MujocoSettings, sz: _Sizes) -> float:
+    """MuJoCo's time step: the settings' own, or a fraction of the contact time constant and
+    at most 1/100 of a wiggle period."""
+    if st.timestep is not None:
+        return st.timestep
+    dt = st.contact_timeconst / (2.5 if st.support == "planar" else 4.0)
+    if sz.amplitude > 0:
+        dt = min(dt, 1.0 / (sz.frequency * 100))
+    return dt
+
+
+def _part_xml(scene: PushScene, st: MujocoSettings, sz: _Sizes, outline: FloatArray,
+              pieces: list[FloatArray]) -> tuple[str, str]:
+    """The part's meshes (assets) and geoms: a light prism on each convex piece of the
+    outline, the mass shared by area, and the heavy insert that puts the CoM in place."""
+    com = np.asarray(scene.com, dtype=float)
+    mass = scene.mass
+    scale, thickness = sz.scale, sz.thickness
+    f_ins, q_ins = _insert(outline, com)
+    areas = [float(signed_area(pc)) for pc in pieces]
+    total = sum(areas)
+    body_mass = (1 - f_ins) * mass
+    ins_mass = f_ins * mass
+    assets = []
+    geoms = []
+    for i, pc in enumerate(pieces):
+        verts = _prism_vertices(pc * scale, 0.0, thickness)
+        assets.append(f'<mesh name="piece{i}" vertex="{_fmt(verts)}"/>')
+        geoms.append(
+            f'<geom name="piece{i}" type="mesh" mesh="piece{i}" '
+            f'mass="{body_mass * areas[i] / total:.10g}" rgba="0.85 0.6 0.3 0.8" contype="1" '
+            f'conaffinity="2"/>')
+    ins_r = 0.03 * st.size
+    geoms.append(
+        f'<geom name="insert" type="cylinder" size="{ins_r:.6g} {thickness / 2:.6g}" '
+        f'pos="{_fmt(q_ins * scale)} {thickness / 2:.6g}" mass="{ins_mass:.10g}" '
+        f'contype="0" conaffinity="0" group="1" rgba="0.3 0.3 0.35 1"/>')
+    return "".join(assets), "".join(geoms)
+
+
+def _support_xml(scene: PushScene, st: MujocoSettings, sup: FloatArray) -> tuple[str, str, str]:
+    """The part's joints, its support geoms and the tendons of the support friction.
+
+    ``planar``: slide-slide-hinge joints and three fixed tendons (the support friction is
+    applied on them); ``free``: a free joint and a small sphere at each pressure point
+    ``sup`` (m, body frame).
+    """
+    if st.support == "planar":
+        joints = ('<joint name="px" type="slide" axis="1 0 0"/>'
+                  '<joint name="py" type="slide" axis="0 1 0"/>'
+                  '<joint name="pth" type="hinge" axis="0 0 1"/>')
+        support_geoms = ""
+        tendons = ('<tendon>'
+                   '<fixed name="fric_x"><joint joint="px" coef="1"/><joint joint="pth" coef="0"/>'
+                   '</fixed>'
+                   '<fixed name="fric_y"><joint joint="py" coef="1"/><joint joint="pth" coef="0"/>'
+                   '</fixed>'
+                   '<fixed name="fric_th"><joint joint="pth" coef="1"/></fixed>'
+                   '</tendon>')
+    else:
+        tendons = ""
+        joints = '<freejoint name="pfree"/>'
+        rs = 0.002 * st.size
+        support_geoms = "".join(
+            f'<geom type="sphere" size="{rs:.6g}" pos="{_fmt(p)} {-rs:.6g}" mass="0" '
+            f'contype="4" conaffinity="0" friction="{scene.mu_support:.6g} 0.0 0.0" '
+            f'condim="3" group="3"/>' for p in sup)
+    return joints, support_geoms, tendons
+
+
+def _fingers_xml(scene: PushScene, sz: _Sizes) -> str:
+    """The geoms of the fingers N and M: heavy cylinders standing from mid-height of the
+    part, with the finger friction ``mu_contact``."""
+    mu_c = scene.mu_contact
+    fingers = np.array([scene.finger_n, scene.finger_m], dtype=float) * sz.scale
+    f_bottom = sz.thickness / 2
+    f_half = 2.0 * sz.thickness
+    tool_mass = 1e4 * scene.mass
+    fcondim = "3" if mu_c > 0 else "1"
+    return "".join(
+        f'<geom name="finger_{nm}" type="cylinder" size="{sz.radius:.6g} {f_half:.6g}" '
+        f'pos="{_fmt(p)} {f_bottom + f_half:.6g}" mass="{tool_mass / 2:.6g}" '
+        f'friction="{mu_c:.6g} 0 0" condim="{fcondim}" priority="1" contype="2" conaffinity="1" '
+        f'rgba="0.2 0.4 0.8 1"/>'
+        for nm, p in zip("nm", fingers, strict=True))
+
+
+def _model_xml(scene: PushScene, st: MujocoSettings, sz: _Sizes, dt: float,
+               part: tuple[str, str], support: tuple[str, str, str], fingers: str) -> str:
+    """The MJCF document: the options, the floor, the part (``part``: its assets and geoms;
+    ``support``: its joints, support geoms and tendons) and the tool with its ``fingers``."""
+    assets, geoms = part
+    joints, support_geoms, tendons = support
+    solref = f"{st.contact_timeconst:.6g} {st.contact_dampratio:.6g}"
+    solimp = _fmt(st.solimp)
+    g = scene.tool_start
+    scale = sz.scale
+    tool_quat = f"{math.cos(g.theta / 2):.12g} 0 0 {math.sin(g.theta / 2):.12g}"
+    return f"""
+<mujoco model="pushplan">
+  <compiler angle="radian" autolimits="true"/>
+  <option timestep="{dt:.8g}" gravity="0 0 {-GRAVITY}" cone="{st.cone}" integrator="implicitfast"
+          impratio="{st.impratio:.6g}" noslip_iterations="{int(st.noslip_iterations)}"
+          iterations="100" tolerance="1e-10">
+    <flag multiccd="enable"/>
+  </option>
+  <visual><global offwidth="1920" offheight="1440"/></visual>
+  <default><geom solref="{solref}" solimp="{solimp}"/></default>
+  <asset>{assets}</asset>
+  <worldbody>
+    <light pos="0 0 1" dir="0 0 -1" directional="true"/>
+    <geom name="floor" type="plane" size="0 0 0.01" rgba="0.92 0.92 0.9 1" contype="0"
+          conaffinity="4" friction="{scene.mu_support:.6g} 0 0" condim="3"/>
+    <body name="part" pos="0 0 0">
+      {joints}
+      {geoms}
+      {support_geoms}
+    </body>
+    <body name="tool" pos="{g.x * scale:.10g} {g.y * scale:.10g} 0" quat="{tool_quat}"
+          gravcomp="1">
+      <joint name="push" type="slide" axis="0 1 0"/>
+      <joint name="lift" type="slide" axis="0 0 1"/>
+      {fingers}
+    </body>
+  </worldbody>
+  {tendons}
+</mujoco>
+"""
+
+
+def _compile(mj: Any, xml: str, scene: PushScene, st: MujocoSettings, sz: _Sizes,
+             pressure: SupportPressure, sup: FloatArray, pieces: int) -> MujocoPush:
+    """Compile ``xml`` and index its bodies, joints, geoms and tendons by name (``sup``: the
+    pressure's points in metres, ``pieces``: how many convex pieces the part has)."""
+    model = mj.MjModel.from_xml_string(xml)
+    data = mj.MjData(model)
+    part_body = mj.mj_name2id(model, mj.mjtObj.mjOBJ_BODY, "part")
+    tool_body = mj.mj_name2id(model, mj.mjtObj.mjOBJ_BODY, "tool")
+    pj = model.body_jntadr[part_body]
+    tj = model.body_jntadr[tool_body]
+    sup_w = np.asarray(pressure.weights, dtype=float)
+    return MujocoPush(
+        scene=scene, settings=st, model=model, data=data, scale=sz.scale, speed=sz.speed,
+        duration=sz.duration, thickness=sz.thickness, wiggle_amplitude=sz.amplitude,
+        wiggle_frequency=sz.frequency,
+        pressure=pressure, part_body=part_body, tool_qpos=int(model.jnt_qposadr[tj]),
+        tool_dof=int(model.jnt_dofadr[tj]), part_qpos=int(model.jnt_qposadr[pj]),
+        part_dof=int(model.jnt_dofadr[pj]),
+        finger_geoms=(mj.mj_name2id(model, mj.mjtObj.mjOBJ_GEOM, "finger_n"),
+                      mj.mj_name2id(model, mj.mjtObj.mjOBJ_GEOM, "finger_m")),
+        part_geoms=frozenset(mj.mj_name2id(model, mj.mjtObj.mjOBJ_GEOM, f"piece{i}")
+                             for i in range(pieces)),
+        finger_radius=sz.radius, support_xy=sup, support_w=sup_w, mass=scene.mass,
+        friction_tendons=tuple(mj.mj_name2id(model, mj.mjtObj.mjOBJ_TENDON, f"fric_{a}")
+                               for a in ("x", "y", "th")) if st.support == "planar" else (),
+    )
+
+
+def _place_part(push: MujocoPush) -> None:
+    """Put the part at the scene's start pose (``free``: just above the floor)."""
+    p0 = push.scene.part_pose
+    st, scale, data = push.settings, push.scale, push.data
+    k = push.part_qpos
+    if st.support == "planar":
+        data.qpos[k:k + 3] = (p0.x * scale, p0.y * scale, p0.theta)
+    else:
+        data.qpos[k:k + 3] = (p0.x * scale, p0.y * scale, 0.004 * st.size)
+        data.qpos[k + 3:k + 7] = (math.cos(p0.theta / 2), 0, 0, math.sin(p0.theta / 2))
+
+
 def build_push(scene: PushScene, settings: MujocoSettings | None = None) -> MujocoPush:
     """Compile the MuJoCo model of ``scene``, with the part and the tool at their start.
 
@@ -300,149 +503,16 @@ def build_push(scene: PushScene, settings: MujocoSettings | None = None) -> Mujo
     _check_scene(scene)
     st = settings or MujocoSettings()
     outline = counter_clockwise(scene.outline)
-    com = np.asarray(scene.com, dtype=float)
-    extent = float(np.max(np.ptp(outline, axis=0)))
-    scale = st.size / extent
-    speed_units = st.speed if st.speed is not None else scene.speed
-    speed = speed_units * scale
-    time_factor = speed_units / scene.speed
-    duration = scene.push_distance / speed_units
-    radius = scene.finger_radius * scale
-    if radius <= 0:
-        # The paper's point fingers (condition 6): a thin cylinder.
-        radius = 0.002 * st.size
-    amp = scene.wiggle.amplitude * scale if scene.wiggle is not None else 0.0
-    freq = scene.wiggle.frequency * time_factor if scene.wiggle is not None else 0.0
-    thickness = max(0.1 * st.size, 2.5 * amp)
-    mass = scene.mass
+    sz = _sizes(scene, st, outline)
     pressure = support_pressure(scene, points=st.support_points)
-    sup = np.asarray(pressure.points, dtype=float) * scale
-    sup_w = np.asarray(pressure.weights, dtype=float)
-
-    if st.timestep is not None:
-        dt = st.timestep
-    else:
-        dt = st.contact_timeconst / (2.5 if st.support == "planar" else 4.0)
-        if amp > 0:
-            dt = min(dt, 1.0 / (freq * 100))
+    sup = np.asarray(pressure.points, dtype=float) * sz.scale
     pieces = convex_pieces(outline)
-    f_ins, q_ins = _insert(outline, com)
-    areas = [float(signed_area(pc)) for pc in pieces]
-    total = sum(areas)
-    body_mass = (1 - f_ins) * mass
-    ins_mass = f_ins * mass
-
-    solref = f"{st.contact_timeconst:.6g} {st.contact_dampratio:.6g}"
-    solimp = _fmt(st.solimp)
-    assets = []
-    geoms = []
-    for i, pc in enumerate(pieces):
-        verts = _prism_vertices(pc * scale, 0.0, thickness)
-        assets.append(f'<mesh name="piece{i}" vertex="{_fmt(verts)}"/>')
-        geoms.append(
-            f'<geom name="piece{i}" type="mesh" mesh="piece{i}" '
-            f'mass="{body_mass * areas[i] / total:.10g}" rgba="0.85 0.6 0.3 0.8" contype="1" '
-            f'conaffinity="2"/>')
-    ins_r = 0.03 * st.size
-    geoms.append(
-        f'<geom name="insert" type="cylinder" size="{ins_r:.6g} {thickness / 2:.6g}" '
-        f'pos="{_fmt(q_ins * scale)} {thickness / 2:.6g}" mass="{ins_mass:.10g}" '
-        f'contype="0" conaffinity="0" group="1" rgba="0.3 0.3 0.35 1"/>')
-    mu_c = scene.mu_contact
-    p0 = scene.part_pose
-    if st.support == "planar":
-        joints = ('<joint name="px" type="slide" axis="1 0 0"/>'
-                  '<joint name="py" type="slide" axis="0 1 0"/>'
-                  '<joint name="pth" type="hinge" axis="0 0 1"/>')
-        body_pos = "0 0 0"
-        support_geoms = ""
-        tendons = ('<tendon>'
-                   '<fixed name="fric_x"><joint joint="px" coef="1"/><joint joint="pth" coef="0"/>'
-                   '</fixed>'
-                   '<fixed name="fric_y"><joint joint="py" coef="1"/><joint joint="pth" coef="0"/>'
-                   '</fixed>'
-                   '<fixed name="fric_th"><joint joint="pth" coef="1"/></fixed>'
-                   '</tendon>')
-    else:
-        tendons = ""
-        joints = '<freejoint name="pfree"/>'
-        body_pos = "0 0 0"
-        rs = 0.002 * st.size
-        support_geoms = "".join(
-            f'<geom type="sphere" size="{rs:.6g}" pos="{_fmt(p)} {-rs:.6g}" mass="0" '
-            f'contype="4" conaffinity="0" friction="{scene.mu_support:.6g} 0.0 0.0" '
-            f'condim="3" group="3"/>' for p in sup)
-    g = scene.tool_start
-    fingers = np.array([scene.finger_n, scene.finger_m], dtype=float) * scale
-    f_bottom = thickness / 2
-    f_half = 2.0 * thickness
-    tool_mass = 1e4 * mass
-    fcondim = "3" if mu_c > 0 else "1"
-    finger_geoms = "".join(
-        f'<geom name="finger_{nm}" type="cylinder" size="{radius:.6g} {f_half:.6g}" '
-        f'pos="{_fmt(p)} {f_bottom + f_half:.6g}" mass="{tool_mass / 2:.6g}" '
-        f'friction="{mu_c:.6g} 0 0" condim="{fcondim}" priority="1" contype="2" conaffinity="1" '
-        f'rgba="0.2 0.4 0.8 1"/>'
-        for nm, p in zip("nm", fingers, strict=True))
-    tool_quat = f"{math.cos(g.theta / 2):.12g} 0 0 {math.sin(g.theta / 2):.12g}"
-    xml = f"""
-<mujoco model="pushplan">
-  <compiler angle="radian" autolimits="true"/>
-  <option timestep="{dt:.8g}" gravity="0 0 {-GRAVITY}" cone="{st.cone}" integrator="implicitfast"
-          impratio="{st.impratio:.6g}" noslip_iterations="{int(st.noslip_iterations)}"
-          iterations="100" tolerance="1e-10">
-    <flag multiccd="enable"/>
-  </option>
-  <visual><global offwidth="1920" offheight="1440"/></visual>
-  <default><geom solref="{solref}" solimp="{solimp}"/></default>
-  <asset>{''.join(assets)}</asset>
-  <worldbody>
-    <light pos="0 0 1" dir="0 0 -1" directional="true"/>
-    <geom name="floor" type="plane" size="0 0 0.01" rgba="0.92 0.92 0.9 1" contype="0"
-          conaffinity="4" friction="{scene.mu_support:.6g} 0 0" condim="3"/>
-    <body name="part" pos="{body_pos}">
-      {joints}
-      {''.join(geoms)}
-      {support_geoms}
-    </body>
-    <body name="tool" pos="{g.x * scale:.10g} {g.y * scale:.10g} 0" quat="{tool_quat}"
-          gravcomp="1">
-      <joint name="push" type="slide" axis="0 1 0"/>
-      <joint name="lift" type="slide" axis="0 0 1"/>
-      {finger_geoms}
-    </body>
-  </worldbody>
-  {tendons}
-</mujoco>
-"""
-    model = mj.MjModel.from_xml_string(xml)
-    data = mj.MjData(model)
-    part_body = mj.mj_name2id(model, mj.mjtObj.mjOBJ_BODY, "part")
-    tool_body = mj.mj_name2id(model, mj.mjtObj.mjOBJ_BODY, "tool")
-    pj = model.body_jntadr[part_body]
-    tj = model.body_jntadr[tool_body]
-    push = MujocoPush(
-        scene=scene, settings=st, model=model, data=data, scale=scale, speed=speed,
-        duration=duration, thickness=thickness, wiggle_amplitude=amp, wiggle_frequency=freq,
-        pressure=pressure, part_body=part_body, tool_qpos=int(model.jnt_qposadr[tj]),
-        tool_dof=int(model.jnt_dofadr[tj]), part_qpos=int(model.jnt_qposadr[pj]),
-        part_dof=int(model.jnt_dofadr[pj]),
-        finger_geoms=(mj.mj_name2id(model, mj.mjtObj.mjOBJ_GEOM, "finger_n"),
-                      mj.mj_name2id(model, mj.mjtObj.mjOBJ_GEOM, "finger_m")),
-        part_geoms=frozenset(mj.mj_name2id(model, mj.mjtObj.mjOBJ_GEOM, f"piece{i}")
-                             for i in range(len(pieces))),
-        finger_radius=radius, support_xy=sup, support_w=sup_w, mass=mass,
-        friction_tendons=tuple(mj.mj_name2id(model, mj.mjtObj.mjOBJ_TENDON, f"fric_{a}")
-                               for a in ("x", "y", "th")) if st.support == "planar" else (),
-    )
-    k = push.part_qpos
-    if st.support == "planar":
-        data.qpos[k:k + 3] = (p0.x * scale, p0.y * scale, p0.theta)
-    else:
-        data.qpos[k:k + 3] = (p0.x * scale, p0.y * scale, 0.004 * st.size)
-        data.qpos[k + 3:k + 7] = (math.cos(p0.theta / 2), 0, 0, math.sin(p0.theta / 2))
+    xml = _model_xml(scene, st, sz, _timestep(st, sz), _part_xml(scene, st, sz, outline, pieces),
+                     _support_xml(scene, st, sup), _fingers_xml(scene, sz))
+    push = _compile(mj, xml, scene, st, sz, pressure, sup, len(pieces))
+    _place_part(push)
     _drive_tool(push, 0.0)
-    mj.mj_forward(model, data)
+    mj.mj_forward(push.model, push.data)
     check_com(push)
     return push
 

@@ -88,6 +88,87 @@ def _camera(push: MujocoPush, mj: Any) -> Any:
     return cam
 
 
+def _check_frames(width: int, height: int, fps: float) -> tuple[int, int, float]:
+    """The frame size in pixels and the frame rate, checked."""
+    w = int(width)
+    h = int(height)
+    if not (16 <= w <= 1920 and 16 <= h <= 1440):
+        raise InputError("size", (width, height), "a width in [16, 1920] and a height in "
+                         "[16, 1440] pixels")
+    rate = check_finite("fps", fps)
+    if rate <= 0:
+        raise InputError("fps", fps, "frames per second > 0")
+    return w, h, rate
+
+
+def _check_output(out: Path, force: bool) -> tuple[bool, Any]:
+    """Whether ``out`` is a GIF, and Pillow's ``Image``; checks where the output goes."""
+    from ..output import check_output_path, check_parent_folder
+
+    gif = out.suffix.lower() == ".gif"
+    if gif:
+        try:
+            from PIL import Image
+        except ImportError:
+            raise MissingExtraError("plot", "pillow") from None
+        check_output_path(out, force=force)
+    else:
+        from PIL import Image  # noqa: F811 - Pillow also writes the PNG frames
+
+        check_parent_folder(out, field="path")  # the frames' folder may be new, its parent not
+    return gif, Image
+
+
+def _no_screen_for_glfw(child: bool) -> bool:
+    """MuJoCo was imported without a headless OpenGL platform and there is no screen."""
+    return not child and sys.platform.startswith("linux") and not os.environ.get("MUJOCO_GL") \
+        and not os.environ.get("DISPLAY")
+
+
+def _record(push: MujocoPush, renderer: Any, mj: Any, rate: float,
+            duration: float | None) -> list[Any]:
+    """Simulate the push and grab evenly spaced frames (see :func:`render_push`'s
+    ``duration``); closes ``renderer``."""
+    show = duration if duration is not None else min(push.duration, 10.0)
+    nframes = max(2, int(round(show * rate)))
+    dt = float(push.model.opt.timestep)
+    every = max(1, int(push.duration / dt / (nframes - 1)))
+    cam = _camera(push, mj)
+    frames: list[Any] = []
+
+    def grab(p: MujocoPush, t: float) -> None:
+        renderer.update_scene(p.data, camera=cam)
+        frames.append(renderer.render().copy())
+
+    try:
+        simulate(push, grab, every=every)
+    finally:
+        renderer.close()
+    return frames
+
+
+def _write(frames: list[Any], out: Path, *, gif: bool, image: Any, rate: float,
+           force: bool) -> list[Path]:
+    """Write ``frames`` as one animated GIF ``out``, or as PNG files in the folder ``out``."""
+    from ..output import write_with
+
+    images = [image.fromarray(f) for f in frames]
+    if gif:
+        def write_gif(tmp: Path) -> None:
+            images[0].save(tmp, format="GIF", save_all=True, append_images=images[1:],
+                           duration=int(round(1000 / rate)), loop=0)
+
+        return [write_with(out, write_gif, force=force)]
+    out.mkdir(exist_ok=True)
+    written = []
+    for i, im in enumerate(images):
+        def write_png(tmp: Path, im: Any = im) -> None:
+            im.save(tmp, format="PNG")
+
+        written.append(write_with(out / f"frame_{i:04d}.png", write_png, force=force))
+    return written
+
+
 def render_push(scene: PushScene, path: str | os.PathLike[str], *,
                 settings: MujocoSettings | None = None, fps: float = 20.0,
                 width: int = 640, height: int = 480, duration: float | None = None,
@@ -122,33 +203,13 @@ def render_push(scene: PushScene, path: str | os.PathLike[str], *,
         Where no OpenGL context can be made (set ``MUJOCO_GL=egl`` with libEGL, or
         ``MUJOCO_GL=osmesa`` with libOSMesa, before MuJoCo is imported).
     """
-    from ..output import check_output_path, check_parent_folder, write_with
-
     mj = _mujoco()
-    w = int(width)
-    h = int(height)
-    if not (16 <= w <= 1920 and 16 <= h <= 1440):
-        raise InputError("size", (width, height), "a width in [16, 1920] and a height in "
-                         "[16, 1440] pixels")
-    rate = check_finite("fps", fps)
-    if rate <= 0:
-        raise InputError("fps", fps, "frames per second > 0")
+    w, h, rate = _check_frames(width, height, fps)
     out = Path(path)
-    gif = out.suffix.lower() == ".gif"
-    if gif:
-        try:
-            from PIL import Image
-        except ImportError:
-            raise MissingExtraError("plot", "pillow") from None
-        check_output_path(out, force=force)
-    else:
-        from PIL import Image  # noqa: F811 - Pillow also writes the PNG frames
-
-        check_parent_folder(out, field="path")  # the frames' folder may be new, its parent not
+    gif, image = _check_output(out, force)
     push = build_push(scene, settings)
     child = bool(os.environ.get("_PUSHPLAN_RENDER_CHILD"))
-    if not child and sys.platform.startswith("linux") and not os.environ.get("MUJOCO_GL") \
-            and not os.environ.get("DISPLAY"):
+    if _no_screen_for_glfw(child):
         # MuJoCo chose its OpenGL platform when it was first imported, before pushplan could
         # pick a headless one, and there is no screen: GLFW cannot work here (and may abort
         # the process off the main thread), so render in a fresh process.
@@ -161,33 +222,5 @@ def render_push(scene: PushScene, path: str | os.PathLike[str], *,
         if child:
             raise
         return _render_elsewhere(exc, scene, out, settings, rate, w, h, duration, force)
-    show = duration if duration is not None else min(push.duration, 10.0)
-    nframes = max(2, int(round(show * rate)))
-    dt = float(push.model.opt.timestep)
-    every = max(1, int(push.duration / dt / (nframes - 1)))
-    cam = _camera(push, mj)
-    frames: list[Any] = []
-
-    def grab(p: MujocoPush, t: float) -> None:
-        renderer.update_scene(p.data, camera=cam)
-        frames.append(renderer.render().copy())
-
-    try:
-        simulate(push, grab, every=every)
-    finally:
-        renderer.close()
-    images = [Image.fromarray(f) for f in frames]
-    if gif:
-        def write_gif(tmp: Path) -> None:
-            images[0].save(tmp, format="GIF", save_all=True, append_images=images[1:],
-                           duration=int(round(1000 / rate)), loop=0)
-
-        return [write_with(out, write_gif, force=force)]
-    out.mkdir(exist_ok=True)
-    written = []
-    for i, im in enumerate(images):
-        def write_png(tmp: Path, im: Any = im) -> None:
-            im.save(tmp, format="PNG")
-
-        written.append(write_with(out / f"frame_{i:04d}.png", write_png, force=force))
-    return written
+    frames = _record(push, renderer, mj, rate, duration)
+    return _write(frames, out, gif=gif, image=image, rate=rate, force=force)
