@@ -23,7 +23,7 @@ LAYERS: dict[int, tuple[str, ...]] = {
         "_version", "_display", "reference"),
     1: ("corner", "tool", "part", "io", "cad"),
     2: ("mechanics", "mechanics.*"),
-    3: ("planning", "capture_set", "plan_io"),
+    3: ("planning", "plan_result", "push_distance", "placement", "capture_set", "plan_io"),
     4: ("path",),
     5: ("sim", "sim.*"),
     6: ("plotting", "plotting.*", "report", "figures", "explore", "design", "sweep"),

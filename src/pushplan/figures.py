@@ -197,7 +197,7 @@ def figure_4(examples: str | os.PathLike[str] | None = None) -> PaperFigure:
 def _rest_data(part_file: str, ex: Path) -> tuple[dict[str, Any], Any, Any]:
     """One part at its final orientation between the fingers, in the tool frame G."""
     from .mechanics.stage3 import analyze_stage3
-    from .planning import _icr
+    from .push_distance import _icr
 
     spec, tool, pc, rot = _figure_corner(ex, part_file)
     res = analyze_stage3(pc.corner, tool.tool.with_rotation(rot.gamma))
@@ -357,7 +357,7 @@ def figure_11(examples: str | os.PathLike[str] | None = None) -> PaperFigure:
     """
     from .mechanics.friction import contact_normals, friction_ambiguity
     from .mechanics.stage3 import com_path, vertex_position
-    from .planning import _icr
+    from .push_distance import _icr
 
     ex = _examples(examples)
     part_file = FIGURE_PARTS["11"][0]
