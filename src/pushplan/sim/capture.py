@@ -39,18 +39,18 @@ from ..capture_set import (
     start_poses,
 )
 from ..errors import InputError
-from ..geometry import Pose, wrap_angle
+from ..geometry import FloatArray, Pose, wrap_angle
 from ..mechanics.friction import friction_ambiguity
 from ..mechanics.robust import guaranteed_capture
 from ..mechanics.stage2 import capture_region, check_friction
-from ..mechanics.symmetry import best_tool_rotations
+from ..mechanics.symmetry import ToolRotationResult, best_tool_rotations
 from ..part import Part, PartCorner
 from ..progress import Progress
 from ..tool import Tool
 from .montecarlo import simulate_parallel
 from .pressure import PRESSURE_FAMILY, pressure_family
 from .quasistatic import SimSettings
-from .scene import PushScene
+from .scene import PushScene, SupportPressure
 
 __all__ = [
     "CAPTURE_VERSION",
@@ -91,6 +91,111 @@ def _rest_window(pc: PartCorner, tool_g: Tool, theta_f: float,
     if not (math.isfinite(lo) and math.isfinite(hi)):
         return (theta_f - tol, theta_f + tol)
     return (min(lo, theta_f) - tol, max(hi, theta_f) + tol)
+
+
+def _corner_rotation(part: Part, tool: Tool, corner: int | None,
+                     mu: float) -> tuple[int, PartCorner, ToolRotationResult, Tool]:
+    """The corner's index and model, the tool rotation γ as ``plan`` chooses it (eq. 16,
+    moved where the rest contacts are too near the facets' ends) and the tool turned by it.
+
+    Raises :class:`InputError` for a corner with no stable rest between the fingers.
+    """
+    r = tool.finger_radius
+    k = default_corner(part, tool, mu) if corner is None else int(corner)
+    pc = part.corner(k, r)
+    base = tool.with_rotation(0.0)
+    rot = best_tool_rotations([pc.corner], base)[0]
+    if rot.stage3.stable and not bool(rest_contacts_clear(pc, base.with_rotation(rot.gamma),
+                                                          rot.stage3.theta_f, REST_MARGIN)):
+        from ..planning import clear_rest_rotation
+
+        rot = clear_rest_rotation(pc, base, rot)  # γ as the planner chooses it
+    if not rot.stage3.stable:
+        raise InputError("corner", k, "a corner with a stable rest between the fingers "
+                         f"(stage 3 of this one: {rot.stage3.status.value})")
+    return k, pc, rot, base.with_rotation(rot.gamma)
+
+
+def _analytic_tier(pc: PartCorner, tool_g: Tool, mu: float, cx: FloatArray,
+                   tt: FloatArray) -> np.ndarray:
+    """The analytic tier: eqs. (2)–(7) at the effective vertex C', over the (I, J) grid."""
+    reg = capture_region(pc, tool_g, mu)
+    off = pc.frame.inverse_apply(np.asarray(pc.effective_vertex))  # C' in P
+    cx_eff = cx + off[0] * np.cos(tt) - off[1] * np.sin(tt)
+    return reg.contains(cx_eff, tt)
+
+
+def _push_under_models(template: PushScene, models: tuple[SupportPressure, ...],
+                       alive: np.ndarray, poses: FloatArray, worst: FloatArray, *,
+                       pc: PartCorner, tool_g: Tool, theta_f: float,
+                       window: tuple[float, float], rest_margin: float, cfg: SimSettings,
+                       workers: int, progress: bool | None) -> tuple[np.ndarray, int]:
+    """Push the starts ``alive`` (flat grid indices) under each pressure model in turn.
+
+    A start stays alive while every push ends successfully, settled in the rest ``window``
+    with both rest contacts clear of the facets' ends; ``worst`` (flat) takes the largest
+    settle distance. Returns the starts still alive and how many pushes were made.
+    """
+    pushes = 0
+    total = len(alive) * len(models)
+    with Progress(max(total, 1), "capture", enabled=progress) as bar:
+        for model in models:
+            if alive.size == 0:
+                break
+            scenes = [replace(template, pressure=model,
+                              part_pose=Pose(float(poses[i, 0]), float(poses[i, 1]),
+                                             float(poses[i, 2])))
+                      for i in alive]
+            out = simulate_parallel(scenes, cfg, workers=workers, bar=bar,
+                                    stop_early=True)
+            pushes += len(scenes)
+            vt = out["pose"][:, 2] + pc.frame.theta
+            vt = theta_f + wrap_angle(vt - theta_f)
+            ok = np.asarray(out["valid"], dtype=bool) & np.asarray(out["success"], dtype=bool)
+            ok &= np.isfinite(out["settle"]) & (vt >= window[0]) & (vt <= window[1])
+            ok &= rest_contacts_clear(pc, tool_g, vt, rest_margin)
+            worst[alive[ok]] = np.maximum(worst[alive[ok]], out["settle"][ok])
+            bar.advance(len(alive) - int(np.count_nonzero(ok)))  # skipped later models
+            alive = alive[ok]
+    return alive, pushes
+
+
+def _simulated_tier(part: Part, pc: PartCorner, tool_g: Tool, theta_f: float, mu: float,
+                    cx: FloatArray, tt: FloatArray, *, clearance: float,
+                    pressure_models: tuple[str, ...], rest_margin: float,
+                    push_distance: float | None, cfg: SimSettings, workers: int | None,
+                    progress: bool | None) -> tuple[np.ndarray, np.ndarray, int]:
+    """The simulated tier over the (I, J) grid, the worst settle distance of each captured
+    start (NaN elsewhere) and how many pushes were made (see the module docstring)."""
+    spread = float(np.hypot(*(tool_g.m - tool_g.n)))
+    dist = 4.0 * (part.radius() + spread) if push_distance is None else float(push_distance)
+    fc = first_contact(part, pc, tool_g, cx, tt)
+    todo = np.flatnonzero((fc == 1).ravel())
+    poses = start_poses(part, pc, tool_g, cx, tt, clearance).reshape(-1, 3)
+    models = pressure_family(tuple(pressure_models), part.outline, part.com)
+    window = _rest_window(pc, tool_g, theta_f, mu)
+    clear_at = rest_contacts_clear(pc, tool_g, np.array([theta_f]), rest_margin)
+    worst = np.zeros(cx.size)
+    alive = todo if bool(clear_at[0]) else todo[:0]
+    n_workers = int(workers) if workers is not None else (os.cpu_count() or 1)
+    template = PushScene(
+        outline=part.outline, com=part.com, part_pose=Pose(0.0, 0.0, 0.0),
+        finger_n=(float(tool_g.n[0]), float(tool_g.n[1])),
+        finger_m=(float(tool_g.m[0]), float(tool_g.m[1])), tool_start=Pose(0.0, 0.0, 0.0),
+        push_distance=dist, finger_radius=tool_g.finger_radius, mu_contact=mu,
+        corner_index=pc.index)
+    alive, pushes = _push_under_models(
+        template, models, alive, poses, worst, pc=pc, tool_g=tool_g, theta_f=theta_f,
+        window=window, rest_margin=rest_margin, cfg=cfg, workers=n_workers, progress=progress)
+    captured = np.zeros(cx.size, dtype=bool)
+    captured[alive] = True
+    simulated = captured.reshape(cx.shape)
+    dmap = np.where(simulated, worst.reshape(cx.shape), np.nan)
+    return simulated, dmap, pushes
+
+
+def _grid(a: np.ndarray) -> tuple[tuple[bool, ...], ...]:
+    return tuple(tuple(bool(v) for v in row) for row in a)
 
 
 def capture_set(part: Part, tool: Tool, *, corner: int | None = None,
@@ -136,85 +241,26 @@ def capture_set(part: Part, tool: Tool, *, corner: int | None = None,
     CaptureSet
     """
     mu = check_friction("mu_contact", mu_contact)
-    r = tool.finger_radius
-    k = default_corner(part, tool, mu) if corner is None else int(corner)
-    pc = part.corner(k, r)
-    base = tool.with_rotation(0.0)
-    rot = best_tool_rotations([pc.corner], base)[0]
-    if rot.stage3.stable and not bool(rest_contacts_clear(pc, base.with_rotation(rot.gamma),
-                                                          rot.stage3.theta_f, REST_MARGIN)):
-        from ..planning import clear_rest_rotation
-
-        rot = clear_rest_rotation(pc, base, rot)  # γ as the planner chooses it
-    if not rot.stage3.stable:
-        raise InputError("corner", k, "a corner with a stable rest between the fingers "
-                         f"(stage 3 of this one: {rot.stage3.status.value})")
-    tool_g = base.with_rotation(rot.gamma)
+    k, pc, rot, tool_g = _corner_rotation(part, tool, corner, mu)
     theta_f = float(rot.stage3.theta_f)
     vx, th = start_grid(pc, tool_g, resolution, theta_window)
     cx, tt = np.meshgrid(vx, th)  # (I, J)
-    # The analytic tier: eqs. (2)–(7) at the effective vertex C'.
-    reg = capture_region(pc, tool_g, mu)
-    off = pc.frame.inverse_apply(np.asarray(pc.effective_vertex))  # C' in P
-    cx_eff = cx + off[0] * np.cos(tt) - off[1] * np.sin(tt)
-    analytic = reg.contains(cx_eff, tt)
+    analytic = _analytic_tier(pc, tool_g, mu, cx, tt)
     # (The guaranteed tier takes the margin as a length: the shorter facet's share.)
     guaranteed = guaranteed_capture(part, k, tool_g, mu, cx, tt,
                                     rest_margin=rest_margin * min(pc.length_m, pc.length_n))
-    # The simulated tier.
     cfg = settings or SimSettings()
-    spread = float(np.hypot(*(tool_g.m - tool_g.n)))
-    dist = 4.0 * (part.radius() + spread) if push_distance is None else float(push_distance)
-    fc = first_contact(part, pc, tool_g, cx, tt)
-    todo = np.flatnonzero((fc == 1).ravel())
-    poses = start_poses(part, pc, tool_g, cx, tt, clearance).reshape(-1, 3)
-    models = pressure_family(tuple(pressure_models), part.outline, part.com)
-    window = _rest_window(pc, tool_g, theta_f, mu)
-    clear_at = rest_contacts_clear(pc, tool_g, np.array([theta_f]), rest_margin)
-    worst = np.zeros(cx.size)
-    alive = todo if bool(clear_at[0]) else todo[:0]
-    n_workers = int(workers) if workers is not None else (os.cpu_count() or 1)
-    pushes = 0
-    template = PushScene(
-        outline=part.outline, com=part.com, part_pose=Pose(0.0, 0.0, 0.0),
-        finger_n=(float(tool_g.n[0]), float(tool_g.n[1])),
-        finger_m=(float(tool_g.m[0]), float(tool_g.m[1])), tool_start=Pose(0.0, 0.0, 0.0),
-        push_distance=dist, finger_radius=r, mu_contact=mu, corner_index=pc.index)
-    total = len(alive) * len(models)
-    with Progress(max(total, 1), "capture", enabled=progress) as bar:
-        for model in models:
-            if alive.size == 0:
-                break
-            scenes = [replace(template, pressure=model,
-                              part_pose=Pose(float(poses[i, 0]), float(poses[i, 1]),
-                                             float(poses[i, 2])))
-                      for i in alive]
-            out = simulate_parallel(scenes, cfg, workers=n_workers, bar=bar,
-                                    stop_early=True)
-            pushes += len(scenes)
-            vt = out["pose"][:, 2] + pc.frame.theta
-            vt = theta_f + wrap_angle(vt - theta_f)
-            ok = np.asarray(out["valid"], dtype=bool) & np.asarray(out["success"], dtype=bool)
-            ok &= np.isfinite(out["settle"]) & (vt >= window[0]) & (vt <= window[1])
-            ok &= rest_contacts_clear(pc, tool_g, vt, rest_margin)
-            worst[alive[ok]] = np.maximum(worst[alive[ok]], out["settle"][ok])
-            bar.advance(len(alive) - int(np.count_nonzero(ok)))  # skipped later models
-            alive = alive[ok]
-    simulated = np.zeros(cx.size, dtype=bool)
-    simulated[alive] = True
-    simulated = simulated.reshape(cx.shape)
-    dmap = np.where(simulated, worst.reshape(cx.shape), np.nan)
-
-    def grid(a: np.ndarray) -> tuple[tuple[bool, ...], ...]:
-        return tuple(tuple(bool(v) for v in row) for row in a)
-
+    simulated, dmap, pushes = _simulated_tier(
+        part, pc, tool_g, theta_f, mu, cx, tt, clearance=clearance,
+        pressure_models=pressure_models, rest_margin=rest_margin, push_distance=push_distance,
+        cfg=cfg, workers=workers, progress=progress)
     return CaptureSet(
         part_name=part.name, corner_index=k, alpha=pc.alpha, gamma=float(rot.gamma),
         finger_n=(float(tool_g.n[0]), float(tool_g.n[1])),
-        finger_m=(float(tool_g.m[0]), float(tool_g.m[1])), finger_radius=r, mu_contact=mu,
-        clearance=float(clearance), theta_f=theta_f,
+        finger_m=(float(tool_g.m[0]), float(tool_g.m[1])), finger_radius=tool.finger_radius,
+        mu_contact=mu, clearance=float(clearance), theta_f=theta_f,
         vertex_x=tuple(float(v) for v in vx), theta=tuple(float(v) for v in th),
-        analytic=grid(analytic), guaranteed=grid(guaranteed), simulated=grid(simulated),
+        analytic=_grid(analytic), guaranteed=_grid(guaranteed), simulated=_grid(simulated),
         push_distance=tuple(tuple(float(v) for v in row) for row in dmap),
         pressure_models=tuple(pressure_models), rest_margin=rest_margin,
         settle_tolerance=cfg.settle_tolerance, pushes=pushes)
