@@ -24,6 +24,7 @@ import math
 import re
 import shutil
 import socket
+import socketserver
 import tempfile
 import threading
 import uuid
@@ -942,6 +943,8 @@ def serve(app: Any, port: int, *, stream: TextIO | None = None,
     if ready is not None:
         ready.set()
     try:
-        server.serve_forever()
+        # socketserver's loop, not werkzeug's: werkzeug's serve_forever swallows
+        # KeyboardInterrupt, so a Ctrl-C during serving would exit with status 0.
+        socketserver.BaseServer.serve_forever(server)
     finally:
         server.server_close()
