@@ -21,12 +21,13 @@ SRC = Path(__file__).resolve().parent.parent / "src"
 LAYERS: dict[int, tuple[str, ...]] = {
     0: ("errors", "geometry", "polygon", "roots", "_serialize", "output", "progress",
         "_version", "_display", "reference"),
-    1: ("corner", "tool", "part", "io", "cad"),
+    1: ("corner", "tool", "part", "io", "cad", "cad.*"),
     2: ("mechanics", "mechanics.*"),
     3: ("planning", "plan_result", "push_distance", "placement", "capture_set", "plan_io"),
-    4: ("path",),
+    4: ("path", "path.*"),
     5: ("sim", "sim.*"),
-    6: ("plotting", "plotting.*", "report", "figures", "explore", "design", "sweep"),
+    6: ("plotting", "plotting.*", "report", "figures", "explore", "explore.*", "design",
+        "design.*", "sweep", "sweep.*"),
     7: ("cli", "cli.*", "__main__", ""),
 }
 
