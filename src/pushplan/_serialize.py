@@ -36,10 +36,13 @@ def _plain(value: Any) -> Any:
         return to_dict(value)
     if isinstance(value, enum.Enum):
         return value.value
+    # Containers: their leaves inline (a fine outline's plan holds 10^5 of them).
     if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
+        return {str(k): v if type(v) in _LEAVES or type(v) is float and math.isfinite(v)
+                else _plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
+        return [v if type(v) in _LEAVES or type(v) is float and math.isfinite(v)
+                else _plain(v) for v in value]
     if hasattr(value, "tolist"):  # numpy scalars and arrays
         return _plain(value.tolist())
     if isinstance(value, float) and not math.isfinite(value):
@@ -54,9 +57,23 @@ def to_dict(obj: Any) -> dict[str, Any]:
     if names is None:
         names = _FIELD_NAMES[type(obj)] = tuple(
             f.name for f in dataclasses.fields(obj) if not f.name.startswith("_"))
-    out = {name: _plain(getattr(obj, name)) for name in names}
+    out = {}
+    for name in names:  # the leaves inline: a plan of a fine outline has 10^4 rankings
+        value = getattr(obj, name)
+        kind = type(value)
+        if kind in _LEAVES or kind is float and math.isfinite(value):
+            out[name] = value
+        elif kind in _ENUMS or isinstance(value, enum.Enum):
+            _ENUMS.add(kind)
+            out[name] = value.value
+        else:
+            out[name] = _plain(value)
     out.setdefault("schema_version", SCHEMA_VERSION)
     return out
+
+
+_LEAVES = frozenset({str, int, bool, type(None)})
+_ENUMS: set[type] = set()
 
 
 #: The public field names of each dataclass written so far (a plan of a fine outline

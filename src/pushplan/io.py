@@ -38,7 +38,7 @@ from typing import Any
 
 from .errors import FileFormatError, InputError, MissingExtraError
 from .geometry import rotate
-from .output import write_atomic
+from .output import json_text, write_atomic
 from .part import MAX_VERTICES, MassElement, Part
 from .polygon import signed_area
 from .tool import MU_CONTACT_MAX, Tool
@@ -575,7 +575,7 @@ def load_tool(path: PathLike) -> ToolSpec:
 
 def _dump(data: dict[str, Any], path: PathLike) -> str:
     if Path(path).suffix.lower() == ".json":
-        return json.dumps(data, indent=2, allow_nan=False) + "\n"
+        return json_text(data)
     return str(_yaml().safe_dump(data, sort_keys=False))
 
 

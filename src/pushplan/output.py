@@ -7,13 +7,14 @@ either the old file or the new one, never a torn one.
 
 from __future__ import annotations
 
+import json
 import os
 from collections.abc import Callable
 from pathlib import Path
 
 from .errors import InputError, OutputExistsError
 
-__all__ = ["check_parent_folder", "check_output_path", "write_atomic", "write_with"]
+__all__ = ["check_parent_folder", "check_output_path", "json_text", "write_atomic", "write_with"]
 
 
 def check_parent_folder(path: str | os.PathLike[str], *, field: str = "output") -> Path:
@@ -85,3 +86,29 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes, *, force: bool
             os.fsync(fh.fileno())
 
     return write_with(path, _write, force=force, field=field)
+
+
+_COMPACT = json.JSONEncoder(allow_nan=False, separators=(", ", ": "))
+
+
+def json_text(value: object, indent: int = 2) -> str:
+    """``value`` (plain JSON types) as the text of a JSON file, ending in a newline.
+
+    Objects are indented by ``indent`` spaces per level; a list of scalars stays on one line,
+    and a list that holds objects or lists has one item per line, each item on its line.
+    ``json.dumps(indent=...)`` gives the same value, but through the pure-Python encoder: 10×
+    slower on the 10^4 corner rankings of a fine outline's plan. NaN and ±inf are refused
+    (``ValueError``), as with ``allow_nan=False``.
+    """
+    enc = _COMPACT.encode
+
+    def block(v: object, depth: int) -> str:
+        pad, end = " " * (indent * (depth + 1)), " " * (indent * depth)
+        if isinstance(v, dict) and v:
+            rows = [f"{pad}{enc(str(k))}: {block(x, depth + 1)}" for k, x in v.items()]
+            return "{\n" + ",\n".join(rows) + "\n" + end + "}"
+        if isinstance(v, (list, tuple)) and any(isinstance(x, (dict, list, tuple)) for x in v):
+            return "[\n" + ",\n".join(pad + enc(x) for x in v) + "\n" + end + "]"
+        return enc(v)
+
+    return block(value, 0) + "\n"

@@ -7,7 +7,6 @@ the planner, so that reading a part or tool file (:mod:`pushplan.io`) does not l
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
@@ -15,7 +14,7 @@ from ._serialize import SCHEMA_VERSION, _plain
 from .errors import FileFormatError, InputError
 from .geometry import Pose
 from .io import PathLike, read_document
-from .output import write_atomic
+from .output import json_text, write_atomic
 from .planning import PushPlan, plan_to_json
 
 __all__ = ["save_plan", "load_plan"]
@@ -23,7 +22,7 @@ __all__ = ["save_plan", "load_plan"]
 
 def save_plan(plan: PushPlan, path: PathLike, *, force: bool = False) -> Path:
     """Write a plan as JSON: the command line's keys (mm, degrees) and the full plan."""
-    text = json.dumps(_plain(plan_to_json(plan)), indent=2, allow_nan=False) + "\n"
+    text = json_text(_plain(plan_to_json(plan)))
     return write_atomic(path, text, force=force)
 
 

@@ -123,13 +123,16 @@ def convex_hull(points: ArrayLike) -> FloatArray:
     """The convex hull of points (n, 2) by Andrew's monotone chain, counter-clockwise, shape
     (h, 2) (collinear points left out; fewer than three distinct points are returned as
     they are)."""
-    pts = np.unique(np.asarray(points, dtype=float), axis=0)
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    pts = pts[np.lexsort((pts[:, 1], pts[:, 0]))]  # by x, then y (as np.unique(axis=0))
+    if len(pts) > 1:  # drop repeated points (np.unique would load numpy.ma, 17 ms)
+        pts = pts[np.r_[True, np.any(pts[1:] != pts[:-1], axis=1)]]
     if len(pts) < 3:
         return pts
 
-    def half(seq: FloatArray) -> list[FloatArray]:
-        out: list[FloatArray] = []
-        for v in seq:
+    def half(seq: list[list[float]]) -> list[list[float]]:
+        out: list[list[float]] = []
+        for v in seq:  # plain floats: a 10,000-point arc in milliseconds
             while len(out) >= 2:
                 o, a = out[-2], out[-1]
                 if (a[0] - o[0]) * (v[1] - o[1]) - (a[1] - o[1]) * (v[0] - o[0]) > 0:
@@ -138,8 +141,9 @@ def convex_hull(points: ArrayLike) -> FloatArray:
             out.append(v)
         return out
 
-    lower = half(pts)
-    upper = half(pts[::-1])
+    seq = pts.tolist()
+    lower = half(seq)
+    upper = half(seq[::-1])
     return np.array(lower[:-1] + upper[:-1])
 
 

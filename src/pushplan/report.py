@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import base64
 import html
-import json
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -313,9 +312,10 @@ def _fig11(plan: PushPlan, part: Part, tool: Tool) -> Any:
 
 
 def _download_section(plan: PushPlan) -> Section:
+    from .output import json_text
     from .planning import plan_to_json
 
-    text = json.dumps(_plain(plan_to_json(plan)), indent=2, allow_nan=False)
+    text = json_text(_plain(plan_to_json(plan)))
     data = base64.b64encode(text.encode("utf-8")).decode("ascii")
     name = f"{plan.part_name}-plan.json"
     body = (f'<p><a class="download" download="{_e(name)}" '

@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from typing import Any
 
 from .._serialize import _plain
 from ..errors import InputError
-from ..output import write_atomic
+from ..output import json_text, write_atomic
 
 __all__ = ["parse_number", "parse_pair", "parse_numbers", "parse_count", "emit", "fmt",
            "add_output_options", "MAX_TRIALS", "MAX_SEED"]
@@ -74,7 +73,7 @@ def add_output_options(p: argparse.ArgumentParser) -> None:
 
 def emit(args: argparse.Namespace, data: dict[str, Any], table: str) -> None:
     """Print ``table`` (or ``data`` as JSON with ``--json``), or write it to ``--output``."""
-    text = json.dumps(_plain(data), indent=2, allow_nan=False) + "\n" if args.json else table
+    text = json_text(_plain(data)) if args.json else table
     if getattr(args, "output", None):
         write_atomic(args.output, text, force=args.force, field="--output")
     else:
