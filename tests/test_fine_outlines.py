@@ -6,7 +6,9 @@ Two shortcuts make them fast, each checked against brute force here:
   projections;
 - a corner whose facets are too short for the fingers at every tool rotation is refused
   before the tool-rotation search (triangle inequality: |M − N| ≤ λ_M + λ_N at rest): no
-  orientation of any tool rotation puts both fingers on its facets.
+  orientation of any tool rotation puts both fingers on its facets;
+- a corner's wedge test (the CoM strictly inside, §II) runs without building the corner,
+  and agrees with the CoM's polar angle in the corner frame.
 """
 
 from __future__ import annotations
@@ -68,6 +70,24 @@ def test_part_width_is_the_hull_width():
     proj = p[:, 0] * np.cos(d)[:, None] + p[:, 1] * np.sin(d)[:, None]
     np.testing.assert_allclose(part.width(d), proj.max(axis=1) - proj.min(axis=1),
                                rtol=1e-13, atol=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_wedge_test_agrees_with_the_polar_angle(seed):
+    rng = np.random.default_rng(100 + seed)
+    outline = random_outline(rng, int(rng.integers(5, 40)))
+    part = Part(outline, com=tuple(rng.uniform(-15, 15, 2)))
+    radius = float(rng.choice([0.0, 1.0, 3.0]))
+    n_in = 0
+    for pc in part.corners(finger_radius=radius):
+        com_b = np.asarray(part.com) - pc.effective_vertex  # the CoM from C' in B
+        along_m = part.vertices[pc.m_neighbour] - np.asarray(pc.vertex)
+        polar = (math.atan2(com_b[1], com_b[0]) - math.atan2(along_m[1], along_m[0])) \
+            % (2 * math.pi)
+        expected = 0.0 < polar < pc.alpha and math.hypot(*com_b) > 0
+        assert pc.com_inside_wedge == expected, (pc.source_index, polar, pc.alpha)
+        n_in += expected
+    assert 0 < n_in
 
 
 @pytest.mark.parametrize("n,radius", [(300, 0.0), (300, 1.5), (60, 0.0)])

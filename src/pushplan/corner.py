@@ -16,7 +16,7 @@ import numpy as np
 from .errors import InputError
 from .geometry import check_finite, check_point
 
-__all__ = ["Corner", "check_corner"]
+__all__ = ["Corner", "check_corner", "inside_wedge"]
 
 
 @dataclass(frozen=True)
@@ -77,6 +77,13 @@ class Corner:
         return {"alpha_deg": math.degrees(self.alpha), "com": list(self.com)}
 
 
+def inside_wedge(alpha: float, eta: float, xi: float) -> bool:
+    """Whether the CoM (η_T, ξ_T) lies strictly inside the wedge of angle α (conditions of
+    §II): left of the M facet (ξ_T > 0) and right of the N facet."""
+    return (xi > 0.0 and eta * math.sin(alpha) - xi * math.cos(alpha) > 0.0
+            and math.hypot(eta, xi) != 0.0)
+
+
 def check_corner(alpha: Any, com: Any, *, alpha_name: str = "alpha",
                  com_name: str = "com") -> tuple[float, tuple[float, float]]:
     """Validate a corner; return ``(alpha, (eta, xi))`` or raise :class:`InputError`.
@@ -87,10 +94,7 @@ def check_corner(alpha: Any, com: Any, *, alpha_name: str = "alpha",
     if not 0.0 < a < math.pi:
         raise InputError(alpha_name, alpha, "a vertex angle strictly between 0 and 180 degrees")
     eta, xi = check_point(com_name, com)
-    # Inside the wedge: left of the M facet (xi > 0) and right of the N facet.
-    inside_m = xi > 0.0
-    inside_n = eta * math.sin(a) - xi * math.cos(a) > 0.0
-    if not (inside_m and inside_n) or math.hypot(eta, xi) == 0.0:
+    if not inside_wedge(a, eta, xi):
         raise InputError(
             com_name, (eta, xi),
             f"a centre of mass strictly inside the corner's wedge (polar angle between 0 and "

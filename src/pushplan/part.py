@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .corner import Corner
+from .corner import Corner, inside_wedge
 from .errors import InputError
 from .geometry import (
     FloatArray,
@@ -257,6 +257,14 @@ class PartCorner:
         """The effective corner (α, (η', ξ')) a point finger at the finger's centre sees."""
         dx, dy = effective_offset(self.alpha, self.finger_radius)
         return Corner(self.alpha, (self.com_p[0] - dx, self.com_p[1] - dy))
+
+    @property
+    def com_inside_wedge(self) -> bool:
+        """Whether :attr:`corner` is a valid corner (the CoM strictly inside its wedge, §II),
+        without building it (a fine outline has thousands of corners)."""
+        dx, dy = effective_offset(self.alpha, self.finger_radius)
+        return 0.0 < self.alpha < math.pi and inside_wedge(
+            self.alpha, self.com_p[0] - dx, self.com_p[1] - dy)
 
     @property
     def effective_vertex(self) -> tuple[float, float]:

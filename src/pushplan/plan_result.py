@@ -107,8 +107,10 @@ class CornerRank:
     guarantee: Guarantee
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "status", CornerStatus(self.status))
-        object.__setattr__(self, "guarantee", Guarantee(self.guarantee))
+        if type(self.status) is not CornerStatus:  # a plan has one ranking per corner
+            object.__setattr__(self, "status", CornerStatus(self.status))
+        if type(self.guarantee) is not Guarantee:
+            object.__setattr__(self, "guarantee", Guarantee(self.guarantee))
 
 
 @dataclass(frozen=True)
