@@ -25,6 +25,12 @@ and C_x = x_G·(R(θ) C'_B + p) − x_G·g, so a rotation of the part about its 
 (the origin of its body frame B, the pose's position) also moves the vertex across the push.
 The planner maximises the scale s by which (ε_x, ε_y, ε_θ) can grow with the set still
 inside the capture region; ``status`` is ``ok`` when s >= 1.
+
+This module evaluates, ranks and refuses the corners and gives each its status; the
+finishing of a placed candidate (start pose, approach check, proof gaps, push distance,
+plan fields) is in :mod:`pushplan.plan_candidate`, eq. (16)'s tool rotations in
+:mod:`pushplan.rest_rotation`, the placement in :mod:`pushplan.placement`, the push
+distance in :mod:`pushplan.push_distance` and the result in :mod:`pushplan.plan_result`.
 """
 
 from __future__ import annotations
@@ -35,46 +41,15 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from .capture_set import REST_MARGIN, CaptureSet, fingers_clear, rest_contacts_clear
+from .capture_set import REST_MARGIN, CaptureSet, rest_contacts_clear
 from .errors import InputError
-from .geometry import (
-    FloatArray,
-    Pose,
-    box_samples,
-    check_finite,
-    first_hits,
-    rotate,
-    wrap_angle,
-)
-from .mechanics.guarantee import (
-    Guarantee,
-    GuaranteeResult,
-    guaranteed_class,
-    two_contact_positions,
-)
-from .mechanics.stage2 import (
-    CaptureRegion,
-    SpreadStatus,
-    capture_region,
-    check_friction,
-    contact_bound,
-    recommended_spread,
-)
-from .mechanics.stage3 import (
-    Stage3Result,
-    analyze_stage3,
-    stable_final_orientations,
-    vertex_position,
-)
-from .mechanics.symmetry import (
-    MIN_DOMAIN,
-    RotationStatus,
-    ToolRotationResult,
-    best_tool_rotations,
-    signed_symmetry,
-)
+from .geometry import FloatArray, Pose, check_finite, wrap_angle
+from .mechanics.guarantee import Guarantee, two_contact_positions
+from .mechanics.stage2 import capture_region, check_friction
+from .mechanics.symmetry import RotationStatus, ToolRotationResult
 from .part import Part, PartCorner
-from .placement import SCALE_MAX, _fit_tiers, _near_range, _stage_entry, uncertainty_band
+from .placement import SCALE_MAX, _fit_tiers, uncertainty_band
+from .plan_candidate import _Candidate, _finish, _Finished
 from .plan_result import (
     CornerRank,
     CornerStatus,
@@ -93,7 +68,6 @@ from .push_distance import (
 )
 from .push_distance import (
     SETTLE_TOLERANCE,
-    _set_distance,
     distance_with_margin,
     push_distance_bound,
     stage2_distance,
@@ -101,6 +75,7 @@ from .push_distance import (
 from .push_distance import (
     _icr as _icr,
 )
+from .rest_rotation import _rotations, clear_rest_rotation
 from .tool import Tool
 
 __all__ = [
@@ -142,10 +117,6 @@ def default_clearance(part: Part) -> float:
     return CLEARANCE_FRACTION * part.radius()
 
 
-
-_GAMMA_SAMPLES = 1801
-
-
 def check_uncertainty(uncertainty: Any) -> tuple[float, float, float]:
     """(ε_x, ε_y, ε_θ), each finite and >= 0, or :class:`InputError`."""
     try:
@@ -161,34 +132,6 @@ def check_uncertainty(uncertainty: Any) -> tuple[float, float, float]:
     if out[2] >= math.pi / 2:
         raise InputError("uncertainty.theta", et, "an orientation uncertainty below 90 degrees")
     return (out[0], out[1], out[2])
-
-
-class _Candidate:
-    """A corner under consideration (a plain class: the planner's own bookkeeping needs no
-    generated methods, which cost start-up time)."""
-
-    __slots__ = ("pc", "rot", "s3", "status", "scale", "margin", "margin_theta", "psi",
-                 "shift", "region", "tier", "tier_scales", "analytic", "cset")
-
-    def __init__(self, pc: PartCorner, rot: ToolRotationResult | None, s3: Stage3Result | None,
-                 status: str, scale: float = 0.0, margin: float = -math.inf,
-                 margin_theta: float = -math.inf, psi: float = math.nan,
-                 shift: float = math.nan, region: Any = None) -> None:
-        self.pc = pc
-        self.rot = rot
-        self.s3 = s3
-        self.status = status
-        self.scale = scale
-        self.margin = margin
-        self.margin_theta = margin_theta
-        self.psi = psi
-        self.shift = shift  # A: C_x = c(θ) + lateral + A
-        self.region = region  # the tier the placement used (analytic: eqs. 2–7)
-        self.tier = "none"
-        self.tier_scales: tuple[tuple[str, float], ...] = ()
-        self.analytic: CaptureRegion | None = region if isinstance(region, CaptureRegion) \
-            else None
-        self.cset: CaptureSet | None = None
 
 
 #: No plan for a part whose bounding-box diagonal (which bounds the distance of any two of
@@ -236,7 +179,6 @@ def _corner_listing(items: list[tuple[int, str]]) -> str:
     tally = ", ".join(f"{n} {status}" for status, n in sorted(counts.items(),
                                                                key=lambda kv: -kv[1]))
     return f"{shown}, … and {len(items) - _LISTED_CORNERS} more ({tally})"
-
 
 
 def plan_push(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
@@ -383,20 +325,6 @@ def _usable_corners(pcs: tuple[PartCorner, ...]) -> tuple[list[PartCorner], list
     return usable, outside
 
 
-def _rotations(usable: list[PartCorner], base: Tool) -> list[ToolRotationResult | None]:
-    """Eq. (16)'s tool rotation for each corner; None for one whose facets are too short.
-
-    Fingers |M − N| apart cannot both rest on facets whose reaches sum to less (the
-    triangle inequality, at every γ): such a corner is "facet-too-short" without the
-    tool-rotation search, which fine outlines (flattened arcs) would pay at every vertex.
-    """
-    spread = math.dist(base.n, base.m)
-    short = [pc.reach_n[1] + pc.reach_m[1] < spread / (1.0 + 1e-9) for pc in usable]
-    rotations = iter(best_tool_rotations([pc.corner for pc, s in zip(usable, short, strict=True)
-                                      if not s], base))
-    return [None if too_short else next(rotations) for too_short in short]
-
-
 def _evaluate(pc: PartCorner, rot: ToolRotationResult | None, base: Tool, mu: float,
               pose: Pose, unc: tuple[float, float, float], omega: float | None,
               psi_samples: int) -> _Candidate:
@@ -467,6 +395,10 @@ def _ranked(part: Part, cands: list[_Candidate], base: Tool, pose: Pose,
     results: list[tuple[_Candidate, _Finished | None]] = [
         (c, _finish(part, c, base, pose, unc, mu, omega, clearance, tol, rho))
         if c.region is not None else (c, None) for c in order]
+    for c, info in results:
+        if info is not None and info.blocked:
+            # A finger meets another edge of the outline before the corner's facets.
+            c.status, c.scale = "approach-blocked", 0.0
     # An approach check (another edge struck first) may demote a corner: re-rank.
     results.sort(key=lambda cr: (cr[1] is not None, cr[0].status == "ok",
                                  _TIER_RANK.get(cr[0].tier, 0), cr[0].scale, cr[0].margin),
@@ -524,270 +456,3 @@ def _place(cand: _Candidate, tiers: dict[str, Any], cset: CaptureSet | None, pos
     cand.tier = used if sc >= 1.0 else "none"
     cand.tier_scales = tuple((t, fits[t][0]) for t in tiers)
     cand.cset = cset
-
-
-def clear_rest_rotation(pc: PartCorner, base: Tool, rot: ToolRotationResult,
-                    samples: int = _GAMMA_SAMPLES // 2) -> ToolRotationResult:
-    """Eq. (16) under the constraint that the rest stays clear of the facets' ends.
-
-    Where the most symmetric γ puts a rest contact within REST_MARGIN of a facet's end
-    (there the part hangs on a vertex: gap (a) of docs/planning.md), the γ with the
-    smallest |d| among those whose stable rest keeps both contacts clear, on a grid of
-    ``samples`` rotations over (−π/2, π/2); ``rot`` itself when there is none.
-    """
-    g = np.linspace(-math.pi / 2, math.pi / 2, samples + 2)[1:-1]
-    corner = pc.corner
-    d, width = signed_symmetry(g, corner.alpha, corner.com, base.n, base.m)
-    ok = (width >= MIN_DOMAIN) & np.isfinite(d)
-    order = np.flatnonzero(ok)[np.argsort(np.abs(d[ok]))][:200]
-    if order.size == 0:
-        return rot
-    # Every candidate's rest in one closed-form call; a result only for the one chosen.
-    ns = rotate(base.finger_n, g[order])
-    ms = rotate(base.finger_m, g[order])
-    theta = stable_final_orientations(corner, ns, ms)
-    stable = np.isfinite(theta)
-    clear = np.zeros(order.size, dtype=bool)
-    if stable.any():
-        clear[stable] = fingers_clear(pc, ns[stable], ms[stable], theta[stable], REST_MARGIN)
-    if not clear.any():
-        return rot
-    k = int(order[np.argmax(clear)])
-    s3 = analyze_stage3(corner, base.with_rotation(float(g[k])))
-    return ToolRotationResult(RotationStatus.UNBALANCED, float(g[k]), float(d[k]),
-                              s3.theta_f, s3, (), MIN_DOMAIN, "symmetry-facet-clear")
-
-
-
-class _Finished:
-    """A candidate's guarantee after the approach check (which, with it, ranks the
-    candidate), and how to work out the rest of its plan: push distance, final pose and
-    spread, needed for the chosen corner only."""
-
-    __slots__ = ("guarantee", "fields")
-
-    def __init__(self, guarantee: Guarantee, fields: Callable[[], dict[str, Any]]) -> None:
-        self.guarantee = guarantee
-        self.fields = fields
-
-
-def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
-            unc: tuple[float, float, float], mu: float, omega: float | None,
-            clearance: float, tol: float, rho: float) -> _Finished:
-    """Start pose, approach check and guarantee of a candidate; its push distance and final
-    pose when asked (``_Finished.fields``)."""
-    assert c.region is not None and c.s3 is not None and c.analytic is not None
-    assert c.rot is not None
-    rot = c.rot
-    pc, s3 = c.pc, c.s3
-    psi = c.psi
-    tool = base.with_rotation(rot.gamma)
-    n, m = tool.n, tool.m
-    u = np.array([math.sin(psi), -math.cos(psi)])  # x_G in W
-    v = np.array([math.cos(psi), math.sin(psi)])  # y_G in W
-    warnings: list[str] = []
-    samples, world, g = _start(part, c, tool, pose, unc, clearance, u, v)
-    tool_start = Pose(float(g[0]), float(g[1]), psi - math.pi / 2)
-    cx, th, gap_m, gap_n = _approach(part, c, tool, samples, world, g, u, v, warnings)
-    m_first, entry, lam0, beyond = _stage_entry(c.analytic, s3, cx, th, gap_m, gap_n)
-    interval = (float(min(np.min(entry), s3.theta_f)), float(max(np.max(entry), s3.theta_f)))
-    gres = guaranteed_class(pc.corner, n, m, interval)
-    proof_gaps = _proof_gaps(pc, tool, s3, beyond, interval)
-    # Only the guaranteed tier proves a plan. The paper's method (eqs. 2–7 with Fig. 11 and
-    # the checks above) is not a proof: a drawn plan that passes all of them still failed
-    # in the simulator (docs/planning.md).
-    verdict = c.tier
-
-    def details() -> dict[str, Any]:
-        distance, bound = _distance(c, tool, samples, g, u, th, gap_m, gap_n, m_first, entry,
-                                    lam0, interval, mu, rho, tol, warnings)
-        warnings.extend(proof_gaps if c.tier in ("analytic", "guaranteed") else ())
-        return _fields(part, c, tool, tool_start, pose, unc, mu, omega, g, u, v, distance,
-                       bound, gres, verdict, warnings)
-
-    return _Finished(gres.status, details)
-
-
-def _start(part: Part, c: _Candidate, tool: Tool, pose: Pose,
-           unc: tuple[float, float, float], clearance: float, u: FloatArray, v: FloatArray,
-           ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """The sampled start poses, the outline at each in W and the tool's start g in W.
-
-    The uncertainty set is sampled at the achieved scale (at least the given one) for the
-    checks, strictly inside the region when the given set does not fit: on its boundary
-    the rotation sense, and so any distance bound, is undefined.
-    """
-    n, m = tool.n, tool.m
-    r = tool.finger_radius
-    s_eval = 1.0 if c.scale >= 1.0 else 0.9 * c.scale
-    unc_eval = (unc[0] * s_eval, unc[1] * s_eval, unc[2] * s_eval)
-    samples = box_samples(pose, unc_eval)
-    outline = part.vertices
-    world = rotate(outline[None, :, :], samples[:, None, 2]) + samples[:, None, :2]
-    # Start distance: the fingers behind every possible position by ``clearance``.
-    along = world @ v
-    top_fingers = max(float(n[1]), float(m[1])) + r
-    b = float(np.min(along)) - top_fingers - clearance
-    a = -c.shift  # u·g
-    g = a * u + b * v
-    return samples, world, g
-
-
-def _approach(part: Part, c: _Candidate, tool: Tool, samples: FloatArray, world: FloatArray,
-              g: FloatArray, u: FloatArray, v: FloatArray, warnings: list[str],
-              ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """The approach check: the first edge each finger meets must be its own facet (or
-    none), else the candidate is ``approach-blocked``. Returns each sample's C_x and ϑ of
-    the effective vertex in G, and the fingers' M and N travel to the first contact."""
-    assert c.region is not None
-    pc, reg = c.pc, c.region
-    n, m = tool.n, tool.m
-    r = tool.finger_radius
-    # Each sample in G: the effective vertex's C_x, ϑ, and the outline.
-    rel = world - g
-    outline_g = np.stack([rel @ u, rel @ v], axis=-1)
-    ev = rotate(np.asarray(pc.effective_vertex), samples[:, 2]) + samples[:, :2] - g
-    cx = ev @ u
-    th = _near_range(samples[:, 2] + pc.frame.theta - (c.psi - math.pi / 2), reg)
-    # Approach: the first edge each finger meets must be its own facet (or none).
-    fx = np.array([n[0] - r, n[0], n[0] + r, m[0] - r, m[0], m[0] + r])
-    edge, yhit = first_hits(outline_g, fx)
-    nn = len(part.vertices)
-    own_n = (pc.index - 1) % nn
-    own_m = pc.index
-    hit_n = edge[:, :3]
-    hit_m = edge[:, 3:]
-    bad_n = np.any((hit_n >= 0) & (hit_n != own_n) & (hit_n != own_m), axis=1)
-    bad_m = np.any((hit_m >= 0) & (hit_m != own_m) & (hit_m != own_n), axis=1)
-    if np.any(bad_n | bad_m) and c.tier != "simulated":
-        # (A simulated tier pushed the real outline: a finger that meets another edge
-        # there has been simulated.)
-        frac = float(np.mean(bad_n | bad_m))
-        warnings.append(f"in {100 * frac:.0f}% of the sampled start poses a finger meets "
-                        "another edge of the outline before the corner's facets")
-        c.status = "approach-blocked"
-        c.scale = 0.0
-    inside = reg.contains(cx, th)
-    if c.scale >= 1.0 and not np.all(inside):
-        # Sampling tolerance of the placement: report honestly.
-        warnings.append("a sampled start pose lies on the capture region's boundary")
-    # First finger and the stage-3 entry range.
-    gap_m = np.min(yhit[:, 3:], axis=1) - (m[1])
-    gap_n = np.min(yhit[:, :3], axis=1) - (n[1])
-    return cx, th, gap_m, gap_n
-
-
-def _proof_gaps(pc: PartCorner, tool: Tool, s3: Stage3Result, beyond: np.ndarray,
-                interval: tuple[float, float]) -> list[str]:
-    """What the stage-3 proof rests on besides Fig. 11, where it does not hold: the entry
-    bound inside the domain (else the part may turn past it first) and both contacts on
-    their facets at every orientation between entry and rest (gaps (b) and (c) of
-    docs/planning.md)."""
-    proof_gaps: list[str] = []
-    if np.any(beyond):
-        lo_d, hi_d = s3.domain
-        proof_gaps.append(f"in {100 * float(np.mean(beyond)):.0f}% of the sampled start poses "
-                          "the stage-2 turn may pass the end of the stage-3 domain "
-                          f"({math.degrees(lo_d):.1f} to {math.degrees(hi_d):.1f} deg) before "
-                          "the second finger strikes")
-    passing = np.linspace(interval[0], interval[1], 181)
-    on = rest_contacts_clear(pc, tool, passing, 0.0)
-    if not np.all(on):
-        off = passing[~on]
-        proof_gaps.append("a finger leaves its facet in stage 3 between ϑ = "
-                          f"{math.degrees(float(off.min())):.1f} and "
-                          f"{math.degrees(float(off.max())):.1f} deg")
-    return proof_gaps
-
-
-def _distance(c: _Candidate, tool: Tool, samples: FloatArray, g: FloatArray, u: FloatArray,
-              th: FloatArray, gap_m: FloatArray, gap_n: FloatArray, m_first: np.ndarray,
-              entry: FloatArray, lam0: FloatArray, interval: tuple[float, float], mu: float,
-              rho: float, tol: float, warnings: list[str]) -> tuple[float, float]:
-    """The push distance and the analytic bound: approach + stage 2 + stage 3
-    (docs/planning.md); the distance from the capture set's settle distances when the
-    plan rests on one."""
-    assert c.s3 is not None
-    pc, s3 = c.pc, c.s3
-    n, m = tool.n, tool.m
-    r = tool.finger_radius
-    # A start from which neither finger meets the part (possible only when not even the
-    # nominal pose fits, scale 0) bounds no distance: said, and left out of the maximum.
-    reach = np.minimum(gap_m, gap_n)
-    meets = np.isfinite(reach)
-    if not np.all(meets):
-        warnings.append(f"in {100 * (1 - float(np.mean(meets))):.0f}% of the sampled start "
-                        "poses neither finger meets the part")
-    approach = float(np.max(reach[meets])) if np.any(meets) else 0.0
-    lam_b = np.where(m_first,
-                     contact_bound(th, pc.alpha, pc.corner.com, mu, "M", lever_offset=r),
-                     contact_bound(th, pc.alpha, pc.corner.com, mu, "N", lever_offset=r))
-    tilt = np.where(m_first, th, np.pi - th - pc.alpha)
-    xi_n = pc.corner.eta * math.sin(pc.alpha) - pc.corner.xi * math.cos(pc.alpha)
-    height = np.where(m_first, pc.corner.xi, xi_n) - r
-    stage2 = float(np.max(stage2_distance(lam0 - lam_b, tilt, np.abs(entry - th), height,
-                                          rho, mu)))
-    stage3 = push_distance_bound(pc.corner, n, m, s3.theta_f, interval, rho, tolerance=tol)
-    bound = approach + stage2 + stage3
-    distance = bound
-    if c.cset is not None and c.tier != "none":
-        from_set = _set_distance(c.cset, pc, samples, th, g, u, reach, rho)
-        if math.isfinite(from_set):
-            distance = from_set
-        else:
-            warnings.append("the capture set holds no settle distance for some sampled "
-                            "start poses: the push distance is the bound")
-    return distance, bound
-
-
-def _fields(part: Part, c: _Candidate, tool: Tool, tool_start: Pose, pose: Pose,
-            unc: tuple[float, float, float], mu: float, omega: float | None, g: FloatArray,
-            u: FloatArray, v: FloatArray, distance: float, bound: float, gres: GuaranteeResult,
-            verdict: str, warnings: list[str]) -> dict[str, Any]:
-    """The plan's fields of a candidate pushed ``distance``: the path, the final pose, the
-    spread's advice, the guarantee's warning and the nominal start."""
-    assert c.region is not None and c.s3 is not None and c.rot is not None
-    pc, s3, reg, rot = c.pc, c.s3, c.region, c.rot
-    psi = c.psi
-    n, m = tool.n, tool.m
-    r = tool.finger_radius
-    end = g + distance * v
-    # Final pose: P' at rest in G, then in W, then B = P' ∘ (P' in B)^-1.
-    vert = vertex_position(s3.theta_f, pc.alpha, n, m)
-    tool_end = Pose(float(end[0]), float(end[1]), psi - math.pi / 2)
-    p_world = tool_end.compose(Pose(float(vert[0]), float(vert[1]), s3.theta_f))
-    b_world = p_world.compose(pc.effective_frame.inverse())
-    final = Pose(b_world.x, b_world.y, float(wrap_angle(b_world.theta)))
-    spread = recommended_spread(part, pc, tool, mu, lateral_uncertainty=unc[0] + unc[1])
-    if c.tier not in ("guaranteed", "simulated"):
-        warnings.extend(spread.warnings)  # (advice on eqs. 2–7's region)
-    if gres.status is Guarantee.MAY_FAIL:
-        leaves = ", ".join(f"{math.degrees(a0):.1f} to {math.degrees(b0):.1f} deg"
-                           for a0, b0 in gres.leaves)
-        warnings.append(f"not in the guaranteed class (Fig. 11): the CoM leaves the contact "
-                        f"normals' inner half-planes at ϑ = {leaves}")
-    th0 = float(_near_range(pose.theta + pc.frame.theta - psi + math.pi / 2, reg))
-    c0 = float((rotate(np.asarray(pc.effective_vertex), pose.theta)
-                + np.array([pose.x, pose.y]) - g) @ u)
-    tolerated = (unc[0] * c.scale, unc[1] * c.scale, unc[2] * c.scale)
-    fields = {
-        "gamma": rot.gamma, "psi": psi, "tool_start": tool_start,
-        "finger_n": (float(n[0]), float(n[1])), "finger_m": (float(m[0]), float(m[1])),
-        "finger_radius": r, "path_start": (float(g[0]), float(g[1])),
-        "path_end": (float(end[0]), float(end[1])), "push_distance": distance,
-        "theta_f": s3.theta_f, "final_pose": final,
-        "target": omega if omega is not None else math.nan,
-        "nominal": (c0, float(th0)), "margin": c.margin, "margin_theta": c.margin_theta,
-        "scale": c.scale, "tolerated": tolerated, "guarantee": gres.status,
-        "guarantee_interval": gres.interval, "guarantee_leaves": gres.leaves,
-        "recommended_spread": spread.recommended, "warnings": tuple(warnings),
-        # A tool wider than the part's smallest cross-section may let it slip through:
-        # eqs. 2–7 do not cover that, so the paper's method proves nothing then.
-        "capture": verdict if not (verdict == "guaranteed" and c.tier == "analytic" and
-                                   spread.status is SpreadStatus.TOO_WIDE) else c.tier,
-        "tier_scales": c.tier_scales, "push_distance_bound": bound,
-        "pressure_models": c.cset.pressure_models if c.cset is not None else (),
-        "push_distance_source": "capture-set" if c.cset is not None and
-        math.isfinite(distance) and distance != bound else "bound",
-    }
-    return fields
