@@ -314,10 +314,9 @@ def _usable_corners(pcs: tuple[PartCorner, ...]) -> tuple[list[PartCorner], list
     usable: list[PartCorner] = []
     outside: list[int] = []
     for pc in pcs:
-        try:
-            pc.corner  # noqa: B018 (validates the wedge)
+        if pc.com_inside_wedge:
             usable.append(pc)
-        except InputError:
+        else:
             outside.append(pc.source_index)
     if not usable:
         raise InputError("corner", outside, "a convex corner with the centre of mass inside "
