@@ -17,13 +17,17 @@ from .io import PathLike, read_document
 from .output import json_text, write_atomic
 from .planning import PushPlan, plan_to_json
 
-__all__ = ["save_plan", "load_plan"]
+__all__ = ["plan_text", "save_plan", "load_plan"]
+
+
+def plan_text(plan: PushPlan) -> str:
+    """The text of a plan file: :func:`~pushplan.plan_result.plan_to_json` as JSON."""
+    return json_text(_plain(plan_to_json(plan)))
 
 
 def save_plan(plan: PushPlan, path: PathLike, *, force: bool = False) -> Path:
     """Write a plan as JSON: the command line's keys (mm, degrees) and the full plan."""
-    text = json_text(_plain(plan_to_json(plan)))
-    return write_atomic(path, text, force=force)
+    return write_atomic(path, plan_text(plan), force=force)
 
 
 #: The plan's fields that a robot program needs: they must be finite numbers in a plan file.

@@ -17,7 +17,6 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from ._serialize import _plain
 from .errors import InputError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -312,10 +311,9 @@ def _fig11(plan: PushPlan, part: Part, tool: Tool) -> Any:
 
 
 def _download_section(plan: PushPlan) -> Section:
-    from .output import json_text
-    from .planning import plan_to_json
+    from .plan_io import plan_text
 
-    text = json_text(_plain(plan_to_json(plan)))
+    text = plan_text(plan)
     data = base64.b64encode(text.encode("utf-8")).decode("ascii")
     name = f"{plan.part_name}-plan.json"
     body = (f'<p><a class="download" download="{_e(name)}" '

@@ -13,7 +13,8 @@ from typing import Any, TypeVar
 
 from .._serialize import _plain
 from ..errors import InputError, PushplanError
-from ..planning import PushPlan, plan_to_json
+from ..plan_io import plan_text
+from ..planning import PushPlan
 from .figures import push_animation
 from .layout import _options, _part_info, _plan_table
 from .settings import _SAFE_NAME, REPORT_TRIALS, VERDICT, _dash
@@ -283,8 +284,7 @@ def downloads(explorer: Explorer, store: dict[str, Any], which: str) -> tuple[st
     tool = explorer.tool(store["tool"])
     stem = _SAFE_NAME.sub("_", plan.part_name)
     if which == "get-plan":
-        return (f"{stem}-plan.json",
-                json.dumps(_plain(plan_to_json(plan)), indent=2, allow_nan=False) + "\n")
+        return (f"{stem}-plan.json", plan_text(plan))
     if which == "get-path":
         if not plan.ok:
             raise InputError("robot path", plan.status.value,

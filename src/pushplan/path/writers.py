@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 import math
 from typing import TYPE_CHECKING, Any
 
@@ -160,13 +159,13 @@ def write_path(path: RobotPath, file: str | os.PathLike[str], *, force: bool = F
     """Write ``path`` as JSON or CSV (by the file's suffix), atomically."""
     from pathlib import Path
 
-    from ..output import write_atomic
+    from ..output import json_text, write_atomic
 
     suffix = Path(file).suffix.lower()
     if suffix not in PATH_FORMATS:
         raise InputError(field, str(file), "a file name ending in .json or .csv")
     if suffix == ".json":
-        text = json.dumps(path_to_json(path), indent=2, allow_nan=False) + "\n"
+        text = json_text(path_to_json(path))
     else:
         text = path_to_csv(path)
     write_atomic(file, text, force=force, field=field)
