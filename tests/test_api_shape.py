@@ -214,3 +214,87 @@ def test_every_input_error_is_bounded() -> None:
     huge = [[float(i), 0.0] for i in range(100_000)]
     e = InputError("x" * 5000, huge, "y" * 50_000)
     assert len(str(e).encode()) < 1024
+
+
+def _rho(outline, com) -> float:  # type: ignore[no-untyped-def]
+    """ρ by hand: the largest distance from the CoM to a vertex."""
+    return max(math.hypot(x - com[0], y - com[1]) for x, y in outline)
+
+
+def test_simulation_defaults_scale_with_the_part() -> None:
+    # corner_scene, a hand-built PushScene and a capture set's grid and clearance, for the
+    # same corner, plate and tool in mm and in m: every length times 1e-3, angles equal.
+    from pushplan.corner import Corner
+    from pushplan.sim.capture import capture_set
+    from pushplan.sim.corner_scene import corner_scene
+    from pushplan.sim.scene import PushScene
+
+    def scene(k: float) -> PushScene:
+        corner = Corner(math.radians(90.0), (COM[0] * k, COM[1] * k))
+        tool = Tool(*((x * k, y * k) for x, y in FINGERS))
+        return corner_scene(corner, tool, math.radians(40.0), push_distance=150.0 * k)
+
+    mm, m = scene(1.0), scene(1e-3)
+    assert np.allclose(m.outline, 1e-3 * np.asarray(mm.outline), rtol=1e-12, atol=0)
+    assert (m.part_pose.x, m.part_pose.y) == pytest.approx(
+        (1e-3 * mm.part_pose.x, 1e-3 * mm.part_pose.y), rel=1e-9)
+    assert m.part_pose.theta == pytest.approx(mm.part_pose.theta, abs=1e-12)
+    assert m.speed == pytest.approx(1e-3 * mm.speed, rel=1e-12)
+    # The default start gap is 0.1 ρ of the scene's polygon: as if passed explicitly.
+    gap = 0.1 * _rho(mm.outline, mm.com)
+    explicit = corner_scene(Corner(math.radians(90.0), COM), Tool(*FINGERS), math.radians(40.0),
+                            push_distance=150.0, clearance=gap)
+    assert explicit.part_pose == mm.part_pose
+    # A PushScene given no speed goes at 0.1 of its outline's largest side per second (the
+    # plate is 100 x 80: 10 mm/s); its mass is 0.1 kg in any length unit.
+    for k in (1.0, 1e-3):
+        plate = PushScene(outline=tuple((x * k, y * k) for x, y in PLATE),
+                          com=(COM[0] * k, COM[1] * k), part_pose=Pose(0.0, 0.0, 0.0),
+                          finger_n=FINGERS[0], finger_m=FINGERS[1],
+                          tool_start=Pose(0.0, -100.0 * k, 0.0), push_distance=50.0 * k)
+        assert plate.speed == pytest.approx(10.0 * k, rel=1e-12)
+        assert plate.mass == 0.1
+        assert PushScene.from_dict(plate.to_dict()) == plate
+    # The capture set's default grid is (0.1 ρ, 5°) and its clearance 0.1 ρ.
+    sets = []
+    for k in (1.0, 1e-3):
+        part = Part([(x * k, y * k) for x, y in PLATE], (COM[0] * k, COM[1] * k))
+        tool = Tool(*((x * k, y * k) for x, y in FINGERS))
+        cs = capture_set(part, tool, corner=0, pressure_models=(), workers=1, progress=False,
+                         theta_window=(math.radians(30.0), math.radians(60.0)))
+        assert cs.clearance == pytest.approx(0.1 * _rho(part.outline, part.com), rel=1e-12)
+        assert max(np.diff(cs.vertex_x)) <= 0.1 * part.radius() * (1 + 1e-9)
+        assert max(np.diff(cs.theta)) <= math.radians(5.0) * (1 + 1e-9)
+        sets.append(cs)
+    c_mm, c_m = sets
+    assert c_m.clearance == pytest.approx(1e-3 * c_mm.clearance, rel=1e-12)
+    assert np.allclose(c_m.vertex_x, 1e-3 * np.asarray(c_mm.vertex_x), rtol=1e-9, atol=0)
+    assert np.allclose(c_m.theta, c_mm.theta, rtol=0, atol=1e-12)
+    assert c_m.analytic == c_mm.analytic and c_m.guaranteed == c_mm.guaranteed
+
+
+def test_capture_and_path_status_are_enums_in_files(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from dataclasses import replace
+
+    from pushplan.path import path_to_json
+    from pushplan.plan_io import load_plan, save_plan
+    from pushplan.planning import CaptureTier, PushPlan
+
+    part, plan = _scaled_plan(1.0)
+    assert plan.capture is CaptureTier.ANALYTIC and plan.capture == "analytic"
+    # A plain string is taken as the member with that value.
+    assert replace(plan, capture="simulated").capture is CaptureTier.SIMULATED
+    with pytest.raises(ValueError):
+        replace(plan, capture="proven")
+    doc = plan.to_dict()
+    assert type(doc["capture"]) is str and doc["capture"] == "analytic"
+    assert type(plan_to_json(plan)["capture"]) is str
+    back = PushPlan.from_dict(json.loads(json.dumps(doc)))
+    assert back.capture is CaptureTier.ANALYTIC and back == plan
+    loaded = load_plan(save_plan(plan, tmp_path / "plan.json"))
+    assert loaded.capture is CaptureTier.ANALYTIC and loaded == plan
+    assert json.dumps(loaded.to_dict()) == json.dumps(doc)
+    path = robot_path(plan, part)
+    assert path.status is PlanStatus.OK and path.status == "ok"
+    assert type(path.to_dict()["status"]) is str and path.to_dict()["status"] == "ok"
+    assert json.loads(json.dumps(path_to_json(path)))["header"]["status"] == "ok"

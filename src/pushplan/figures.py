@@ -405,6 +405,8 @@ FIG14_STARTS_DEG = (23.0, 67.0, 87.0)
 FIG13_DISTANCE = 150.0
 FIG13_MU = 0.3
 FIG14_WIGGLE = (3.0, 1.0)
+#: The tool speed of Figs. 13–14's pushes (mm/s): it sets the travel per wiggle period.
+FIG13_SPEED = 10.0
 
 
 def _start_scene(part: Any, pc: Any, tool: Any, region: Any, theta0: float, tool_start: Any,
@@ -426,7 +428,8 @@ def _start_scene(part: Any, pc: Any, tool: Any, region: Any, theta0: float, tool
     return PushScene(outline=part.outline, com=part.com, part_pose=tool_start.compose(body),
                      finger_n=(float(n[0]), float(n[1])), finger_m=(float(m[0]), float(m[1])),
                      tool_start=tool_start, push_distance=distance,
-                     finger_radius=tool.finger_radius, mu_contact=mu, wiggle=wiggle)
+                     finger_radius=tool.finger_radius, mu_contact=mu, wiggle=wiggle,
+                     speed=FIG13_SPEED)
 
 
 def _push_runs(examples: str | os.PathLike[str] | None, starts_deg: tuple[float, ...],

@@ -27,6 +27,7 @@ from .tool import Tool
 __all__ = [
     "PlanStatus",
     "CornerStatus",
+    "CaptureTier",
     "CornerRank",
     "Verification",
     "PushPlan",
@@ -70,6 +71,20 @@ class CornerStatus(enum.StrEnum):
     COM_OUTSIDE_WEDGE = "com-outside-wedge"
     #: Not evaluated: another corner's capture set held the uncertainty set first.
     NOT_EVALUATED = "not-evaluated"
+
+
+class CaptureTier(enum.StrEnum):
+    """What a plan rests on (``docs/planning.md``): :attr:`PushPlan.capture`."""
+
+    #: Proven for every support pressure centred at the CoM and every start in the set.
+    GUARANTEED = "guaranteed"
+    #: In the capture set's simulated tier: captured under every model of the pressure
+    #: family, not proven.
+    SIMULATED = "simulated"
+    #: Planned without capture sets: in eqs. 2–7's region, stage 3 not proven.
+    ANALYTIC = "analytic"
+    #: No tier holds the set (a ``no-plan``).
+    NONE = "none"
 
 
 @dataclass(frozen=True)
@@ -208,7 +223,7 @@ class PushPlan:
     warnings : tuple of str
     ranking : tuple of CornerRank
         Every convex corner, best first.
-    capture : str
+    capture : CaptureTier
         What the plan rests on (``docs/planning.md``): ``guaranteed`` (proven for every
         support pressure centred at the CoM and every start in the set), ``simulated``
         (the set lies in the capture set's simulated tier: captured under every model of
@@ -257,13 +272,17 @@ class PushPlan:
     recommended_spread: float
     warnings: tuple[str, ...]
     ranking: tuple[CornerRank, ...]
-    capture: str = "analytic"
+    capture: CaptureTier = CaptureTier.ANALYTIC
     tier_scales: tuple[tuple[str, float], ...] = ()
     push_distance_bound: float = math.nan
     pressure_models: tuple[str, ...] = ()
     verified: Verification | None = None
     push_distance_source: str = "bound"
     schema_version: int = SCHEMA_VERSION
+
+    def __post_init__(self) -> None:
+        if type(self.capture) is not CaptureTier:  # the planner's tiers are plain strings
+            object.__setattr__(self, "capture", CaptureTier(self.capture))
 
     @property
     def ok(self) -> bool:
@@ -417,7 +436,7 @@ def plan_to_json(plan: PushPlan) -> dict[str, Any]:
         "recommended_spread_mm": plan.recommended_spread,
         "mu_contact": plan.mu_contact,
         "warnings": list(plan.warnings),
-        "capture": plan.capture,
+        "capture": plan.capture.value,
         "tiers": {name: {"scale": sc,
                          "tolerated_uncertainty": {"x_mm": plan.uncertainty[0] * sc,
                                                    "y_mm": plan.uncertainty[1] * sc,

@@ -51,6 +51,7 @@ from .part import Part, PartCorner
 from .placement import SCALE_MAX, _fit_tiers, uncertainty_band
 from .plan_candidate import _Candidate, _finish, _Finished
 from .plan_result import (
+    CaptureTier,
     CornerRank,
     CornerStatus,
     FinalOrientation,
@@ -81,6 +82,7 @@ from .tool import Tool
 __all__ = [
     "PlanStatus",
     "CornerStatus",
+    "CaptureTier",
     "CornerRank",
     "PushPlan",
     "Verification",

@@ -14,6 +14,7 @@ from numpy.typing import ArrayLike
 
 from .._serialize import SCHEMA_VERSION, to_dict
 from ..geometry import Pose
+from ..plan_result import PlanStatus
 from ..tool import Wiggle
 
 
@@ -163,7 +164,7 @@ class RobotPath:
     warnings : tuple of str
         About the path (an assumed part height, a first contact off the facet, a grasp that
         needs more friction than μ_c).
-    status : str
+    status : PlanStatus
         The plan's status (``ok`` or ``no-plan``); a path of a ``no-plan`` is written only
         when asked (``--force-path``).
     plan_warnings : tuple of str
@@ -199,7 +200,7 @@ class RobotPath:
     profile: tuple[tuple[float, float, float], ...]
     grasp: Grasp
     warnings: tuple[str, ...]
-    status: str = "ok"
+    status: PlanStatus = PlanStatus.OK
     plan_warnings: tuple[str, ...] = ()
     tool_name: str = ""
     part_height: float = math.nan
@@ -211,6 +212,10 @@ class RobotPath:
     workspace: tuple[tuple[float, float], tuple[float, float],
                      tuple[float, float]] | None = None
     schema_version: int = SCHEMA_VERSION
+
+    def __post_init__(self) -> None:
+        if type(self.status) is not PlanStatus:
+            object.__setattr__(self, "status", PlanStatus(self.status))
 
     def waypoint(self, name: str) -> Waypoint:
         """The waypoint called ``name``."""

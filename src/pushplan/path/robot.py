@@ -317,7 +317,7 @@ def _checked_path(plan: PushPlan, push: _PushLine, grasp: Grasp, to_grasp: list[
         start_pose=plan.pose, final_pose=plan.final_pose, waypoints=tuple(wps),
         profile=_wiggle_profile(wiggle, push.times[2], push.s_approach, opts.speed,
                                 opts.push_height),
-        grasp=grasp, warnings=tuple(warnings), status=plan.status.value,
+        grasp=grasp, warnings=tuple(warnings), status=plan.status,
         plan_warnings=plan.warnings, tool_name=tool_name, part_height=opts.part_height,
         part_height_assumed=opts.part_height_assumed, push_height=opts.push_height,
         approach_height=opts.approach_height, transit_height=opts.transit_height,

@@ -46,7 +46,7 @@ def path_header(path: RobotPath) -> dict[str, Any]:
     from .._version import __version__
 
     return {"pushplan_version": __version__, "part": path.part_name, "tool": path.tool_name,
-            "status": path.status, "plan_warnings": list(path.plan_warnings)}
+            "status": path.status.value, "plan_warnings": list(path.plan_warnings)}
 
 
 def _nan_none(x: float) -> float | None:

@@ -303,6 +303,7 @@ def _sizes(scene: PushScene, st: MujocoSettings, outline: FloatArray) -> _Sizes:
     fingers' radius, the wiggle and the part's thickness."""
     extent = float(np.max(np.ptp(outline, axis=0)))
     scale = st.size / extent
+    assert scene.speed is not None  # PushScene fills its default in
     speed_units = st.speed if st.speed is not None else scene.speed
     speed = speed_units * scale
     time_factor = speed_units / scene.speed

@@ -234,7 +234,7 @@ class _Batch:
             if not sc.push_distance >= 0 or not math.isfinite(sc.push_distance):
                 raise InputError(f"scenes[{j}].push_distance", sc.push_distance,
                                  "a push distance >= 0")
-            if not sc.speed > 0:
+            if sc.speed is None or not sc.speed > 0:
                 raise InputError(f"scenes[{j}].speed", sc.speed, "a speed > 0")
             for name in ("mu_support", "mu_contact", "finger_radius"):
                 if not getattr(sc, name) >= 0:

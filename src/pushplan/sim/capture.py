@@ -45,6 +45,7 @@ from ..mechanics.robust import guaranteed_capture
 from ..mechanics.stage2 import capture_region, check_friction
 from ..mechanics.symmetry import ToolRotationResult, best_tool_rotations
 from ..part import Part, PartCorner
+from ..planning import default_clearance
 from ..progress import Progress
 from ..tool import Tool
 from .montecarlo import simulate_parallel
@@ -55,7 +56,9 @@ from .scene import PushScene, SupportPressure
 __all__ = [
     "CAPTURE_VERSION",
     "ORIENTATION_TOLERANCE",
-    "DEFAULT_RESOLUTION",
+    "RESOLUTION_FRACTION",
+    "ANGLE_RESOLUTION",
+    "default_resolution",
     "capture_set",
     "default_corner",
     "CaptureCache",
@@ -66,8 +69,19 @@ __all__ = [
 CAPTURE_VERSION = 1
 #: A simulated push ends at the plan's rest when its orientation is within this of ϑ_f.
 ORIENTATION_TOLERANCE = math.radians(0.5)
-#: The default grid spacing: 5 (mm) across the push, 5 degrees.
-DEFAULT_RESOLUTION = (5.0, math.radians(5.0))
+#: The default grid spacing across the push, as a fraction of the part's radius ρ.
+RESOLUTION_FRACTION = 0.1
+#: The default grid spacing in the orientation ϑ0 (radians): 5 degrees.
+ANGLE_RESOLUTION = math.radians(5.0)
+
+
+def default_resolution(part: Part) -> tuple[float, float]:
+    """The grid spacing :func:`capture_set` uses by default: (RESOLUTION_FRACTION · ρ,
+    ANGLE_RESOLUTION), ρ the part's radius (:meth:`Part.radius`), in the part's unit.
+
+    (The command line passes its own, 5 mm × 5° unless ``--resolution`` says otherwise.)
+    """
+    return (RESOLUTION_FRACTION * part.radius(), ANGLE_RESOLUTION)
 
 
 def default_corner(part: Part, tool: Tool, mu_contact: float = 0.0) -> int:
@@ -200,8 +214,8 @@ def _grid(a: np.ndarray) -> tuple[tuple[bool, ...], ...]:
 
 def capture_set(part: Part, tool: Tool, *, corner: int | None = None,
                 mu_contact: float = 0.0,
-                resolution: tuple[float, float] = DEFAULT_RESOLUTION,
-                clearance: float = 5.0,
+                resolution: tuple[float, float] | None = None,
+                clearance: float | None = None,
                 pressure_models: tuple[str, ...] = PRESSURE_FAMILY,
                 rest_margin: float = REST_MARGIN, push_distance: float | None = None,
                 theta_window: tuple[float, float] | None = None,
@@ -218,10 +232,12 @@ def capture_set(part: Part, tool: Tool, *, corner: int | None = None,
         The vertex (index in the outline as given); default :func:`default_corner`.
     mu_contact : float
         Finger friction μ_c.
-    resolution : (float, float)
-        Largest grid spacing (ΔC_x in the part's unit, Δϑ in radians).
-    clearance : float
-        The gap between the nearer finger and the part at each start.
+    resolution : (float, float), optional
+        Largest grid spacing (ΔC_x in the part's unit, Δϑ in radians); default
+        :func:`default_resolution`, (0.1 ρ, 5°).
+    clearance : float, optional
+        The gap between the nearer finger and the part at each start; default
+        :func:`~pushplan.planning.default_clearance`, 0.1 ρ.
     pressure_models : tuple of str
         The pressure family (:func:`pushplan.sim.pressure.pressure_family`).
     rest_margin : float
@@ -241,6 +257,8 @@ def capture_set(part: Part, tool: Tool, *, corner: int | None = None,
     CaptureSet
     """
     mu = check_friction("mu_contact", mu_contact)
+    resolution = default_resolution(part) if resolution is None else resolution
+    clearance = default_clearance(part) if clearance is None else clearance
     k, pc, rot, tool_g = _corner_rotation(part, tool, corner, mu)
     theta_f = float(rot.stage3.theta_f)
     vx, th = start_grid(pc, tool_g, resolution, theta_window)
@@ -298,7 +316,15 @@ class CaptureCache:
                               ).hexdigest()[:32]
 
     def get(self, part: Part, tool: Tool, **options: Any) -> CaptureSet:
-        """The capture set of :func:`capture_set` with ``options``, from disk if there."""
+        """The capture set of :func:`capture_set` with ``options``, from disk if there.
+
+        A grid or a clearance not given is keyed by its value for this part
+        (:func:`default_resolution`, :func:`~pushplan.planning.default_clearance`).
+        """
+        if options.get("resolution") is None:
+            options["resolution"] = default_resolution(part)
+        if options.get("clearance") is None:
+            options["clearance"] = default_clearance(part)
         opts = {k: v for k, v in options.items() if k not in ("progress", "workers")}
         path = self.folder / f"capture-{self.key(part, tool, opts)}.json"
         if self.enabled and path.is_file():

@@ -17,6 +17,8 @@ from ..corner import Corner
 from ..errors import InputError
 from ..geometry import FloatArray, Pose, check_finite, cross2, rotate
 from ..mechanics.stage3 import orientation_domain, vertex_position
+from ..part import Part
+from ..planning import default_clearance
 from ..tool import Tool
 from .pressure import make_pressure
 from .scene import PushScene, SupportPressure, Wiggle
@@ -59,12 +61,12 @@ def _lowest_hit(poly: FloatArray, x: float) -> float:
 
 
 def corner_scene(corner: Corner, tool: Tool, theta0: float, *, push_distance: float,
-                 vertex_x: float | None = None, clearance: float = 5.0,
+                 vertex_x: float | None = None, clearance: float | None = None,
                  facet_length: float | None = None, tool_pose: Pose | None = None,
                  pressure: str | SupportPressure | None = "uniform",
                  mu_support: float = 0.3, mu_contact: float = 0.0,
                  finger_radius: float | None = None, wiggle: Wiggle | None = None,
-                 speed: float = 10.0, seed: int = 0) -> PushScene:
+                 speed: float | None = None, seed: int = 0) -> PushScene:
     """The push of :func:`corner_polygon` by ``tool`` from orientation ϑ₀.
 
     Parameters
@@ -80,14 +82,17 @@ def corner_scene(corner: Corner, tool: Tool, theta0: float, *, push_distance: fl
         x_G of the vertex C at the start. Default: where eq. (10) puts it for ϑ₀ (both
         fingers then meet the facets together) if ϑ₀ lies in the stage-3 domain, else
         midway between the fingers.
-    clearance : float
-        The gap along y_G between the nearer finger and the part at the start.
+    clearance : float, optional
+        The gap along y_G between the nearer finger and the part at the start. Default
+        :func:`~pushplan.planning.default_clearance` of the polygon: ``CLEARANCE_FRACTION``
+        (0.1) of its radius ρ, as :func:`~pushplan.planning.plan_push`.
     facet_length : float, optional
         Default: twice the larger of |T| and the finger distance.
     tool_pose : Pose, optional
         The pose of G in the world (default: the world frame itself).
     pressure : {"uniform", "com", "points", "random"}, SupportPressure or None
-    mu_support, mu_contact, wiggle, speed : as in PushScene.
+    mu_support, mu_contact, wiggle, speed : as in PushScene (``speed`` by default 0.1 of
+        the polygon's largest extent per second).
     seed : int
         For the ``random`` pressure.
 
@@ -118,12 +123,14 @@ def corner_scene(corner: Corner, tool: Tool, theta0: float, *, push_distance: fl
             y = _lowest_hit(shape_g, float(f[0]) + dx)
             if math.isfinite(y):
                 lifts.append(float(f[1]) + radius - y)
+    outline = tuple((float(x), float(y)) for x, y in poly)
+    gap = default_clearance(Part(outline, corner.com)) if clearance is None else \
+        check_finite("clearance", clearance)
     shift = (max(lifts) if lifts else float(max(n[1], m[1])) - float(shape_g[:, 1].min())) \
-        + clearance
+        + gap
     part_g = Pose(vx, shift, th0)
     g = tool_pose or Pose(0.0, 0.0, 0.0)
     part_w = g.compose(part_g)
-    outline = tuple((float(x), float(y)) for x, y in poly)
     if isinstance(pressure, str):
         sp: SupportPressure | None = make_pressure(pressure, poly, corner.com,
                                                    rng=np.random.default_rng(seed))

@@ -11,7 +11,6 @@ import math
 from typing import TYPE_CHECKING
 
 from ..errors import InputError
-from ..path import SPEED_FRACTION
 from .scene import PushScene, SupportPressure, Wiggle
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -38,9 +37,9 @@ def scene_from_plan(plan: PushPlan, part: Part, *, mu_support: float = 0.3,
     pressure : SupportPressure or None
         None: uniform over the outline.
     speed : float, optional
-        Tool speed (length per second); default ``SPEED_FRACTION`` (0.1) of the part's
-        largest extent per second, as :func:`pushplan.path.robot_path`. It sets the times and,
-        with a wiggle, the travel per wiggle period.
+        Tool speed (length per second); default :class:`PushScene`'s, ``SPEED_FRACTION``
+        (0.1) of the part's largest extent per second, as :func:`pushplan.path.robot_path`.
+        It sets the times and, with a wiggle, the travel per wiggle period.
     push_distance : float, optional
         The tool's travel; default the plan's bound.
 
@@ -53,9 +52,6 @@ def scene_from_plan(plan: PushPlan, part: Part, *, mu_support: float = 0.3,
         raise InputError("push_distance", distance, "a finite push distance > 0")
     if part.name != plan.part_name:
         raise InputError("part", part.name, f"the part the plan is for ({plan.part_name!r})")
-    if speed is None:
-        ext = [max(v[k] for v in part.outline) - min(v[k] for v in part.outline) for k in (0, 1)]
-        speed = SPEED_FRACTION * max(ext)
     # The scene's mass is in kg (Part.mass is in its mass_unit; part files give grams).
     mass = part.mass_kg if math.isfinite(part.mass) else 0.1
     return PushScene(

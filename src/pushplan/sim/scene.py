@@ -20,9 +20,10 @@ import numpy as np
 from .._serialize import SCHEMA_VERSION, from_dict, to_dict
 from ..errors import InputError
 from ..geometry import FloatArray, Pose
+from ..path.options import SPEED_FRACTION
 from ..tool import Wiggle
 
-__all__ = ["Wiggle", "SupportPressure", "PushScene", "PushOutcome"]
+__all__ = ["Wiggle", "SupportPressure", "PushScene", "PushOutcome", "default_speed"]
 
 
 @dataclass(frozen=True)
@@ -57,6 +58,13 @@ class SupportPressure:
         return np.asarray(np.asarray(self.weights) @ np.asarray(self.points))
 
 
+def default_speed(outline: Any) -> float:
+    """The tool speed of a scene that gives none: ``SPEED_FRACTION`` of the outline's
+    largest extent L (the larger side of its bounding box) per second, in its unit."""
+    p = np.asarray(outline, dtype=float)
+    return SPEED_FRACTION * float(np.max(np.ptp(p, axis=0)))
+
+
 @dataclass(frozen=True)
 class PushScene:
     """One push, as every engine sees it.
@@ -84,10 +92,14 @@ class PushScene:
         The support pressure distribution; None for uniform over the outline.
     wiggle : Wiggle or None
         Vertical finger oscillation, or none.
-    speed : float
-        Tool speed (length per second); quasi-static results do not depend on it.
+    speed : float, optional
+        Tool speed (length per second); quasi-static results do not depend on it but for
+        the travel per wiggle period. Default (None) ``SPEED_FRACTION`` (0.1) of the
+        outline's largest extent L per second, as :func:`pushplan.path.robot_path`; it is
+        filled in at construction, so ``speed`` is always a number.
     mass : float
-        The part's mass (kg); quasi-static results do not depend on it.
+        The part's mass in kg, whatever the part's length unit (default 0.1 kg);
+        quasi-static results do not depend on it.
     corner_index : int or None
         Index in ``outline`` of the pushed corner's vertex C, if known; a push then succeeds
         only with that corner between the fingers (otherwise any corner counts).
@@ -105,10 +117,14 @@ class PushScene:
     mu_contact: float = 0.0
     pressure: SupportPressure | None = None
     wiggle: Wiggle | None = None
-    speed: float = 10.0
+    speed: float | None = None  # None: filled in by __post_init__ (never None after it)
     mass: float = 0.1
     corner_index: int | None = None
     schema_version: int = SCHEMA_VERSION
+
+    def __post_init__(self) -> None:
+        if self.speed is None:
+            object.__setattr__(self, "speed", default_speed(self.outline))
 
     @property
     def push_direction(self) -> float:

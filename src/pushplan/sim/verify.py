@@ -33,7 +33,7 @@ from ..planning import (
 )
 from ..polygon import edge_distances
 from ..tool import Tool
-from .capture import DEFAULT_RESOLUTION, ORIENTATION_TOLERANCE, CaptureCache
+from .capture import ORIENTATION_TOLERANCE, CaptureCache, default_resolution
 from .montecarlo import simulate_parallel
 from .plan_scene import scene_from_plan
 from .pressure import PRESSURE_FAMILY, pressure_family
@@ -251,7 +251,7 @@ def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float]
                  uncertainty: tuple[float, float, float], *, mu_contact: float = 0.0,
                  target: float | None = None, corner: int | None = None,
                  clearance: float | None = None,
-                 resolution: tuple[float, float] = DEFAULT_RESOLUTION,
+                 resolution: tuple[float, float] | None = None,
                  cache: CaptureCache | None = None, capture: bool = True,
                  verify: bool = True, progress: bool | None = None,
                  paper_first: bool = True, wiggle: Wiggle | None = None,
@@ -267,10 +267,14 @@ def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float]
     sets at once; ``verify=False`` skips :func:`verify_plan`. Other keywords go to
     :func:`~pushplan.planning.plan_push`; ``clearance`` defaults to
     :func:`~pushplan.planning.default_clearance` of the part (for the plan and the capture
-    sets alike); ``speed`` is the checked pushes' (:func:`verify_plan`).
+    sets alike); ``resolution`` is the capture sets' grid, default
+    :func:`~pushplan.sim.capture.default_resolution` of the part (0.1 ρ × 5°); ``speed`` is
+    the checked pushes' (:func:`verify_plan`).
     """
     if clearance is None:
         clearance = default_clearance(part)
+    if resolution is None:
+        resolution = default_resolution(part)
     if capture and verify and paper_first:
         # The paper's method first: where its region holds the band and the check in the
         # simulator passes, the plan needs no capture set (minutes of simulation).

@@ -58,8 +58,8 @@ def sweep_row(task: SweepTask) -> dict[str, Any]:
     def guaranteed(k: int, window: tuple[float, float] | None) -> Any:
         # No pressure model: no simulation (the set's simulated tier is not used).
         return capture_set(part, tool, corner=k, mu_contact=mu, resolution=fine,
-                           pressure_models=(), theta_window=window, workers=1,
-                           progress=False)
+                           clearance=5.0, pressure_models=(), theta_window=window, workers=1,
+                           progress=False)  # mm, as ``pushplan capture``
 
     def simulated_set(k: int, window: tuple[float, float] | None) -> Any:
         # The options of ``pushplan plan --capture-sets``: the same cache entries.
