@@ -42,19 +42,20 @@ def _tool() -> Tool:
 
 def grid() -> list[PushScene]:
     t = _tool()
-    return [corner_scene(CORNER, t, float(th), push_distance=DISTANCE, vertex_x=float(vx))
+    return [corner_scene(CORNER, t, float(th), push_distance=DISTANCE, vertex_x=float(vx),
+                         clearance=5.0)
             for th in np.radians(np.arange(-10, 100, 10)) for vx in np.arange(-60, 61, 10)]
 
 
 def seeded(count: int, pressure: str, seed: int) -> list[PushScene]:
     t = _tool()
-    base = corner_scene(CORNER, t, 0.0, push_distance=DISTANCE)
+    base = corner_scene(CORNER, t, 0.0, push_distance=DISTANCE, clearance=5.0)
     sp = make_pressure(pressure, base.outline, base.com, rng=np.random.default_rng(seed))
     rng = np.random.default_rng(1994)
     th0 = np.radians(rng.uniform(-15.0, 105.0, count))
     vx = rng.uniform(-45.0, 45.0, count)
     return [corner_scene(CORNER, t, float(a), push_distance=DISTANCE, vertex_x=float(x),
-                         pressure=sp) for a, x in zip(th0, vx, strict=True)]
+                         pressure=sp, clearance=5.0) for a, x in zip(th0, vx, strict=True)]
 
 
 def _run(scenes: list[PushScene], early: bool) -> tuple[BatchOutcome, float, float]:

@@ -32,7 +32,7 @@ def main() -> None:
     ap.add_argument("--pushes", type=int, default=8)
     args = ap.parse_args()
     nominal = corner_scene(ROW5, TOOL5, math.radians(50.0), push_distance=150.0,
-                           clearance=15.0)
+                           clearance=15.0, speed=10.0)
     scenes = sample_scenes(nominal, Uncertainty(3.0, 3.0, math.radians(15.0)), args.pushes, 3)
     t0 = time.perf_counter()
     own = [simulate_push(s, record=False) for s in scenes]

@@ -116,7 +116,8 @@ def main() -> None:
         t_checked = timed(lambda et: plan_checked(
             spec.part, tool.tool, (POSE[0], POSE[1], math.radians(POSE[2])),
             (UNC[0], UNC[1], math.radians(et)), mu_contact=mu, target=math.radians(TARGET),
-            corner=spec.corner, cache=CaptureCache(cache), progress=False), values[:2])
+            corner=spec.corner, resolution=(5.0, math.radians(5.0)), cache=CaptureCache(cache),
+            progress=False), values[:2])
     base = statistics.median(t_bare)
     print(f"pushplan explore: replanning after an ε_θ slider move, {PART.name}, "
           f"{len(values)} moves")

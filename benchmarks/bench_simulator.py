@@ -39,7 +39,7 @@ TOOL5 = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M, math.radians(14.8))
 
 def _row5_scenes(n: int, seed: int, push: float = 150.0) -> list:
     nominal = corner_scene(ROW5, TOOL5, math.radians(50.0), push_distance=push,
-                           clearance=15.0)
+                           clearance=15.0, speed=10.0)
     return sample_scenes(nominal, Uncertainty(3.0, 3.0, math.radians(15.0)), n, seed)
 
 
@@ -86,7 +86,7 @@ def _accuracy_scenes(target: int, seed: int) -> tuple[list, list, list]:
             for f in np.linspace(0.08, 0.92, 6):
                 scenes.append(corner_scene(corner, tool, lo + f * (hi - lo),
                                            push_distance=1500.0, pressure=kind,
-                                           seed=len(scenes)))
+                                           seed=len(scenes), clearance=5.0))
                 expected.append(s3.theta_f)
                 labels.append(f"row {row.row}")
     rng = np.random.default_rng(seed)
@@ -98,7 +98,7 @@ def _accuracy_scenes(target: int, seed: int) -> tuple[list, list, list]:
                 for f in (0.15, 0.85):
                     scenes.append(corner_scene(corner, tool, lo + f * (hi - lo),
                                                push_distance=1500.0, pressure=kind,
-                                               seed=len(scenes)))
+                                               seed=len(scenes), clearance=5.0))
                     expected.append(s3.theta_f)
                     labels.append("random")
     return scenes, expected, labels
@@ -126,7 +126,7 @@ def bench_settle(n: int) -> None:
     for kind in PRESSURE_KINDS:
         for f in np.linspace(0.1, 0.9, n):
             scenes.append(corner_scene(ROW5, TOOL5, lo + f * (hi - lo), push_distance=300.0,
-                                       pressure=kind))
+                                       pressure=kind, clearance=5.0))
     fine = simulate_batch(scenes, SimSettings(max_rotation_step=math.radians(0.2),
                                               rate_change=0.02, max_step=0.02), record=False)
     dflt = simulate_batch(scenes, record=False)
@@ -139,7 +139,7 @@ def bench_settle(n: int) -> None:
 
 def bench_monte_carlo(trials: int, workers: int, sample: int, mj_sample: int) -> None:
     nominal = corner_scene(ROW5, TOOL5, math.radians(50.0), push_distance=150.0,
-                           clearance=15.0)
+                           clearance=15.0, speed=10.0)
     unc = Uncertainty(3.0, 3.0, math.radians(15.0))
     c0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     p0 = time.process_time()

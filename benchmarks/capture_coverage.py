@@ -97,8 +97,8 @@ def main() -> None:
         for row in args.rows:
             spec = load_part_spec(part_file(row))
             part, k = spec.part, spec.corner
-            opts = dict(corner=k, mu_contact=mu, resolution=res, workers=args.workers,
-                        progress=False)
+            opts = dict(corner=k, mu_contact=mu, resolution=res, clearance=5.0,
+                        workers=args.workers, progress=False)
             t0 = time.perf_counter()
             cs, hit_s = compute(part, tool, cache, **opts)
             cv, hit_v = compute(part, tool, cache, pressure_models=VALIDATION_FAMILY,

@@ -105,6 +105,7 @@ def main() -> None:
             spec = load_part_spec(part_file(row))
             part, k = spec.part, spec.corner
             cs, _ = compute(part, tool, cache, corner=k, mu_contact=mu, resolution=res,
+                            clearance=5.0,
                             workers=args.workers, progress=False)
             r = cs.finger_radius
             pc = part.corner(k, r)
@@ -121,7 +122,7 @@ def main() -> None:
                 outline=part.outline, com=part.com, part_pose=Pose(0.0, 0.0, 0.0),
                 finger_n=cs.finger_n, finger_m=cs.finger_m, tool_start=Pose(0.0, 0.0, 0.0),
                 push_distance=dist, finger_radius=r, mu_contact=mu, corner_index=pc.index,
-                pressure=pressure)
+                pressure=pressure, speed=10.0)
             scenes = [replace(template, part_pose=Pose(*(float(v) for v in p))) for p in poses]
             t0 = time.perf_counter()
             outs = run_pushes(scenes, settings, workers=args.workers, progress=False)

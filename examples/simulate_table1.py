@@ -19,7 +19,9 @@ from pushplan.reference import TABLE_I, TABLE_I_FINGER_M, TABLE_I_FINGER_N
 from pushplan.sim import PRESSURE_KINDS, Wiggle, corner_scene, simulate_batch
 
 MU = 0.3
-WIGGLE = Wiggle(amplitude=2.0, frequency=1.0)  # at the default 10 mm/s: 1.26 × the speed
+WIGGLE = Wiggle(amplitude=2.0, frequency=1.0)  # at 10 mm/s: 1.26 × the speed
+SPEED = 10.0  # mm/s
+CLEARANCE = 5.0  # mm, the gap in front of the fingers at the start
 
 
 def main() -> None:
@@ -42,7 +44,7 @@ def main() -> None:
             for f in np.linspace(0.1, 0.9, 6):
                 scenes.append(corner_scene(corner, tool, lo + f * (hi - lo),
                                            push_distance=1500.0, pressure=kind,
-                                           seed=len(scenes)))
+                                           seed=len(scenes), clearance=CLEARANCE))
                 kinds.append(kind)
         out = simulate_batch(scenes, record=False)
         err = np.degrees(np.abs(out.final_pose[:, 2] - s3.theta_f))
@@ -65,12 +67,14 @@ def main() -> None:
         lo, hi = s3.domain
         starts = lo + np.linspace(0.04, 0.96, 12) * (hi - lo)
         still = simulate_batch([corner_scene(corner, tool, float(t), push_distance=600.0,
-                                             mu_contact=MU) for t in starts], record=False)
+                                             mu_contact=MU, clearance=CLEARANCE)
+                                for t in starts], record=False)
         th = still.final_pose[:, 2]
         inside = bool(np.all(amb.contains(th, tol=1e-9)))
         wstarts = lo + np.linspace(0.1, 0.9, 6) * (hi - lo)
         wig = simulate_batch([corner_scene(corner, tool, float(t), push_distance=600.0,
-                                           mu_contact=MU, wiggle=WIGGLE)
+                                           mu_contact=MU, wiggle=WIGGLE, clearance=CLEARANCE,
+                                           speed=SPEED)
                               for t in wstarts], record=False)
         tw = wig.final_pose[:, 2]
         a0, a1 = (math.degrees(v) for v in amb.interval)
