@@ -48,6 +48,7 @@ def setup(row: TableIRow) -> tuple[Corner, Tool, float, tuple[float, float]]:
 
 
 def start(corner: Corner, tool: Tool, theta0: float, **kw: object) -> PushScene:
+    kw = {"gap": 2.0, "speed": 10.0, **kw}  # mm: the paper's scenes
     try:
         return corner_push(corner, tool, theta0, **kw)  # type: ignore[arg-type]
     except InputError:  # an empty capture interval there: start in stage 3
@@ -59,7 +60,8 @@ def table_i(settings: MujocoSettings, workers: int | None) -> None:
     for row in TABLE_I:
         corner, tool, theta_f, _ = setup(row)
         for th0, kind in starts_around(corner, tool, theta_f):
-            scenes.append(corner_push(corner, tool, th0, push_distance=600.0, start=kind))
+            scenes.append(corner_push(corner, tool, th0, push_distance=600.0, start=kind,
+                                      gap=2.0, speed=10.0))
             meta.append((row, theta_f, th0, kind))
     t0 = time.perf_counter()
     outs = run_pushes(scenes, settings, workers=workers, desc="table I")
@@ -100,7 +102,8 @@ def study_scenes() -> tuple[list[PushScene], list[tuple[str, float]]]:
     for r in (3, 5, 7):
         corner, tool, theta_f, _ = setup(TABLE_I[r - 1])
         for th0, kind in starts_around(corner, tool, theta_f):
-            scenes.append(corner_push(corner, tool, th0, push_distance=600.0, start=kind))
+            scenes.append(corner_push(corner, tool, th0, push_distance=600.0, start=kind,
+                                      gap=2.0, speed=10.0))
             meta.append(("frictionless", theta_f))
     corner, tool, theta_f, _ = setup(TABLE_I[4])
     for d in (-30.0, 30.0):

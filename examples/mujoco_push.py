@@ -21,7 +21,7 @@ def main() -> None:
     tool0 = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M, finger_radius=0.5)
     tool = tool0.with_rotation(best_tool_rotation(corner, tool0).gamma)
     scene = corner_push(corner, tool, math.radians(23.0), push_distance=200.0,
-                         mu_contact=0.3, speed=50.0)
+                         mu_contact=0.3, speed=50.0, gap=2.0)
     outcome = run_push(scene)
     print(f"final orientation {math.degrees(outcome.final_pose.theta):.2f} deg, "
           f"success {outcome.success}, settled after {outcome.settle_distance:.0f} mm")

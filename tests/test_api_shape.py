@@ -273,6 +273,39 @@ def test_simulation_defaults_scale_with_the_part() -> None:
     assert c_m.analytic == c_mm.analytic and c_m.guaranteed == c_mm.guaranteed
 
 
+def test_corner_push_and_entropy_cells_scale_with_the_part() -> None:
+    # corner_push (the MuJoCo tests' scenes) and the Monte Carlo's entropy cells, for Table I
+    # row 5's corner in mm and in m: lengths times 1e-3, angles equal; in mm the defaults are
+    # the paper's 2 mm gap and, for a part of radius 50 mm, cells of 0.1 mm and 0.1°.
+    from pushplan.corner import Corner
+    from pushplan.sim.corner_push import corner_push
+    from pushplan.sim.montecarlo import default_resolution, monte_carlo
+
+    def scene(k: float):  # type: ignore[no-untyped-def]
+        corner = Corner(math.radians(90.0), (COM[0] * k, COM[1] * k))
+        tool = Tool(*((x * k, y * k) for x, y in FINGERS))
+        return corner_push(corner, tool, math.radians(40.0), push_distance=150.0 * k)
+
+    mm, m = scene(1.0), scene(1e-3)
+    front = max(FINGERS[0][1], FINGERS[1][1])
+    assert mm.part_pose.y - front == pytest.approx(0.04 * math.hypot(*COM), rel=1e-12)
+    assert mm.part_pose.y - front == pytest.approx(2.0, abs=0.01)  # |CT| = 49.8 mm
+    assert (m.part_pose.x, m.part_pose.y) == pytest.approx(
+        (1e-3 * mm.part_pose.x, 1e-3 * mm.part_pose.y), rel=1e-9)
+    assert m.speed == pytest.approx(1e-3 * mm.speed, rel=1e-12)
+    rho = _rho(mm.outline, mm.com)
+    cells = default_resolution(mm)
+    assert cells == pytest.approx((0.002 * rho, 0.002 * rho, math.radians(0.1)), rel=1e-12)
+    assert default_resolution(m) == pytest.approx(
+        (1e-3 * cells[0], 1e-3 * cells[1], cells[2]), rel=1e-9)
+    unc = (1.0, 1.0, math.radians(2.0))
+    r_mm = monte_carlo(mm, unc, trials=4, seed=1, workers=1, progress=False)
+    r_m = monte_carlo(m, (1e-3, 1e-3, unc[2]), trials=4, seed=1, workers=1, progress=False)
+    assert r_mm.resolution == pytest.approx(cells, rel=1e-12)
+    # The same cells in each unit: the same entropy before the push (boxes drawn alike).
+    assert r_m.entropy_initial_bits == pytest.approx(r_mm.entropy_initial_bits, abs=1e-9)
+
+
 def test_capture_and_path_status_are_enums_in_files(tmp_path) -> None:  # type: ignore[no-untyped-def]
     from dataclasses import replace
 

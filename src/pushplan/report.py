@@ -350,11 +350,12 @@ def own_monte_carlo(plan: PushPlan, part: Part, trials: int, seed: int,
                     wiggle: Any = None, speed: float | None = None) -> Any:
     """The plan's Monte Carlo in the own quasi-static simulator: start poses uniform on the
     uncertainty box, a random support pressure distribution per push (condition 4)."""
-    from .sim.montecarlo import DEFAULT_PRESSURE, monte_carlo
+    from .sim.montecarlo import DEFAULT_PRESSURE, RESOLUTION_MM, monte_carlo
     from .sim.plan_scene import scene_from_plan
 
     return monte_carlo(scene_from_plan(plan, part, wiggle=wiggle, speed=speed), plan.uncertainty,
-                       trials=trials, seed=seed, pressure=DEFAULT_PRESSURE)
+                       trials=trials, seed=seed, pressure=DEFAULT_PRESSURE,
+                       resolution=RESOLUTION_MM)
 
 
 def mujoco_monte_carlo(plan: PushPlan, part: Part, trials: int, seed: int,
@@ -365,7 +366,7 @@ def mujoco_monte_carlo(plan: PushPlan, part: Part, trials: int, seed: int,
 
     import numpy as np
 
-    from .sim.montecarlo import DEFAULT_RESOLUTION, Uncertainty, sample_scenes, summarise
+    from .sim.montecarlo import RESOLUTION_MM, Uncertainty, sample_scenes, summarise
     from .sim.mujoco import MujocoSettings, run_pushes
     from .sim.plan_scene import scene_from_plan
 
@@ -379,7 +380,7 @@ def mujoco_monte_carlo(plan: PushPlan, part: Part, trials: int, seed: int,
     per = {"pose": pose, "com": com, "success": np.array([o.success for o in outs]),
            "settle": np.array([o.settle_distance for o in outs]),
            "valid": np.ones(len(outs), dtype=bool)}
-    res = summarise(per, unc, DEFAULT_RESOLUTION, seed=seed,
+    res = summarise(per, unc, RESOLUTION_MM, seed=seed,
                     pressure="spread over the outline", wiggle=wiggle,
                     settle_tolerance=cfg.settle_tolerance)
     starts = np.array([[sc.part_pose.x, sc.part_pose.y, sc.part_pose.theta] for sc in scenes])

@@ -51,7 +51,9 @@ def _table_setup(row: TableIRow) -> tuple[Corner, Tool, float, tuple[float, floa
 
 def _start(corner: Corner, tool: Tool, theta0: float, **kw: object) -> PushScene:
     """Start in the capture region; where it is empty at ``theta0`` (Table I rows 1 and 3
-    everywhere near ϑ_f, frictionless), start with both fingers just short of the facets."""
+    everywhere near ϑ_f, frictionless), start with both fingers just short of the facets.
+    The scenes are the paper's, in mm: 2 mm ahead of the fingers, pushed at 10 mm/s."""
+    kw = {"gap": 2.0, "speed": 10.0, **kw}
     try:
         return corner_push(corner, tool, theta0, **kw)  # type: ignore[arg-type]
     except InputError:
@@ -210,7 +212,8 @@ def test_table_i_frictionless_final_orientation() -> None:
         # stage-3 domain (row 8's is only 5° wide).
         for theta0, kind in starts_around(corner, tool, theta_f):
             # 600 mm: the slowest part (row 3) needs ~370 mm to settle within 0.1°.
-            scenes.append(corner_push(corner, tool, theta0, push_distance=600.0, start=kind))
+            scenes.append(corner_push(corner, tool, theta0, push_distance=600.0, start=kind,
+                                      gap=2.0, speed=10.0))
             expect.append(theta_f)
             kinds.append(kind)
     assert kinds.count("capture") >= 12
@@ -350,7 +353,7 @@ from pushplan.sim.corner_push import corner_push, round_finger_corner, starts_ar
 from pushplan.sim.mujoco import render_push
 corner = Corner(math.radians(90), (39.6, 30.2))
 tool = Tool((-28.5, -2.5), (29.4, -2.5), finger_radius=0.5)
-scene = corner_push(corner, tool, math.radians(40), push_distance=20.0, speed=40.0)
+scene = corner_push(corner, tool, math.radians(40), push_distance=20.0, speed=40.0, gap=2.0)
 files = render_push(scene, {str(folder)!r}, fps=2, duration=1.0, width=64, height=48)
 print(len(files))
 """

@@ -89,12 +89,12 @@ def mc_json(r: Any) -> dict[str, Any]:
 
 
 def run_simulate(args: argparse.Namespace) -> int:
-    from ..sim.montecarlo import monte_carlo
+    from ..sim.montecarlo import RESOLUTION_MM, monte_carlo
 
     spec, _, plan, scene, trials, seed = _setup(args)
     part = spec.part
     r = monte_carlo(scene, plan.uncertainty, trials=trials, seed=seed, pressure=args.pressure,
-                    progress=False if args.json else None)
+                    resolution=RESOLUTION_MM, progress=False if args.json else None)
     data = mc_json(r)
     data["predicted_theta_deg"] = math.degrees(plan.final_pose.theta)
     fo = final_orientation(plan, part, wiggle=bool(args.wiggle))
@@ -135,12 +135,13 @@ def _status_line(plan: Any) -> str:
 def run_validate(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from ..sim.montecarlo import monte_carlo, sample_scenes
+    from ..sim.montecarlo import RESOLUTION_MM, monte_carlo, sample_scenes
     from ..sim.mujoco import MujocoSettings, run_pushes
 
     spec, _, plan, scene, trials, seed = _setup(args)
     own = monte_carlo(scene, plan.uncertainty, trials=trials, seed=seed,
-                      pressure=DEFAULT_PRESSURE, progress=False if args.json else None)
+                      pressure=DEFAULT_PRESSURE, resolution=RESOLUTION_MM,
+                      progress=False if args.json else None)
     scenes = sample_scenes(scene, own.uncertainty, trials, seed)
     outs = run_pushes(scenes, MujocoSettings(speed=25.0),
                       progress=False if args.json else None)

@@ -62,11 +62,15 @@ def corner_outline(corner: Corner, facet_length: float) -> tuple[tuple[float, fl
     return tuple((float(x), float(y)) for x, y in pts)
 
 
+#: The default gap of :func:`corner_push` in front of the fingers, as a fraction of |CT|.
+GAP_FRACTION = 0.04
+
+
 def corner_push(corner: Corner, tool: Tool, theta0: float, *, push_distance: float,
                 position: float = 0.5, facet_length: float | None = None,
-                gap: float = 2.0, mu_support: float = 0.3, mu_contact: float = 0.0,
+                gap: float | None = None, mu_support: float = 0.3, mu_contact: float = 0.0,
                 wiggle: Wiggle | None = None, pressure: SupportPressure | None = None,
-                speed: float = 10.0, mass: float = 0.1, start: str = "capture",
+                speed: float | None = None, mass: float = 0.1, start: str = "capture",
                 ) -> PushScene:
     """A scene that pushes ``corner`` with ``tool`` from the initial orientation ``theta0``.
 
@@ -80,12 +84,18 @@ def corner_push(corner: Corner, tool: Tool, theta0: float, *, push_distance: flo
     where both fingers would touch its facets at ``theta0`` (eqs. 10–11 for the effective
     corner), moved ``gap`` ahead — for corners whose capture interval is empty there.
 
+    Defaults relative to the corner (``docs/api.md``): ``gap`` is ``GAP_FRACTION`` × |CT|
+    (the CoM's distance from the vertex; 2 mm for Table I's row 5), ``speed`` the scene's
+    default (:func:`~pushplan.sim.scene.default_speed`); ``mass`` is in kg.
+
     Raises
     ------
     InputError
         If ``start`` is unknown or the capture interval at ``theta0`` is empty.
     """
     th = check_finite("theta0", theta0)
+    if gap is None:
+        gap = GAP_FRACTION * math.hypot(*corner.com)
     if not 0.0 < position < 1.0:
         raise InputError("position", position, "a fraction strictly between 0 and 1")
     if start not in ("capture", "stage3"):
@@ -148,7 +158,7 @@ def starts_around(corner: Corner, tool: Tool, theta_f: float, *, offset: float =
 
 def _scene(corner: Corner, tool: Tool, outline: tuple[tuple[float, float], ...], pose: Pose,
            push_distance: float, mu_support: float, mu_contact: float, wiggle: Wiggle | None,
-           pressure: SupportPressure | None, speed: float, mass: float) -> PushScene:
+           pressure: SupportPressure | None, speed: float | None, mass: float) -> PushScene:
     n, m = tool.n, tool.m
     return PushScene(
         outline=outline, com=corner.com, part_pose=pose,

@@ -48,8 +48,20 @@ __all__ = [
     "summarise",
 ]
 
-#: Default resolution (δx, δy, δθ) of the part entropy: 0.1 length units and 0.1°.
-DEFAULT_RESOLUTION = (0.1, 0.1, math.radians(0.1))
+#: The part entropy's cells by default: δx = δy = ``RESOLUTION_FRACTION`` × ρ (the part's
+#: radius, the largest distance from its CoM to a vertex) and δθ = ``ANGLE_RESOLUTION``.
+RESOLUTION_FRACTION = 0.002
+ANGLE_RESOLUTION = math.radians(0.1)
+#: The command line's cells (``simulate``, ``validate``, ``report``, ``sweep``): 0.1 mm, 0.1°.
+RESOLUTION_MM = (0.1, 0.1, ANGLE_RESOLUTION)
+
+
+def default_resolution(scene: PushScene) -> tuple[float, float, float]:
+    """The part entropy's cells for ``scene``'s part, in its length unit (module constants):
+    0.1 mm and 0.1° for a part of radius 50 mm."""
+    d = np.asarray(scene.outline, dtype=float) - np.asarray(scene.com, dtype=float)
+    r = RESOLUTION_FRACTION * float(np.max(np.hypot(d[:, 0], d[:, 1])))
+    return (r, r, ANGLE_RESOLUTION)
 
 
 #: The support pressure every command draws by default (condition 4: it is unknown, so a
@@ -314,7 +326,7 @@ def monte_carlo(scene: PushScene, uncertainty: Uncertainty | Sequence[float], *,
                 wiggle: Wiggle | None | Literal["scene"] = _SCENE,
                 workers: int | None = None, chunk_size: int | None = None,
                 settings: SimSettings | None = None,
-                resolution: Sequence[float] = DEFAULT_RESOLUTION,
+                resolution: Sequence[float] | None = None,
                 progress: bool | None = None) -> MonteCarloResult:
     """Push the part from ``trials`` initial poses drawn from the uncertainty box.
 
@@ -347,6 +359,8 @@ def monte_carlo(scene: PushScene, uncertainty: Uncertainty | Sequence[float], *,
     MonteCarloResult
     """
     unc = uncertainty if isinstance(uncertainty, Uncertainty) else Uncertainty(*uncertainty)
+    if resolution is None:
+        resolution = default_resolution(scene)
     res_cells = tuple(check_finite("resolution", r) for r in resolution)
     if len(res_cells) != 3 or min(res_cells) <= 0:
         raise InputError("resolution", resolution, "three cell sizes > 0 (dx, dy, dtheta)")

@@ -43,7 +43,7 @@ def sweep_row(task: SweepTask) -> dict[str, Any]:
     """
     from ..planning import plan_push
     from ..sim.capture import CaptureCache, capture_set
-    from ..sim.montecarlo import monte_carlo
+    from ..sim.montecarlo import RESOLUTION_MM, monte_carlo
     from ..sim.plan_scene import scene_from_plan
 
     opt = task.options
@@ -101,7 +101,8 @@ def sweep_row(task: SweepTask) -> dict[str, Any]:
         mc = monte_carlo(scene_from_plan(plan, part, push_distance=travel, speed=10.0),
                          plan.uncertainty,
                          trials=opt.trials,
-                         seed=opt.seed, pressure=opt.pressure, workers=1, progress=False)
+                         seed=opt.seed, pressure=opt.pressure, workers=1, progress=False,
+                         resolution=RESOLUTION_MM)
         row.update(success_rate=mc.success_rate, entropy_bits=mc.entropy_bits,
                    settled_rate=mc.settled_rate,
                    push_distance_mc_mm=_or_none(mc.push_distance.max))
