@@ -119,8 +119,9 @@ def _wider_check(plans: list[PushPlan], parts: list[Part], seeds: list[int],
                  ) -> list[tuple[int, int, float, int]]:
     """Per plan: (failed pushes, pushes, worst |error| in degrees, pushes that ended as
     planned but still turning by the settle criterion) under the validation family, from
-    ten poses of the box (module docstring), all plans in one batch."""
-    scenes, sizes = [], []
+    ten poses of the box (module docstring), each plan's pushes in a batch of their own (as
+    its check, :func:`~pushplan.sim.verify.verify_plans`)."""
+    result = []
     for plan, part, s in zip(plans, parts, seeds, strict=True):
         inside = np.random.default_rng(10_000 + s).uniform(-1, 1, (2, 3))
         u = np.vstack([TETRAHEDRON, -TETRAHEDRON, inside]) * np.array(plan.uncertainty)
@@ -131,18 +132,12 @@ def _wider_check(plans: list[PushPlan], parts: list[Part], seeds: list[int],
         models = pressure_family(VALIDATION_FAMILY, part.outline, part.com)
         group = [replace(base, pressure=m, part_pose=Pose(*map(float, q)))
                  for m in models for q in poses]
-        scenes += group
-        sizes.append(len(group))
-    out = simulate_parallel(scenes, SimSettings(), stop_early=True)
-    result, at = [], 0
-    for plan, part, k in zip(plans, parts, sizes, strict=True):
-        rows = slice(at, at + k)
-        at += k
-        err = np.asarray(wrap_angle(out["pose"][rows, 2] - plan.final_pose.theta))
+        out = simulate_parallel(group, SimSettings(), stop_early=True)
+        err = np.asarray(wrap_angle(out["pose"][:, 2] - plan.final_pose.theta))
         lo, hi = _allowed(plan, part, ORIENTATION_TOLERANCE)
-        good = out["valid"][rows] & out["success"][rows] & (err >= lo) & (err <= hi)
-        unsettled = good & ~np.isfinite(out["settle"][rows])
-        result.append((int(np.count_nonzero(~good)), k,
+        good = out["valid"] & out["success"] & (err >= lo) & (err <= hi)
+        unsettled = good & ~np.isfinite(out["settle"])
+        result.append((int(np.count_nonzero(~good)), len(group),
                        float(np.degrees(np.max(np.abs(err)))),
                        int(np.count_nonzero(unsettled))))
     return result

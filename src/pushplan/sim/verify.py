@@ -179,26 +179,27 @@ def verify_plans(plans: list[PushPlan], parts: list[Part], *,
                  settings: SimSettings | None = None, workers: int = 1,
                  shorten: bool = False, wiggle: Wiggle | None = None,
                  speed: float | None = None) -> list[PushPlan]:
-    """:func:`verify_plan` for many plans (each with its part), their pushes simulated
-    together: the vectorised simulator's cost is mostly per step, so pushes are cheap in
-    bulk. Plans that are not ``ok`` come back unchanged."""
+    """:func:`verify_plan` for many plans (each with its part). Plans that are not ``ok``
+    come back unchanged.
+
+    Each plan's pushes are simulated as one batch of their own, as ``pushplan plan`` checks
+    a plan, so a verdict does not depend on which other plans were checked with it. (In one
+    batch of all plans, a push's path depended on the others at the rounding level, and a
+    rare push then crept on at the shortest step for thousands of steps while the batch
+    waited: 32 plans of the soundness test took over 400 s together against 72 s one by
+    one.)"""
     if samples < 0:
         raise InputError("samples", samples, "a number of samples >= 0")
     if len(plans) != len(parts):
         raise InputError("parts", len(parts), f"one part per plan ({len(plans)})")
     todo = [i for i, plan in enumerate(plans) if plan.ok]
-    per = [_check_scenes(plans[i], parts[i], pressure_models, samples, seed, wiggle, speed)
-           for i in todo]
-    scenes = [sc for group in per for sc in group]
-    out = simulate_parallel(scenes, settings or SimSettings(), workers=workers,
-                            stop_early=True) if scenes else {}
     result = list(plans)
-    at = 0
-    for i, group in zip(todo, per, strict=True):
-        rows = slice(at, at + len(group))
-        at += len(group)
-        result[i] = _judge(plans[i], parts[i], {k: v[rows] for k, v in out.items()},
-                           pressure_models, samples, seed, tolerance, shorten, wiggle)
+    for i in todo:
+        group = _check_scenes(plans[i], parts[i], pressure_models, samples, seed, wiggle, speed)
+        out = simulate_parallel(group, settings or SimSettings(), workers=workers,
+                                stop_early=True)
+        result[i] = _judge(plans[i], parts[i], out, pressure_models, samples, seed, tolerance,
+                           shorten, wiggle)
     return result
 
 
