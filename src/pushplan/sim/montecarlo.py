@@ -304,7 +304,9 @@ def simulate_parallel(scenes: list[PushScene], settings: SimSettings, *, workers
             if bar is not None:
                 bar.advance(len(p))
     else:
-        ctx = multiprocessing.get_context("fork" if "fork" in
+        # forkserver, not fork: a fork copies the locks other threads hold (a Dask
+        # client's, a progress bar's), and a worker then waits on one for ever.
+        ctx = multiprocessing.get_context("forkserver" if "forkserver" in
                                           multiprocessing.get_all_start_methods()
                                           else "spawn")
         with ctx.Pool(min(workers, len(parts))) as pool:
