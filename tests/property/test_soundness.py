@@ -17,7 +17,7 @@ out ``ok`` is then pushed by the own quasi-static simulator from ten poses of it
 uncertainty box (the corners of both tetrahedra inscribed in the box, so all eight
 corners, and two poses inside it, drawn apart from the check's) under every model of
 :data:`~pushplan.sim.pressure.VALIDATION_FAMILY` (``points``, four ``random``, five more
-``tripod`` supports: none of them is used by the planner's check), at the plan's own push
+``tripod`` and two ``hub`` supports: none of them is used by the planner's check), at the plan's own push
 distance. Without finger friction, every push must end as the plan says when the tool
 stops: the planned corner between the fingers, at the plan's final orientation within 0.5°
 (with μ_c > 0 the band is eq. 17's rest interval widened by 0.5°, the planner's own

@@ -13,6 +13,7 @@ import pytest
 from pushplan import Corner, Tool, analyze_stage3
 from pushplan.errors import InputError
 from pushplan.geometry import Pose
+from pushplan.polygon import point_in_polygon
 from pushplan.progress import Progress
 from pushplan.sim.corner_scene import corner_scene
 from pushplan.sim.montecarlo import (
@@ -22,7 +23,13 @@ from pushplan.sim.montecarlo import (
     part_entropy,
     sample_scenes,
 )
-from pushplan.sim.pressure import PRESSURE_KINDS, fit_weights, make_pressure, point_pressure
+from pushplan.sim.pressure import (
+    HUB_RADIUS,
+    PRESSURE_KINDS,
+    fit_weights,
+    make_pressure,
+    point_pressure,
+)
 from pushplan.sim.scene import Wiggle
 
 ROW5 = Corner(math.radians(90.0), (39.6, 30.2))  # Table I, row 5
@@ -189,3 +196,24 @@ def test_uniform_pressure_is_uniform_when_the_com_is_the_area_centroid() -> None
 def test_pressure_outside_the_support_is_rejected() -> None:
     with pytest.raises(InputError, match="pressure.com"):
         fit_weights([(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)], (1.0, 1.0))
+
+
+def test_hub_pressure_lies_in_its_disc_inside_the_outline() -> None:
+    outline = [(0.0, 0.0), (80.0, 0.0), (95.0, 40.0), (30.0, 70.0), (-10.0, 35.0)]
+    com = np.array([40.0, 30.0])
+    size = max(float(np.hypot(*(np.asarray(v) - com))) for v in outline)
+    for seed in range(5):
+        p = make_pressure("hub", outline, com, rng=np.random.default_rng(seed))
+        pts, w = np.asarray(p.points), np.asarray(p.weights)
+        # Every point within 0.1 L of the CoM (the disc), so the support's second moment
+        # about the CoM is at most (0.1 L)^2: far below a uniform support's.
+        assert np.hypot(*(pts - com).T).max() <= HUB_RADIUS * size + 1e-9
+        assert w @ np.sum((pts - com) ** 2, axis=1) <= (HUB_RADIUS * size) ** 2
+        assert np.all(point_in_polygon(pts, np.asarray(outline)))
+    # A CoM in a notch of a non-convex outline: the disc grows until its points fit inside.
+    notch = [(0.0, 0.0), (100.0, 0.0), (100.0, 60.0), (55.0, 60.0), (55.0, 10.0),
+             (45.0, 10.0), (45.0, 60.0), (0.0, 60.0)]
+    p = make_pressure("hub", notch, (50.0, 20.0), rng=np.random.default_rng(1))
+    pts, w = np.asarray(p.points), np.asarray(p.weights)
+    assert np.all(point_in_polygon(pts, np.asarray(notch)))
+    assert np.abs(w @ pts - np.array([50.0, 20.0])).max() < 1e-9

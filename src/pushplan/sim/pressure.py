@@ -28,6 +28,11 @@ constructor here puts the centroid exactly on the CoM:
 ``tripod``
     Three random points on the outline (a warped part on three feet at its edge) with the
     barycentric weights of the CoM, drawn again until every weight is at least 0.05.
+``hub``
+    Random points in a disc of radius 0.1 L about the CoM, inside the outline, with random
+    (Dirichlet) weights, refitted (a part on a small boss or pad near its CoM). Less
+    concentrated than ``com``, but of the same kind: the part turns much faster for its
+    translation than on its whole face.
 
 A *pressure family* (:func:`pressure_family`) names several of them, a seeded kind with its
 seed after a dash: ``("uniform", "com", "rim", "tripod-1", "tripod-2", "tripod-3")`` is the
@@ -62,22 +67,28 @@ __all__ = [
     "part_size",
     "rim_pressure",
     "tripod_pressure",
+    "hub_pressure",
     "PRESSURE_FAMILY",
     "VALIDATION_FAMILY",
     "pressure_family",
 ]
 
 #: The pressure kinds :func:`make_pressure` knows.
-PRESSURE_KINDS = ("uniform", "com", "points", "random", "rim", "tripod")
+PRESSURE_KINDS = ("uniform", "com", "points", "random", "rim", "tripod", "hub")
 
 #: The pressure models the capture sets and the plan check are built with: a bracket of the
 #: support's behaviour from all pressure at the CoM (the fastest turning) to all on the rim
 #: (the slowest), the elastic support, and three feet at the edge.
 PRESSURE_FAMILY = ("uniform", "com", "rim", "tripod-1", "tripod-2", "tripod-3")
 
-#: A second, larger family, disjoint from :data:`PRESSURE_FAMILY`, for checking it.
+#: A second, larger family, disjoint from :data:`PRESSURE_FAMILY`, for checking it. Like the
+#: first it spans the support's behaviour from concentrated near the CoM (``hub``) to spread
+#: over the face (``random``) and to feet at the edge (``points``, ``tripod``).
 VALIDATION_FAMILY = ("points", "random-1", "random-2", "random-3", "random-4", "tripod-11",
-                     "tripod-12", "tripod-13", "tripod-14", "tripod-15")
+                     "tripod-12", "tripod-13", "tripod-14", "tripod-15", "hub-1", "hub-2")
+
+#: The radius of the ``hub`` kind's disc, as a fraction of the part size L.
+HUB_RADIUS = 0.1
 
 #: Default number of support points of the ``uniform`` and ``random`` kinds.
 DEFAULT_COUNT = 24
@@ -281,6 +292,30 @@ def random_pressure(outline: ArrayLike, com: ArrayLike, *, rng: np.random.Genera
     return _pressure(pts, w, "random")
 
 
+def hub_pressure(outline: ArrayLike, com: ArrayLike, *, rng: np.random.Generator,
+                 radius: float, count: int = 12) -> SupportPressure:
+    """Random points in the disc of ``radius`` about the CoM (inside the outline) with
+    random weights, refitted to the CoM. Where the outline leaves too little of the disc
+    (a CoM in a notch) the disc grows until ``count`` points fit."""
+    poly = _outline(outline)
+    c = _check_com(com)
+    r = check_finite("radius", radius)
+    if r <= 0:
+        raise InputError("radius", radius, "a disc radius > 0")
+    pts = np.empty((0, 2))
+    for attempt in range(400):
+        if len(pts) >= count:
+            break
+        rad = r * 2.0 ** (attempt // 20)
+        a = rng.uniform(0.0, 2 * np.pi, 4 * count)
+        d = rad * np.sqrt(rng.uniform(0.0, 1.0, 4 * count))
+        cand = c + np.stack([d * np.cos(a), d * np.sin(a)], axis=-1)
+        pts = np.vstack([pts, cand[point_in_polygon(cand, poly)]])
+    pts = pts[:count]
+    pts, w = _fit_inside(pts, rng.dirichlet(np.ones(len(pts))), poly, c)
+    return _pressure(pts, w, "hub")
+
+
 def _boundary_points(poly: FloatArray, t: FloatArray) -> FloatArray:
     """Points on the closed outline at the arc-length fractions ``t`` (in [0, 1))."""
     q = np.roll(poly, -1, axis=0)
@@ -368,7 +403,7 @@ def make_pressure(kind: str, outline: ArrayLike, com: ArrayLike, *,
 
     Parameters
     ----------
-    kind : {"uniform", "com", "points", "random", "rim", "tripod"}
+    kind : {"uniform", "com", "points", "random", "rim", "tripod", "hub"}
     outline, com : the part in its body frame.
     rng : numpy.random.Generator, optional
         For ``random`` (default: seeded with 0).
@@ -398,5 +433,9 @@ def make_pressure(kind: str, outline: ArrayLike, com: ArrayLike, *,
         return rim_pressure(outline, com, count=n)
     if kind == "tripod":
         return tripod_pressure(outline, com, rng=rng or np.random.default_rng(0))
+    if kind == "hub":
+        poly = _outline(outline)
+        return hub_pressure(poly, com, rng=rng or np.random.default_rng(0),
+                            radius=HUB_RADIUS * part_size(poly, com))
     raise InputError("pressure", kind, f"one of {', '.join(PRESSURE_KINDS)}")
 

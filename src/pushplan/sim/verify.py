@@ -47,7 +47,7 @@ __all__ = ["verify_plan", "verify_plans", "verification_poses", "final_configura
 VERIFY_SAMPLES = 8
 #: A shortened push runs this many times the check's longest settle distance (before the
 #: margins of :func:`~pushplan.planning.distance_with_margin`): supports outside the check's
-#: family settle later. Under the ten models of ``VALIDATION_FAMILY`` the longest settle
+#: family settle later. Under the ten models ``VALIDATION_FAMILY`` had then the longest settle
 #: distance of 19 verified frictionless plans was 0.63–1.71 times the check's (median 1.03;
 #: ``docs/planning.md``).
 SETTLE_FACTOR = 2.0
