@@ -144,22 +144,25 @@ def _push_under_models(template: PushScene, models: tuple[SupportPressure, ...],
                        pc: PartCorner, tool_g: Tool, theta_f: float,
                        window: tuple[float, float], rest_margin: float, cfg: SimSettings,
                        workers: int, progress: bool | None) -> tuple[np.ndarray, int]:
-    """Push the starts ``alive`` (flat grid indices) under each pressure model in turn.
+    """Push the starts ``alive`` (flat grid indices) under the pressure models.
 
     A start stays alive while every push ends successfully, settled in the rest ``window``
     with both rest contacts clear of the facets' ends; ``worst`` (flat) takes the largest
-    settle distance. Returns the starts still alive and how many pushes were made.
+    settle distance. The first model pushes every start; the starts it captures (most fail
+    there) are then pushed under all the other models in one batch, which costs about half
+    as much as one batch per model: a batch's cost is mostly per step, not per push.
+    Returns the starts still alive and how many pushes were made.
     """
     pushes = 0
     total = len(alive) * len(models)
     with Progress(max(total, 1), "capture", enabled=progress) as bar:
-        for model in models:
-            if alive.size == 0:
-                break
+        for stage, group in enumerate((models[:1], models[1:])):
+            if alive.size == 0 or not group:
+                continue
             scenes = [replace(template, pressure=model,
                               part_pose=Pose(float(poses[i, 0]), float(poses[i, 1]),
                                              float(poses[i, 2])))
-                      for i in alive]
+                      for model in group for i in alive]
             out = simulate_parallel(scenes, cfg, workers=workers, bar=bar,
                                     stop_early=True)
             pushes += len(scenes)
@@ -168,9 +171,13 @@ def _push_under_models(template: PushScene, models: tuple[SupportPressure, ...],
             ok = np.asarray(out["valid"], dtype=bool) & np.asarray(out["success"], dtype=bool)
             ok &= np.isfinite(out["settle"]) & (vt >= window[0]) & (vt <= window[1])
             ok &= rest_contacts_clear(pc, tool_g, vt, rest_margin)
-            worst[alive[ok]] = np.maximum(worst[alive[ok]], out["settle"][ok])
-            bar.advance(len(alive) - int(np.count_nonzero(ok)))  # skipped later models
-            alive = alive[ok]
+            ok = ok.reshape(len(group), alive.size)
+            settle = np.where(ok, out["settle"].reshape(len(group), alive.size), 0.0)
+            keep = np.all(ok, axis=0)
+            worst[alive[keep]] = np.maximum(worst[alive[keep]], settle[:, keep].max(axis=0))
+            if stage == 0:
+                bar.advance(int(np.count_nonzero(~keep)) * (len(models) - 1))  # not pushed
+            alive = alive[keep]
     return alive, pushes
 
 
