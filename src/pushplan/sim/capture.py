@@ -7,8 +7,8 @@ and fills the three tiers of :class:`~pushplan.capture_set.CaptureSet`:
 * ``analytic``: eqs. (2)–(7) (:func:`pushplan.mechanics.stage2.capture_region`);
 * ``guaranteed``: :func:`pushplan.mechanics.robust.guaranteed_capture`;
 * ``simulated``: every start whose first contact falls on one of the corner's facets is
-  pushed by the own quasi-static simulator, the real outline, under each model of the
-  pressure family in turn (a start that fails one model is not pushed under the next). It
+  pushed by the own quasi-static simulator, the real outline, under the pressure
+  family's first model, and the starts it captures under all the others in one batch. It
   is captured when every push ends with that corner between the fingers, settled at the
   stage-3 rest (ϑ_f to within :data:`ORIENTATION_TOLERANCE`; with finger friction, in the
   rest interval of eq. 17), and both rest contacts at least the rest margin from their
