@@ -152,3 +152,119 @@ def test_fig4_of_the_paper_has_no_pinch_lines():
     assert right - left > 10
     ax = plot_capture_region(reg)
     assert not [ln for ln in ax.get_lines() if ln.get_linestyle() == "-."]
+
+
+# --- Fig. 4 with a capture set's tiers -------------------------------------------------
+
+ROUND = EXAMPLES / "tools" / "round-fingers.json"
+
+
+def _hand_set(rng, *, alpha=math.pi / 2, radius=4.0, shape=(7, 9)):
+    """A capture set made up here (random tiers on a grid), for the drawing alone."""
+    from pushplan.capture_set import CaptureSet
+
+    ni, nj = shape
+    vx = tuple(float(v) for v in np.linspace(-40.0, 40.0, nj))
+    th = tuple(float(v) for v in np.radians(np.linspace(0.0, 120.0, ni)))
+    masks = [tuple(tuple(bool(b) for b in row) for row in rng.random(shape) < p)
+             for p in (0.3, 0.3, 0.6)]
+    return CaptureSet(
+        part_name="hand", corner_index=0, alpha=alpha, gamma=math.radians(15.0),
+        finger_n=(-28.5, -2.5), finger_m=(29.4, 5.0), finger_radius=radius, mu_contact=0.0,
+        clearance=5.0, theta_f=math.radians(52.0), vertex_x=vx, theta=th, analytic=masks[0],
+        guaranteed=masks[1], simulated=masks[2],
+        push_distance=tuple(tuple(math.nan for _ in vx) for _ in th),
+        pressure_models=("uniform",), rest_margin=0.05, settle_tolerance=1e-3, pushes=0)
+
+
+def test_the_band_is_where_the_real_vertex_of_sampled_poses_lies():
+    """The band of :func:`real_vertex_band` against the box's poses placed one by one: the
+    part at (x, y, θ) in the world, its real vertex C (the file's vertex) read in the tool
+    frame G of the plan's start, ϑ from the world direction of its M facet."""
+    from matplotlib.path import Path
+
+    from pushplan.placement import uncertainty_band
+    from pushplan.plotting.regions import real_vertex_band
+
+    part = load_part(ROW5)
+    tool = load_tool(ROUND)
+    plan = plan_push(part, tool.tool, (100.0, 50.0, math.radians(10.0)),
+                     (2.0, 1.5, math.radians(6.0)), target=0.0)
+    assert plan.finger_radius == 4.0
+    num = 61
+    bx, by = real_vertex_band(plan, part, num)
+    pc = part.corner(plan.corner_index, plan.finger_radius)
+    c_body = np.asarray(part.vertices[pc.index], dtype=float)
+    m_body = np.asarray(part.vertices[pc.m_neighbour], dtype=float)
+    g = plan.tool_start
+
+    def placed(x, y, th):
+        rot = np.array([[math.cos(th), -math.sin(th)], [math.sin(th), math.cos(th)]])
+        c_w, m_w = rot @ c_body + (x, y), rot @ m_body + (x, y)
+        cg = g.inverse_apply(c_w)
+        facet = math.atan2(m_w[1] - c_w[1], m_w[0] - c_w[0])
+        vt = (facet - g.theta + math.pi) % (2 * math.pi) - math.pi
+        return float(cg[0]), math.degrees(vt)
+
+    (x0, y0, t0), (ex, ey, et) = (plan.pose.x, plan.pose.y, plan.pose.theta), plan.uncertainty
+    for k, th in enumerate(t0 + np.linspace(-et, et, num)):
+        pts = [placed(x0 + sx * ex, y0 + sy * ey, th) for sx in (-1, 1) for sy in (-1, 1)]
+        xs = [p[0] for p in pts]
+        assert all(p[1] == pytest.approx(by[k], abs=1e-9) for p in pts)
+        # The band's left edge runs forward, its right edge back (a closed outline).
+        assert bx[k] == pytest.approx(min(xs), abs=1e-9)
+        assert bx[2 * num - 1 - k] == pytest.approx(max(xs), abs=1e-9)
+    outline = Path(np.column_stack([bx, by]))
+    rng = np.random.default_rng(5)
+    inner = [placed(x0 + ex * a, y0 + ey * b, t0 + et * c)
+             for a, b, c in 0.98 * rng.uniform(-1, 1, (200, 3))]
+    assert outline.contains_points(inner).all()
+    # The effective vertex's band lies elsewhere for round fingers: the shift matters.
+    ebx, _ = uncertainty_band(plan, part, num)
+    assert np.min(np.abs(ebx - bx)) > 1.0
+
+
+def test_the_drawn_tier_cells_are_the_sets_masks(rng):
+    """Each cell's colour is that of its tiers (simulated light, guaranteed and simulated
+    dark, none white) and the hatched cells are the analytic tier's, cell by cell."""
+    from matplotlib.colors import to_rgba
+
+    from pushplan.plotting.regions import plot_capture_set
+
+    cs = _hand_set(rng)
+    ax = plot_capture_set(cs)
+    mesh = next(c for c in ax.collections if c.get_gid() == "tiers")
+    sim, gua, ana = (np.asarray(getattr(cs, n)) for n in ("simulated", "guaranteed", "analytic"))
+    want = np.where((sim & gua)[..., None], to_rgba("#1f78b4"),
+                    np.where(sim[..., None], to_rgba("#a6cee3"),
+                             np.where(gua[..., None], to_rgba("#fb9a99"), to_rgba("white"))))
+    ax.figure.canvas.draw()  # the colours are mapped when drawn
+    got = mesh.get_facecolors().reshape(*sim.shape, 4)
+    assert np.allclose(got, want)
+    hatch = next(c for c in ax.collections if c.get_gid() == "analytic")
+    centres = {(round(float(np.mean(p.vertices[:4, 0])), 6),
+                round(float(np.mean(p.vertices[:4, 1])), 6)) for p in hatch.get_paths()}
+    vx, th = np.asarray(cs.vertex_x), np.degrees(cs.theta)
+    assert centres == {(round(float(vx[j]), 6), round(float(th[i]), 6))
+                       for i, j in zip(*np.nonzero(ana), strict=True)}
+    labels = [t.get_text() for t in ax.get_legend().texts]
+    assert f"simulated ({int(sim.sum())})" in labels
+    assert f"analytic, eqs. 2-7 ({int(ana.sum())})" in labels
+
+
+def test_fig13_14_starts_put_both_round_fingers_on_the_facets(rng):
+    """The Fig. 13/14 starts: the real vertex C at which both finger discs touch the facets
+    (each centre at the radius r outside its facet's line), two line equations solved here."""
+    from pushplan.plotting.regions import paper_fig13_14_starts
+
+    cs = _hand_set(rng, radius=4.0)
+    n, m, r, a = np.asarray(cs.finger_n), np.asarray(cs.finger_m), cs.finger_radius, cs.alpha
+    starts = paper_fig13_14_starts(cs)
+    assert [round(math.degrees(t)) for t in (p[1] for v in starts.values() for p in v)] == [
+        20, 44, 81, 23, 67, 87]
+    for cx, th in (p for v in starts.values() for p in v):
+        # Inward normals: of the M facet (y_P) and of the N facet (the part on its right).
+        nm = np.array([-math.sin(th), math.cos(th)])
+        nn = np.array([math.sin(th + a), -math.cos(th + a)])
+        c = np.linalg.solve(np.array([nm, nn]), [nm @ m + r, nn @ n + r])
+        assert cx == pytest.approx(float(c[0]), abs=1e-9)
