@@ -19,6 +19,7 @@ from tests._independent import brute_force_minimum, independent_com_height
 
 NAMES = {
     "4": "fig04-capture-region",
+    "4b": "fig04b-capture-tiers",
     "7": "fig07-final-orientation",
     "8": "fig08-stage3",
     "9-10": "fig09-10-failure-and-better-tool",
@@ -305,3 +306,81 @@ def independent_com_x(theta, alpha, com, n, m):
     s, _ = np.linalg.solve(np.column_stack([um, -un]), m - n)
     c = m - s * um
     return float(c[0] + com[0] * um[0] - com[1] * um[1])
+
+
+def test_fig4b_analytic_cells_are_eqs_2_7(figures):
+    """Fig. 4b's analytic tier, start by start, is eqs. (2)-(7) at the figure's tool (point
+    fingers: the real vertex is the effective one); the tool's γ is eq. (16)'s, as Fig. 8's."""
+    from pushplan.io import load_part
+    from pushplan.mechanics.stage2 import capture_region
+    from pushplan.tool import Tool
+    from tests.conftest import EXAMPLES
+
+    _, data = figures
+    d = data["4b"]
+    assert d["finger_radius_mm"] == 0.0 and d["mu_contact"] == 0.0
+    assert d["gamma_deg"] == pytest.approx(data["8"]["gamma_deg"], abs=1e-9)
+    part = load_part(EXAMPLES / "parts" / d["part"])
+    reg = capture_region(part.corner(d["corner_index"]),
+                         Tool(tuple(d["finger_n_mm"]), tuple(d["finger_m_mm"])), 0.0)
+    vx, th = np.meshgrid(d["vertex_x_mm"], np.radians(d["theta_deg"]))
+    analytic = np.asarray(d["tiers"]["analytic"])
+    assert analytic.shape == vx.shape and analytic.any()
+    assert np.array_equal(analytic, reg.contains(vx, th))
+    assert {k: int(np.sum(v)) for k, v in d["tiers"].items()} == d["counts"]
+    # The guaranteed tier lies in the simulated one (docs/capture.md).
+    sim, gua = np.asarray(d["tiers"]["simulated"]), np.asarray(d["tiers"]["guaranteed"])
+    assert not np.any(gua & ~sim)
+
+
+def test_fig4b_starts_are_where_both_fingers_meet_the_facets(figures):
+    """The Figs. 13/14 starts of Fig. 4b: the vertex at which N and M lie on the facet lines
+    together (eq. 10), solved here as two line equations, at the paper's six orientations."""
+    _, data = figures
+    d = data["4b"]
+    alpha = math.radians(d["alpha_deg"])
+    n, m = np.asarray(d["finger_n_mm"]), np.asarray(d["finger_m_mm"])
+    starts = d["starts"]
+    assert [t for _, t in starts["Fig. 13"]] == pytest.approx([20.0, 44.0, 81.0])
+    assert [t for _, t in starts["Fig. 14"]] == pytest.approx([23.0, 67.0, 87.0])
+    for cx, deg in starts["Fig. 13"] + starts["Fig. 14"]:
+        th = math.radians(deg)
+        nm = np.array([-math.sin(th), math.cos(th)])  # normals of the M and N facet lines
+        nn = np.array([math.sin(th + alpha), -math.cos(th + alpha)])
+        c = np.linalg.solve(np.array([nm, nn]), [nm @ m, nn @ n])
+        assert cx == pytest.approx(float(c[0]), abs=1e-9)
+
+
+def test_fig4b_band_lies_in_the_simulated_cells(figures):
+    """The plan of Fig. 4b rests on the simulated tier (the guaranteed one holds none of it)
+    and its band lies between captured grid starts: at every ϑ of the band, on both grid rows
+    around it, every grid start from the one left of the band to the one right of it is
+    simulated."""
+    _, data = figures
+    d = data["4b"]
+    plan = d["plan"]
+    assert plan["status"] == "ok" and plan["capture"] == "simulated"
+    assert plan["tier_scales"]["simulated"] >= 1.0 > plan["tier_scales"]["guaranteed"]
+    assert plan["scale"] == plan["tier_scales"]["simulated"]
+    vx, th = np.asarray(d["vertex_x_mm"]), np.asarray(d["theta_deg"])
+    sim = np.asarray(d["tiers"]["simulated"])
+    bx, by = np.asarray(d["band"]["vertex_x_mm"]), np.asarray(d["band"]["theta_deg"])
+    assert by.max() - by.min() == pytest.approx(2 * plan["uncertainty"][2], abs=1e-9)
+    for t in np.unique(np.round(by, 9)):
+        xs = bx[np.isclose(by, t, atol=1e-9)]
+        lo = np.searchsorted(vx, xs.min(), side="right") - 1
+        hi = np.searchsorted(vx, xs.max(), side="left")
+        i = np.searchsorted(th, t, side="right") - 1
+        for row in {i, min(i + 1, len(th) - 1)} if not np.isclose(th[i], t) else {i}:
+            assert sim[row, lo:hi + 1].all(), (t, row)
+
+
+def test_fig4b_reads_its_capture_set_from_the_cache(figures):
+    """A second drawing of Fig. 4b takes the set the command stored (PUSHPLAN_CACHE)."""
+    from pushplan.figures import figure_4b
+    from pushplan.sim.capture import CaptureCache
+
+    cache = CaptureCache()
+    fig = figure_4b(cache=cache)
+    assert (cache.hits, cache.misses) == (1, 0)
+    assert fig.data["tiers"] == figures[1]["4b"]["tiers"]

@@ -9,6 +9,7 @@ The figures pushplan computes, and from what (``docs/figures.md``):
 
 ========  ============================================================================
 Fig. 4    the stage-2 capture region of Table I's middle row (α = 90°), μ_c = 0 and 0.3
+Fig. 4b   the same corner's capture set: three tiers, Figs. 13–14's starts, a plan's band
 Fig. 7    the final orientation of two different parts: the CoM on the push line
           through the ICR
 Fig. 8    ᴳT(ϑ) and ᴳT_y(ϑ) of Table I's middle row at its γ of eq. (16)
@@ -38,7 +39,7 @@ from ._serialize import SCHEMA_VERSION, _plain
 from .errors import InputError
 from .geometry import rotate
 
-__all__ = ["PaperFigure", "default_examples", "figure_4", "figure_7", "figure_8",
+__all__ = ["PaperFigure", "default_examples", "figure_4", "figure_4b", "figure_7", "figure_8",
            "figures_9_10", "figure_11", "figure_12", "figure_13", "figure_14", "wiggle_friction",
            "paper_figures", "write_figures", "FIGURE_PARTS"]
 
@@ -192,6 +193,37 @@ def figure_4(examples: str | os.PathLike[str] | None = None) -> PaperFigure:
     return PaperFigure("4", "fig04-capture-region",
                        "The limits in lateral and orientation positioning error: the capture "
                        "region of stage 2 in the (C_x, ϑ) plane (eqs. 2–7).", data, draw)
+
+
+#: Fig. 4b: the capture set (10 mm × 10° grid, a ϑ0 window) and the plan's uncertainty.
+FIG4B_CAPTURE = {"mu_contact": 0.0, "resolution": (10.0, math.radians(10.0)),
+                 "theta_window": (math.radians(-10.0), math.radians(130.0))}
+FIG4B_UNCERTAINTY = (3.0, 3.0, math.radians(15.0))
+
+
+def figure_4b(examples: str | os.PathLike[str] | None = None, *,
+              cache: Any = None) -> PaperFigure:
+    """Fig. 4 with the capture set's tiers (``docs/capture.md``) of Table I's middle row at γ of
+    eq. (16), Figs. 13/14's starts (eq. 10), a plan's band; the set from ``cache`` if given."""
+    from .planning import plan_push
+    from .plotting.regions import capture_figure_data, capture_set_figure
+    from .sim.capture import CaptureCache
+
+    spec, tool = _load(_examples(examples), FIGURE_PARTS["4"][0])
+    k = _corner_of(spec, tool.tool.finger_radius).source_index
+    cs = (cache or CaptureCache()).get(spec.part, tool.tool, corner=k, progress=False,
+                                       **FIG4B_CAPTURE)
+    plan = plan_push(spec.part, tool.tool, (0.0, 0.0, 0.0), FIG4B_UNCERTAINTY, corner=k,
+                     capture=lambda _k, _w: cs)
+    data = {"part": FIGURE_PARTS["4"][0], "tool": FIGURE_TOOL,
+            **capture_figure_data(cs, plan=plan, part=spec.part)}
+    ex, et = FIG4B_UNCERTAINTY[0], math.degrees(FIG4B_UNCERTAINTY[2])
+    return PaperFigure("4b", "fig04b-capture-tiers", "Fig. 4 with the capture set (μ_c = 0, "
+                       "10 mm × 10° grid): the simulated and guaranteed tiers as cells, the "
+                       "paper's region (eqs. 2–7) hatched, the starts of Figs. 13 and 14 (eq. 10) "
+                       f"and the band of a plan from pose 0 at ±{ex:g} mm (x, y), ±{et:g}° "
+                       f"({plan.capture.value} tier, scale {plan.scale:.2f}).", data,
+                       lambda: capture_set_figure(cs, plan=plan, part=spec.part))
 
 
 def _rest_data(part_file: str, ex: Path) -> tuple[dict[str, Any], Any, Any]:
@@ -523,11 +555,12 @@ def figure_14(examples: str | os.PathLike[str] | None = None, *,
 
 
 #: Every figure function, in the paper's order.
-FIGURES: tuple[Callable[..., PaperFigure], ...] = (figure_4, figure_7, figure_8, figures_9_10,
-                                                   figure_11, figure_12, figure_13, figure_14)
+FIGURES: tuple[Callable[..., PaperFigure], ...] = (
+    figure_4, figure_4b, figure_7, figure_8, figures_9_10, figure_11, figure_12, figure_13,
+    figure_14)
 #: The file stems of :data:`FIGURES`, in the same order (checked before anything is drawn).
-FIGURE_NAMES = ("fig04-capture-region", "fig07-final-orientation", "fig08-stage3",
-                "fig09-10-failure-and-better-tool", "fig11-friction-cones",
+FIGURE_NAMES = ("fig04-capture-region", "fig04b-capture-tiers", "fig07-final-orientation",
+                "fig08-stage3", "fig09-10-failure-and-better-tool", "fig11-friction-cones",
                 "fig12-wiggle-friction", "fig13-simple-push", "fig14-wiggle-push")
 
 
