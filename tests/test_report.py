@@ -7,8 +7,10 @@ for nothing but itself and its data: URIs, and carry the plan as JSON to downloa
 from __future__ import annotations
 
 import base64
+import html
 import json
 import math
+import re
 from html.parser import HTMLParser
 from pathlib import Path
 
@@ -143,3 +145,81 @@ def test_report_refuses_to_overwrite_and_bad_options(tmp_path, capsys):
         err = capsys.readouterr().err
         assert field in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "n.html").exists()
+
+
+# --- A plan that rests on a capture set ------------------------------------------------
+
+ROW5 = EXAMPLES / "parts" / "paper-alpha90-row5.yaml"
+#: The push the capture-set tests plan (as `pushplan report` options and in the library's
+#: units): Table I row 5, target 0°, a coarse 10 mm × 10° grid, μ_c = 0.
+CAPTURE_ARGS = ["--pose", "100,50,10", "--uncertainty", "1,1,3", "--target-deg", "0",
+                "--resolution", "10,10", "--mu-contact", "0", "--capture-sets", "--no-verify"]
+
+
+@pytest.fixture(scope="module")
+def capture_plan(tmp_path_factory):
+    """One capture-set plan of row 5 (its set computed once, in a cache of this module)."""
+    from pushplan.io import load_part, load_tool
+    from pushplan.sim.capture import CaptureCache
+    from pushplan.sim.verify import plan_checked
+
+    folder = tmp_path_factory.mktemp("capture-cache")
+    part, tool = load_part(ROW5), load_tool(TOOL).tool
+    plan = plan_checked(part, tool, (100.0, 50.0, math.radians(10.0)),
+                        (1.0, 1.0, math.radians(3.0)), mu_contact=0.0, target=0.0,
+                        clearance=5.0, resolution=(10.0, math.radians(10.0)),
+                        cache=CaptureCache(folder), verify=False, paper_first=False,
+                        progress=False)
+    assert plan.capture.value in ("guaranteed", "simulated")
+    return folder, part, tool, plan
+
+
+def _captions(text):
+    return [html.unescape(c) for c in re.findall(r"<figcaption>(.*?)</figcaption>", text, re.S)]
+
+
+def test_a_capture_set_plan_shows_its_tiers_with_the_tier_and_scale(capture_plan):
+    """The report of a plan in a capture set draws that set (read from the cache the plan
+    filled, not computed again) with a caption naming the plan's tier and its scale; an
+    analytic plan keeps the eqs. 2-7 figure alone."""
+    from pushplan.planning import plan_push
+    from pushplan.report import plan_capture_set, report_html
+    from pushplan.sim.capture import CaptureCache
+
+    folder, part, tool, plan = capture_plan
+    cache = CaptureCache(folder)
+    cs = plan_capture_set(plan, part, tool, resolution=(10.0, math.radians(10.0)),
+                          clearance=5.0, cache=cache)
+    assert (cache.hits, cache.misses) == (1, 0)
+    assert cs.corner_index == plan.corner_index and cs.gamma == pytest.approx(plan.gamma)
+    text = report_html(plan, part, tool, trials=2, mujoco_trials=0, capture_set=cs)
+    assert 'alt="Fig. 4 capture set tiers"' in text and 'alt="Fig. 4 capture region"' in text
+    tier = plan.capture.value
+    scale = dict(plan.tier_scales)[tier]
+    assert scale >= 1.0
+    cap = next(c for c in _captions(text) if c.startswith("Fig. 4 with the capture set"))
+    assert f"rests on the {tier} tier: the set fits it {scale:.2f} times over" in cap
+    assert "Figs. 13 and 14" in cap  # a 90° corner
+    analytic = plan_push(part, tool, (100.0, 50.0, math.radians(10.0)),
+                         (1.0, 1.0, math.radians(3.0)), target=0.0)
+    assert plan_capture_set(analytic, part, tool) is None
+    text = report_html(analytic, part, tool, trials=2, mujoco_trials=0)
+    assert "capture set tiers" not in text and 'alt="Fig. 4 capture region"' in text
+
+
+def test_report_command_draws_the_capture_set_of_its_plan(capture_plan, tmp_path, monkeypatch):
+    """`pushplan report --capture-sets` with the fixture's options: the page has the tiers
+    figure, its PNG decodes, and the set came from the cache (no second file in it)."""
+    folder, _, _, plan = capture_plan
+    monkeypatch.setenv("PUSHPLAN_CACHE", str(folder))
+    before = sorted(p.name for p in folder.glob("capture-*.json"))
+    out = tmp_path / "r.html"
+    assert main(["report", str(ROW5), "--tool", str(TOOL), *CAPTURE_ARGS, "--trials", "2",
+                 "--mujoco-trials", "0", "-o", str(out)]) == 0
+    assert sorted(p.name for p in folder.glob("capture-*.json")) == before
+    text = out.read_text(encoding="utf-8")
+    img = re.search(r'<img alt="Fig. 4 capture set tiers" src="data:image/png;base64,([^"]+)"',
+                    text)
+    assert img and base64.b64decode(img.group(1))[:8] == b"\x89PNG\r\n\x1a\n"
+    cap = next(c for c in _captions(text) if c.startswith("Fig. 4 with the capture set"))
+    assert f"rests on the {plan.capture.value} tier" in cap

@@ -1,7 +1,8 @@
 """One self-contained HTML page for a planned push (``pushplan report``).
 
 The page holds the part and the tool, the plan and its numbers, Figs. 4, 8 and 11 of Balorda
-& Bajd (1994) for the chosen corner, the Monte Carlo results of the simulators with the
+& Bajd (1994) for the chosen corner (Fig. 4 also with the capture set's tiers when the plan
+rests on one, :func:`plan_capture_set`), the Monte Carlo results of the simulators with the
 entropy reduction, and the plan as JSON to download. Every image is embedded as a base64 PNG
 and the style sheet is inline: the page needs no network and no other file.
 
@@ -22,11 +23,13 @@ from .errors import InputError
 if TYPE_CHECKING:  # pragma: no cover
     import os
 
+    from .capture_set import CaptureSet
     from .part import Part
     from .planning import PushPlan
     from .tool import Tool
 
 __all__ = ["plan_rows", "plan_table_html", "report_html", "write_report", "Section",
+           "plan_capture_set",
            "EngineRuns", "own_monte_carlo", "mujoco_monte_carlo", "monte_carlo_table_html",
            "register_hooks"]
 
@@ -238,9 +241,28 @@ def _plan_section(plan: PushPlan) -> Section:
     return Section("plan", "The plan", body)
 
 
+def _tiers_caption(plan: PushPlan, alpha_deg: float) -> str:
+    """The caption of the capture-set figure: the tier the plan rests on and its scale."""
+    scales = dict(plan.tier_scales)
+    tier = plan.capture.value
+    rests = (f"The plan rests on the {tier} tier: the set fits it {scales[tier]:.2f} times "
+             "over" if tier in scales else "No tier holds the set")
+    others = ", ".join(f"{t} {sc:.2f}" for t, sc in plan.tier_scales if t != tier)
+    starts = (" Circles and squares: the starts of the paper's Figs. 13 and 14 (eq. 10)."
+              if abs(alpha_deg - 90.0) < 1e-6 else "")
+    return (f"Fig. 4 with the capture set of corner {plan.corner_index} (docs/capture.md): "
+            "cells captured in the simulator under every pressure model (simulated) and "
+            "proven for every support pressure (guaranteed); hatched, the paper's region "
+            f"(eqs. 2–7) on the set's grid; in red the uncertainty band. {rests} (scale of "
+            f"the other tiers: {others or 'none'}).{starts}")
+
+
 def _figures_section(plan: PushPlan, images: Callable[[str], bytes],
-                     extra: Sequence[tuple[str, str, str]] = ()) -> Section:
-    parts = [
+                     extra: Sequence[tuple[str, str, str]] = (),
+                     tiers: bool = False) -> Section:
+    parts = [_figure(images("fig4-capture-tiers"), "Fig. 4 capture set tiers",
+                     _tiers_caption(plan, math.degrees(plan.alpha)))] if tiers else []
+    parts += [
         _figure(images("fig4-capture-region"), "Fig. 4 capture region",
                 f"Fig. 4 for corner {plan.corner_index}: the capture region of stage 2 "
                 f"(eqs. 2–7; solid at μ_c = {plan.mu_contact:g}, dashed at μ_c = 0) and the "
@@ -456,7 +478,8 @@ def _simulation_section(plan: PushPlan, part: Part, tool: Tool, trials: int, see
 def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "tool",
                 trials: int = 200, seed: int = 0, mujoco_trials: int = 20,
                 path_options: dict[str, Any] | None = None,
-                sim_speed: float | None = None) -> str:
+                sim_speed: float | None = None,
+                capture_set: CaptureSet | None = None) -> str:
     """The report page for ``plan`` of ``part`` with ``tool`` (at γ = 0) as one HTML string.
 
     Parameters
@@ -477,13 +500,16 @@ def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "too
     sim_speed : float, optional
         The simulated pushes' tool speed (default relative to the part's size,
         :func:`pushplan.sim.plan_scene.scene_from_plan`).
+    capture_set : CaptureSet, optional
+        The capture set of the plan's corner (:func:`plan_capture_set`) when the plan rests
+        on one: the figures then show its tiers with the plan's band beside Fig. 4.
     """
     from ._version import __version__
     from .plotting import figure_png, plan_figures, plot_part, plot_tool, pyplot
 
     if not isinstance(trials, int) or trials < 1:
         raise InputError("trials", trials, "a number of trials >= 1")
-    figs = plan_figures(plan, part, tool)
+    figs = plan_figures(plan, part, tool, capture_set=capture_set)
     figs["fig11-friction"] = _fig11(plan, part, tool)
     plt = pyplot()
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))
@@ -507,7 +533,8 @@ def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "too
                     f"Fig. 11 for corner {plan.corner_index} at μ_c = {plan.mu_contact:g}: the "
                     "friction cones at the two contacts and the lines u and v (left); the part "
                     "may rest wherever its CoM lies between them, the orientations shaded on "
-                    "the right (eq. 17). Wiggling the fingers brings it back to ϑ_f.")]),
+                    "the right (eq. 17). Wiggling the fingers brings it back to ϑ_f.")],
+                    tiers=capture_set is not None),
                 sim, _download_section(plan)]
     nav = "".join(f'<a href="#{s.id}">{_e(s.title)}</a>' for s in sections)
     body = "".join(f'<section id="{s.id}"><h2>{_e(s.title)}</h2>{s.body}</section>'
@@ -521,6 +548,40 @@ def report_html(plan: PushPlan, part: Part, tool: Tool, *, tool_name: str = "too
             f"<footer>pushplan {_e(__version__)} · Balorda &amp; Bajd, Reducing positioning "
             "uncertainty of objects by robot pushing, IEEE Trans. Robotics and Automation, "
             "1994.</footer></body></html>\n")
+
+
+def plan_capture_set(plan: PushPlan, part: Part, tool: Tool, *,
+                     resolution: tuple[float, float] | None = None,
+                     clearance: float | None = None, cache: Any = None,
+                     progress: bool | None = None) -> CaptureSet | None:
+    """The capture set a plan of :func:`pushplan.sim.verify.plan_checked` rests on, from
+    ``cache`` (default :class:`~pushplan.sim.capture.CaptureCache`), or None for a plan
+    that rests on none (``capture`` analytic or none).
+
+    ``resolution`` and ``clearance`` are those the plan was made with (default, as
+    ``plan_checked``'s, those of the part). The set is looked up under the options the
+    planner asked for: the plan's corner and μ_c, and with a target ω the orientations of
+    the band widened by :data:`~pushplan.planning.CAPTURE_WINDOW` (θ0 = ϑ_f − (ω − θ)); a
+    set not in the cache is computed again.
+    """
+    from .geometry import wrap_angle
+    from .planning import CAPTURE_WINDOW, default_clearance
+    from .sim.capture import CaptureCache, default_resolution
+
+    if plan.capture.value not in ("guaranteed", "simulated"):
+        return None
+    window = None
+    if math.isfinite(plan.target):
+        th0 = plan.theta_f - float(wrap_angle(plan.target - plan.pose.theta))
+        wide = plan.uncertainty[2] + CAPTURE_WINDOW
+        window = (th0 - wide, th0 + wide)
+    store = cache if cache is not None else CaptureCache()
+    cs: CaptureSet = store.get(
+        part, tool, corner=plan.corner_index, mu_contact=plan.mu_contact,
+        resolution=default_resolution(part) if resolution is None else resolution,
+        clearance=default_clearance(part) if clearance is None else clearance,
+        theta_window=window, progress=progress)
+    return cs
 
 
 def write_report(text: str, path: str | os.PathLike[str], *, force: bool = False,

@@ -6,9 +6,10 @@ import argparse
 import sys
 from typing import Any
 
-from ._common import MAX_SEED, MAX_TRIALS, parse_count
+from ._common import MAX_SEED, MAX_TRIALS, parse_count, parse_numbers
 from .plan import (
     SIM_SPEED_MM_S,
+    START_CLEARANCE_MM,
     add_path_arguments,
     add_plan_arguments,
     exit_status,
@@ -24,8 +25,10 @@ def register(sub: Any) -> None:
         "report", help="plan a push and write one self-contained HTML report",
         description="Plan the push (as pushplan plan does) and write one HTML page with the "
                     "part and the tool, the plan and its numbers, Figs. 4, 8 and 11 for the "
-                    "chosen corner, the Monte Carlo results of the simulators and the plan as "
-                    "JSON to download. The page needs no network.")
+                    "chosen corner (Fig. 4 also with the capture set's tiers when the plan "
+                    "rests on one, read from the capture cache), the Monte Carlo results of "
+                    "the simulators and the plan as JSON to download. The page needs no "
+                    "network.")
     add_plan_arguments(p)
     add_path_arguments(p)
     p.set_defaults(report_path=True)
@@ -65,7 +68,25 @@ def run(args: argparse.Namespace) -> int:
         plan, _ = simulated_push_distance(plan, spec.part, trials=dtrials, speed=SIM_SPEED_MM_S)
     text = report_html(plan, spec.part, tool.tool, tool_name=tool.name, trials=trials,
                        seed=seed, mujoco_trials=mujoco_trials, path_options=path_options,
-                       sim_speed=SIM_SPEED_MM_S)
+                       sim_speed=SIM_SPEED_MM_S, capture_set=_capture_set(args, spec, tool, plan))
     write_report(text, args.output, force=args.force)
     sys.stdout.write(f"{args.output}\n")
     return exit_status(plan)
+
+
+def _capture_set(args: argparse.Namespace, spec: Any, tool: Any, plan: Any) -> Any:
+    """The capture set the plan rests on, from the cache its planning filled (the grid and
+    the clearance of ``plan_from_args``; with ``--no-cache`` computed again), else None."""
+    import math
+
+    from ..report import plan_capture_set
+    from ..sim.capture import CaptureCache
+
+    if getattr(args, "analytic", False) or plan.capture.value not in ("guaranteed",
+                                                                        "simulated"):
+        return None
+    dx, dth = parse_numbers("--resolution", getattr(args, "resolution", "5,5"), 2, "mm,deg")
+    return plan_capture_set(plan, spec.part, tool.tool, resolution=(dx, math.radians(dth)),
+                            clearance=START_CLEARANCE_MM,
+                            cache=CaptureCache(enabled=not getattr(args, "no_cache", False)),
+                            progress=False)

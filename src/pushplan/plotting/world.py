@@ -13,12 +13,13 @@ from ..errors import InputError
 from ..geometry import Pose
 from ..mechanics.stage3 import vertex_position
 from ._common import _axes, _circle, _xy, pyplot, save_figure
-from .regions import plot_capture_region, plot_uncertainty_set
+from .regions import capture_set_figure, plot_capture_region, plot_uncertainty_set
 from .stage3 import plot_stage3
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
 
+    from ..capture_set import CaptureSet
     from ..part import Part
     from ..planning import PushPlan
     from ..tool import Tool
@@ -278,14 +279,20 @@ def plan_figure_paths(folder: str | os.PathLike[str], *, force: bool = False,
     return names
 
 
-def plan_figures(plan: PushPlan, part: Part, tool: Tool) -> dict[str, Any]:
+def plan_figures(plan: PushPlan, part: Part, tool: Tool, *,
+                 capture_set: CaptureSet | None = None) -> dict[str, Any]:
     """The plan's figures as matplotlib Figures, by file stem: ``fig4-capture-region`` (Fig. 4
-    with the uncertainty set), ``push-world`` (the push in the world) and ``fig8-stage3``."""
+    with the uncertainty set), ``push-world`` (the push in the world) and ``fig8-stage3``;
+    with the ``capture_set`` of the plan's corner also ``fig4-capture-tiers`` (its tiers, the
+    paper's Fig. 13/14 starts for a 90° corner and the plan's band,
+    :func:`~pushplan.plotting.regions.capture_set_figure`)."""
     from ..mechanics.stage3 import analyze_stage3
 
     plt = pyplot()
     pc, reg = _plan_geometry(plan, part, tool)
     figs: dict[str, Any] = {}
+    if capture_set is not None:
+        figs["fig4-capture-tiers"] = capture_set_figure(capture_set, plan=plan, part=part)
     fig, ax = plt.subplots(figsize=(6, 4.5))
     plot_capture_region(reg, ax)
     plot_uncertainty_set(plan, part, ax)
