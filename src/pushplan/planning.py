@@ -355,6 +355,18 @@ def _evaluate(pc: PartCorner, rot: ToolRotationResult | None, base: Tool, mu: fl
     return cand
 
 
+def capture_window(theta_f: float, theta: float, eps_theta: float,
+                   omega: float | None) -> tuple[float, float] | None:
+    """The orientations ϑ0 of a corner's capture set the planner computes: with a target ω
+    the band's ϑ0 = ϑ_f − (ω − θ) widened by ε_θ + :data:`CAPTURE_WINDOW` each side, else
+    None (every orientation)."""
+    if omega is None:
+        return None
+    th0 = theta_f - float(wrap_angle(omega - theta))
+    wide = eps_theta + CAPTURE_WINDOW
+    return (th0 - wide, th0 + wide)
+
+
 def _capture_pass(cands: list[_Candidate],
                   capture: Callable[[int, tuple[float, float] | None], CaptureSet],
                   part: Part, pose: Pose, unc: tuple[float, float, float],
@@ -373,11 +385,7 @@ def _capture_pass(cands: list[_Candidate],
             cand.status, cand.region, cand.tier = "not-evaluated", None, "none"
             continue
         assert cand.s3 is not None and cand.analytic is not None
-        window = None
-        if omega is not None:
-            th0 = cand.s3.theta_f - float(wrap_angle(omega - pose.theta))
-            wide = unc[2] + CAPTURE_WINDOW
-            window = (th0 - wide, th0 + wide)
+        window = capture_window(cand.s3.theta_f, pose.theta, unc[2], omega)
         cset = capture(cand.pc.source_index, window)
         _place(cand, {"analytic": cand.analytic,
                       "guaranteed": cset.region("guaranteed", part),

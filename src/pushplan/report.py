@@ -561,20 +561,16 @@ def plan_capture_set(plan: PushPlan, part: Part, tool: Tool, *,
     ``resolution`` and ``clearance`` are those the plan was made with (default, as
     ``plan_checked``'s, those of the part). The set is looked up under the options the
     planner asked for: the plan's corner and μ_c, and with a target ω the orientations of
-    the band widened by :data:`~pushplan.planning.CAPTURE_WINDOW` (θ0 = ϑ_f − (ω − θ)); a
-    set not in the cache is computed again.
+    the band widened as the planner widens it (:func:`~pushplan.planning.capture_window`);
+    a set not in the cache is computed again.
     """
-    from .geometry import wrap_angle
-    from .planning import CAPTURE_WINDOW, default_clearance
+    from .planning import capture_window, default_clearance
     from .sim.capture import CaptureCache, default_resolution
 
     if plan.capture.value not in ("guaranteed", "simulated"):
         return None
-    window = None
-    if math.isfinite(plan.target):
-        th0 = plan.theta_f - float(wrap_angle(plan.target - plan.pose.theta))
-        wide = plan.uncertainty[2] + CAPTURE_WINDOW
-        window = (th0 - wide, th0 + wide)
+    window = capture_window(plan.theta_f, plan.pose.theta, plan.uncertainty[2],
+                            plan.target if math.isfinite(plan.target) else None)
     store = cache if cache is not None else CaptureCache()
     cs: CaptureSet = store.get(
         part, tool, corner=plan.corner_index, mu_contact=plan.mu_contact,
