@@ -47,12 +47,15 @@ def capture_figure(plan: PushPlan, part: Any, region: Any,
     if capture_set is not None:
         vx = np.asarray(capture_set.vertex_x)
         th = np.degrees(np.asarray(capture_set.theta))
-        for name, colour in (("simulated", "#a6cee3"), ("analytic", "#1f78b4"),
-                             ("guaranteed", "#08306b")):
+        # The colours of pushplan.plotting.regions.TIER_COLOURS; analytic as open squares
+        # (hatched there).
+        for name, colour, symbol in (("simulated", "#a6cee3", "square"),
+                                     ("guaranteed", "#1f78b4", "square"),
+                                     ("analytic", "#08306b", "square-open")):
             i, j = np.nonzero(capture_set.tier(name))
             traces.append({"type": "scatter", "mode": "markers", "x": vx[j].tolist(),
                            "y": th[i].tolist(), "name": f"{name} tier ({len(i)} starts)",
-                           "marker": {"symbol": "square", "size": 7, "color": colour},
+                           "marker": {"symbol": symbol, "size": 7, "color": colour},
                            "hoverinfo": "name"})
     sets = [(region, "solid", f"capture region, μ_c = {region.mu_contact:g} (eqs. 2–7)")]
     if region.mu_contact > 0:
