@@ -166,3 +166,69 @@ def test_paper_row1_plan_is_ok(capsys):
     assert d["tiers"]["analytic"]["scale"] == 0.0
     assert d["verified"]["succeeded"] == d["verified"]["pushes"]
     assert d["final_pose"]["theta_deg"] == pytest.approx(10.0, abs=1e-9)
+
+
+@pytest.mark.slow
+def test_row5_box_of_the_issue_cannot_be_held_in_either_engine():
+    """The capture issue's second command (row 5, pose 0, ±2 mm, ±2 mm, ±33°, ω = -0.8°,
+    μ_c = 0.3) asks for a box that no placement of the tool holds: docs/capture.md.
+
+    The part's frame has its origin at the pushed vertex, so the box maps into (C_x, ϑ0) as
+    a band of constant C_x, ±(2 |sin ψ| + 2 |cos ψ|) wide (ψ the tool's direction for the
+    target, eq. 16's γ), over ϑ0 = ϑ0_nom ± 33°. At its lowest orientation every start from
+    C_x = 3.5 mm outwards escapes, at its highest every start from C_x = 0.5 mm inwards: in
+    the own simulator under two supports and in MuJoCo. The band is wider than that gap, so
+    whatever the placement one of its ends holds an escaping start."""
+    from pushplan.mechanics.friction import friction_ambiguity
+    from pushplan.sim.capture import _corner_rotation
+    from pushplan.sim.mujoco import run_pushes
+    from pushplan.tool import Tool
+
+    part = load_part(ROW5)
+    tool = load_tool(TOOL).tool
+    mu, omega = 0.3, math.radians(-0.8)
+    _, pc, rot, tool_g = _corner_rotation(part, tool, 0, mu)
+    theta_f = rot.stage3.theta_f
+    # ψ of the target (§III): x_P ends at ω + φ; the band's centre ϑ0 = ϑ_f − (ω − θ).
+    psi = omega + pc.frame.theta - theta_f + math.pi / 2
+    half = 2.0 * abs(math.sin(psi)) + 2.0 * abs(math.cos(psi))
+    th_mid = theta_f - omega
+    lo_th, hi_th = th_mid - math.radians(33.0), th_mid + math.radians(33.0)
+    assert math.degrees(lo_th) == pytest.approx(20.5, abs=0.1)
+    assert math.degrees(hi_th) == pytest.approx(86.5, abs=0.1)
+    escape = [(3.5, lo_th), (8.0, lo_th), (0.5, hi_th), (-5.0, hi_th)]
+    hold = [(1.5, lo_th), (1.5, hi_th), (1.5, th_mid)]
+    assert 2.0 * half > 3.5 - 0.5  # the band cannot fit between the escaping starts
+    starts = escape + hold
+    cx = np.array([s[0] for s in starts])
+    tt = np.array([s[1] for s in starts])
+    poses = start_poses(part, pc, tool_g, cx, tt, 5.0).reshape(-1, 3)
+    spread = float(np.hypot(*(tool_g.m - tool_g.n)))
+    template = PushScene(
+        outline=part.outline, com=part.com, part_pose=Pose(0.0, 0.0, 0.0),
+        finger_n=(float(tool_g.n[0]), float(tool_g.n[1])),
+        finger_m=(float(tool_g.m[0]), float(tool_g.m[1])), tool_start=Pose(0.0, 0.0, 0.0),
+        push_distance=4.0 * (part.radius() + spread), mu_contact=mu, corner_index=pc.index,
+        speed=10.0)
+    uniform, random1 = pressure_family(("uniform", "random-1"), part.outline, part.com)
+    scenes = [replace(template, pressure=m, part_pose=Pose(*map(float, p)))
+              for m in (uniform, random1) for p in poses]
+    own = simulate_parallel(scenes, SimSettings(), workers=1, stop_early=True)
+    mj = run_pushes(scenes[:len(starts)], workers=1)
+    # Captured: the corner kept, at rest inside eq. 17's interval (37.5°-67.8° here)
+    # widened by the capture sets' 0.5°; the escapes end more than 90° away.
+    lo, hi = friction_ambiguity(pc.corner, Tool((float(tool_g.n[0]), float(tool_g.n[1])),
+                                                (float(tool_g.m[0]), float(tool_g.m[1]))),
+                                mu).interval
+    assert math.degrees(lo) == pytest.approx(37.5, abs=0.1)
+    assert math.degrees(hi) == pytest.approx(67.8, abs=0.1)
+
+    def captured(theta_part: float) -> bool:
+        v = theta_part + pc.frame.theta
+        return lo - math.radians(0.5) <= v <= hi + math.radians(0.5)
+    own_ok = [bool(s) and captured(float(t))
+              for s, t in zip(own["success"], own["pose"][:, 2], strict=True)]
+    mj_ok = [o.success and captured(o.final_pose.theta) for o in mj]
+    want = [False] * len(escape) + [True] * len(hold)
+    assert own_ok == want + want
+    assert mj_ok == want
