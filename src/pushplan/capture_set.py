@@ -59,6 +59,24 @@ TIERS = ("analytic", "guaranteed", "simulated")
 REST_MARGIN = 0.05
 
 
+def theta_rows(alpha: float, dth: float,
+               theta_window: tuple[float, float] | None = None) -> FloatArray:
+    """The grid's orientations ϑ0 for a corner of angle ``alpha``: the lattice at most
+    ``dth`` apart over the open interval in which a facet faces the tool, −π/2 < ϑ0 <
+    3π/2 − α (edge-on, a facet is struck nowhere); with ``theta_window`` only its rows
+    within the window and one more on each side (empty where none is)."""
+    if not (math.isfinite(dth) and dth > 0):
+        raise InputError("resolution", math.degrees(dth), "an angular resolution > 0")
+    lo, hi = -math.pi / 2, 1.5 * math.pi - alpha
+    k = max(2, math.ceil((hi - lo) / dth))
+    theta = np.linspace(lo, hi, k + 1)[1:-1]
+    if theta_window is not None:
+        step = (hi - lo) / k
+        w0, w1 = theta_window
+        theta = theta[(theta >= w0 - step) & (theta <= w1 + step)]
+    return np.asarray(theta)
+
+
 def start_grid(pc: PartCorner, tool: Tool, resolution: tuple[float, float],
                theta_window: tuple[float, float] | None = None,
                ) -> tuple[FloatArray, FloatArray]:
@@ -79,20 +97,13 @@ def start_grid(pc: PartCorner, tool: Tool, resolution: tuple[float, float],
     dx, dth = resolution
     if not (math.isfinite(dx) and dx > 0):
         raise InputError("resolution", dx, "a lateral resolution > 0")
-    if not (math.isfinite(dth) and dth > 0):
-        raise InputError("resolution", math.degrees(dth), "an angular resolution > 0")
-    lo, hi = -math.pi / 2, 1.5 * math.pi - pc.alpha
-    # Open ends: exactly edge-on, a facet is struck nowhere.
-    k = max(2, math.ceil((hi - lo) / dth))
-    theta = np.linspace(lo, hi, k + 1)[1:-1]
-    if theta_window is not None:
-        step = (hi - lo) / k
-        w0, w1 = theta_window
-        theta = theta[(theta >= w0 - step) & (theta <= w1 + step)]
-        if theta.size == 0:
-            raise InputError("theta_window", [math.degrees(w0), math.degrees(w1)],
-                             "orientations at which a facet of the corner faces the tool "
-                             f"({math.degrees(lo):.1f} to {math.degrees(hi):.1f} deg)")
+    theta = theta_rows(pc.alpha, dth, theta_window)
+    if theta.size == 0:
+        assert theta_window is not None
+        lo, hi = -math.pi / 2, 1.5 * math.pi - pc.alpha
+        raise InputError("theta_window", [math.degrees(w) for w in theta_window],
+                         "orientations at which a facet of the corner faces the tool "
+                         f"({math.degrees(lo):.1f} to {math.degrees(hi):.1f} deg)")
     r = tool.finger_radius
     fx = np.array([tool.n[0], tool.m[0]])
     reach_m = pc.length_m * np.cos(theta)

@@ -117,6 +117,18 @@ def test_cache_returns_the_stored_set(tmp_path):
     assert json.dumps(again.to_dict()) == json.dumps(first.to_dict())
     # The stored set is the computed one (an independent computation, no cache).
     assert capture_set(part, tool, **opts).simulated == first.simulated
+    # A window that selects the same grid rows is the same set: ϑ0 rows of the 20° lattice
+    # over (-90°, 180°) (α = 90°) lie at -90° + k·270°/14; 40°-60° keeps 25.7°, 45° and
+    # 64.3° (one beyond each end), and so does 39°-61°; 20°-60° adds 6.4°.
+    rows = -90.0 + np.arange(1, 14) * 270.0 / 14
+    keep = rows[(rows >= 40 - 270 / 14) & (rows <= 60 + 270 / 14)]
+    assert np.degrees(first.theta) == pytest.approx(keep)
+    near = dict(opts, theta_window=(math.radians(39), math.radians(61)))
+    assert json.dumps(cache.get(part, tool, **near).to_dict()) == json.dumps(first.to_dict())
+    assert (cache.misses, cache.hits) == (1, 2)
+    wider = dict(opts, theta_window=(math.radians(20), math.radians(60)))
+    assert len(cache.get(part, tool, **wider).theta) == len(keep) + 1
+    assert (cache.misses, cache.hits) == (2, 2)
 
 
 def test_capture_command_json(capsys):

@@ -37,6 +37,7 @@ from ..capture_set import (
     rest_contacts_clear,
     start_grid,
     start_poses,
+    theta_rows,
 )
 from ..errors import InputError
 from ..geometry import FloatArray, Pose, wrap_angle
@@ -333,6 +334,16 @@ class CaptureCache:
         if options.get("clearance") is None:
             options["clearance"] = default_clearance(part)
         opts = {k: v for k, v in options.items() if k not in ("progress", "workers")}
+        window = options.get("theta_window")
+        if window is not None:
+            # Windows that select the same grid rows give the same set: key by the rows.
+            k = options.get("corner")
+            if k is None:
+                k = default_corner(part, tool, float(options.get("mu_contact", 0.0)))
+            alpha = part.corner(int(k), tool.finger_radius).alpha
+            rows = theta_rows(alpha, float(options["resolution"][1]), window)
+            if rows.size:
+                opts["theta_window"] = ("rows", float(rows[0]), float(rows[-1]), rows.size)
         path = self.folder / f"capture-{self.key(part, tool, opts)}.json"
         if self.enabled and path.is_file():
             try:
