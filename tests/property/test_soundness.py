@@ -12,19 +12,19 @@ The soundness issue's family of random cases, drawn with a seeded generator:
 Each case is planned as ``pushplan plan`` hands a plan out by the paper's method:
 :func:`~pushplan.planning.plan_push` (eqs. 2–7, with the planner's refusals of gaps
 (a)–(c)), then its check in the simulator (:func:`~pushplan.sim.verify.verify_plans`,
-shortened to the distance its pushes needed). Nothing is filtered: every plan that comes
-out ``ok`` is then pushed by the own quasi-static simulator from ten poses of its
-uncertainty box (the corners of both tetrahedra inscribed in the box, so all eight
-corners, and two poses inside it, drawn apart from the check's) under every model of
+shortened to the distance its pushes needed). Nothing is filtered: every plan that comes out
+``ok`` is then pushed by the own quasi-static simulator from ten poses of its uncertainty
+box (the corners of both tetrahedra inscribed in the box, so all eight corners, and two
+poses inside it, drawn apart from the check's) under every model of
 :data:`~pushplan.sim.pressure.VALIDATION_FAMILY` (``points``, four ``random``, five more
-``tripod`` and two ``hub`` supports: none of them is used by the planner's check), at the plan's own push
-distance. Without finger friction, every push must end as the plan says when the tool
-stops: the planned corner between the fingers, at the plan's final orientation within 0.5°
-(with μ_c > 0 the band is eq. 17's rest interval widened by 0.5°, the planner's own
-criterion). That is the pose the robot gets. The check itself also asks each of its pushes
-to have settled (turning less than 0.05° per part size at the end) and pushes twice as far
-as they needed (``sim.verify.SETTLE_FACTOR``); under the wider family a push may still be
-turning slowly then, near the plan (the test prints how many).
+``tripod`` and two ``hub`` supports: none of them is used by the planner's check), at the
+plan's own push distance. Without finger friction, every push must end as the plan says when
+the tool stops: the planned corner between the fingers, at the plan's final orientation
+within 0.5° (with μ_c > 0 the band is eq. 17's rest interval widened by 0.5°, the planner's
+own criterion). That is the pose the robot gets. The check itself also asks each of its
+pushes to have settled (turning less than 0.05° per part size at the end) and pushes twice
+as far as they needed (``sim.verify.SETTLE_FACTOR``); under the wider family a push may
+still be turning slowly then, near the plan (the test prints how many).
 
 With finger friction (μ_c = 0.3) the check is a sample, not a proof. Before a verified
 plan pushed twice as far as its check needed, 2 of about 100 handed-out friction plans had
