@@ -26,14 +26,15 @@ pushes to have settled (turning less than 0.05° per part size at the end) and p
 as far as they needed (``sim.verify.SETTLE_FACTOR``); under the wider family a push may
 still be turning slowly then, near the plan (the test prints how many).
 
-With finger friction (μ_c = 0.3) the check is a sample, not a proof. Before a verified
-plan pushed twice as far as its check needed, 2 of about 100 handed-out friction plans had
-pushes ending 12° outside the rest interval under supports outside the check's family, and
-another run of the same draws found one ending 116° off under ``random-4``. With the
-longer pushes these four items show none (0 of 9,800 pushes), but the test only bounds
-failures of friction plans (at most 2 % of their pushes, at most one plan in five), so
-that a rare one on another machine's rounding does not fail the run while a real regression
-does; docs/planning.md states it.
+With finger friction (μ_c = 0.3) the check is a sample, not a proof. Before a verified plan
+pushed twice as far as its check needed, 2 of about 100 handed-out friction plans had pushes
+ending 12° outside the rest interval under supports outside the check's family, and another
+run of the same draws found one ending 116° off under ``random-4``. With the longer pushes
+these four items showed none (0 of 9,800 pushes) under ten models; with the two ``hub``
+supports added, 3 of the 12,000 pushes fail, all of friction plans (one ends 150° off). So
+the test only bounds failures of friction plans (at most 2 % of their pushes, at most one
+plan in five), so that a rare one on another machine's rounding does not fail the run while
+a real regression does; docs/planning.md states it.
 
 Soundness must not be bought by refusing everything, so the test also counts the share of
 cases that the paper's method plans ``ok`` before the check and after it, and asserts that
@@ -181,7 +182,8 @@ def test_ok_plans_work_under_a_wider_pressure_family(item: int) -> None:
     frictionless = [f for f in failures if f[0][5] == 0]
     # With finger friction the check is a sample (docs/planning.md): a rare support outside
     # its family sent a push elsewhere before the factor-2 distance (0.9 % of the friction
-    # plans' pushes, one plan of about seven per item); none since. Bounded, not zero.
+    # plans' pushes, one plan of about seven per item); with the hubs 3 of about 3,000
+    # friction pushes fail. Bounded, not zero.
     rubbing = [(c, o) for (c, _), o in zip(handed, outcome, strict=True) if c[5] > 0]
     failed_pushes = sum(o[0] for _, o in rubbing)
     assert failed_pushes <= 0.02 * sum(o[1] for _, o in rubbing), (failed_pushes, len(rubbing))
