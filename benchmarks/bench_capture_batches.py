@@ -23,10 +23,9 @@ import numpy as np
 from pushplan.capture_set import first_contact, start_grid, start_poses
 from pushplan.geometry import Pose
 from pushplan.io import load_part_spec, load_tool
-from pushplan.sim.capture import _corner_rotation
+from pushplan.sim.capture import _corner_rotation, start_scene
 from pushplan.sim.pressure import PRESSURE_FAMILY, pressure_family
 from pushplan.sim.quasistatic import SimSettings, simulate_batch
-from pushplan.sim.scene import PushScene
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 ROWS = {1: "alpha60-row1", 2: "alpha60-row2", 3: "alpha60-row3", 4: "alpha90-row4",
@@ -48,12 +47,7 @@ def main() -> None:
     todo = np.flatnonzero((first_contact(part, pc, tool_g, cx, tt) == 1).ravel())
     poses = start_poses(part, pc, tool_g, cx, tt, 5.0).reshape(-1, 3)
     spread = float(np.hypot(*(tool_g.m - tool_g.n)))
-    template = PushScene(
-        outline=part.outline, com=part.com, part_pose=Pose(0.0, 0.0, 0.0),
-        finger_n=(float(tool_g.n[0]), float(tool_g.n[1])),
-        finger_m=(float(tool_g.m[0]), float(tool_g.m[1])), tool_start=Pose(0.0, 0.0, 0.0),
-        push_distance=4.0 * (part.radius() + spread), finger_radius=tool_g.finger_radius,
-        mu_contact=args.mu, corner_index=pc.index, speed=10.0)
+    template = start_scene(part, pc, tool_g, args.mu, 4.0 * (part.radius() + spread), 10.0)
     models = pressure_family(PRESSURE_FAMILY, part.outline, part.com)
     cfg = SimSettings()
 

@@ -192,7 +192,7 @@ def test_row5_box_of_the_issue_cannot_be_held_in_either_engine():
     the own simulator under two supports and in MuJoCo. The band is wider than that gap, so
     whatever the placement one of its ends holds an escaping start."""
     from pushplan.mechanics.friction import friction_ambiguity
-    from pushplan.sim.capture import _corner_rotation
+    from pushplan.sim.capture import _corner_rotation, start_scene
     from pushplan.sim.mujoco import run_pushes
     from pushplan.tool import Tool
 
@@ -216,12 +216,7 @@ def test_row5_box_of_the_issue_cannot_be_held_in_either_engine():
     tt = np.array([s[1] for s in starts])
     poses = start_poses(part, pc, tool_g, cx, tt, 5.0).reshape(-1, 3)
     spread = float(np.hypot(*(tool_g.m - tool_g.n)))
-    template = PushScene(
-        outline=part.outline, com=part.com, part_pose=Pose(0.0, 0.0, 0.0),
-        finger_n=(float(tool_g.n[0]), float(tool_g.n[1])),
-        finger_m=(float(tool_g.m[0]), float(tool_g.m[1])), tool_start=Pose(0.0, 0.0, 0.0),
-        push_distance=4.0 * (part.radius() + spread), mu_contact=mu, corner_index=pc.index,
-        speed=10.0)
+    template = start_scene(part, pc, tool_g, mu, 4.0 * (part.radius() + spread), 10.0)
     uniform, random1 = pressure_family(("uniform", "random-1"), part.outline, part.com)
     scenes = [replace(template, pressure=m, part_pose=Pose(*map(float, p)))
               for m in (uniform, random1) for p in poses]

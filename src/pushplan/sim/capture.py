@@ -182,6 +182,18 @@ def _push_under_models(template: PushScene, models: tuple[SupportPressure, ...],
     return alive, pushes
 
 
+def start_scene(part: Part, pc: PartCorner, tool_g: Tool, mu: float, push_distance: float,
+                speed: float | None = None) -> PushScene:
+    """The push a capture set makes from every start, the part still at pose 0 (the
+    starts replace ``part_pose``): the tool at γ at the origin, pushing along y_G."""
+    return PushScene(
+        outline=part.outline, com=part.com, part_pose=Pose(0.0, 0.0, 0.0),
+        finger_n=(float(tool_g.n[0]), float(tool_g.n[1])),
+        finger_m=(float(tool_g.m[0]), float(tool_g.m[1])), tool_start=Pose(0.0, 0.0, 0.0),
+        push_distance=push_distance, finger_radius=tool_g.finger_radius, mu_contact=mu,
+        corner_index=pc.index, speed=speed)
+
+
 def _simulated_tier(part: Part, pc: PartCorner, tool_g: Tool, theta_f: float, mu: float,
                     cx: FloatArray, tt: FloatArray, *, clearance: float,
                     pressure_models: tuple[str, ...], rest_margin: float,
@@ -200,12 +212,7 @@ def _simulated_tier(part: Part, pc: PartCorner, tool_g: Tool, theta_f: float, mu
     worst = np.zeros(cx.size)
     alive = todo if bool(clear_at[0]) else todo[:0]
     n_workers = int(workers) if workers is not None else (os.cpu_count() or 1)
-    template = PushScene(
-        outline=part.outline, com=part.com, part_pose=Pose(0.0, 0.0, 0.0),
-        finger_n=(float(tool_g.n[0]), float(tool_g.n[1])),
-        finger_m=(float(tool_g.m[0]), float(tool_g.m[1])), tool_start=Pose(0.0, 0.0, 0.0),
-        push_distance=dist, finger_radius=tool_g.finger_radius, mu_contact=mu,
-        corner_index=pc.index)
+    template = start_scene(part, pc, tool_g, mu, dist)
     alive, pushes = _push_under_models(
         template, models, alive, poses, worst, pc=pc, tool_g=tool_g, theta_f=theta_f,
         window=window, rest_margin=rest_margin, cfg=cfg, workers=n_workers, progress=progress)
