@@ -107,8 +107,8 @@ def _dxf_entity(rd: _Reader, e: Any, lay: str, t: float) -> bool:
     ocs = OCS(ext)
 
     def wcs(pts: Any, ocs: Any = ocs) -> FloatArray:
-        return np.array([[v.x, v.y] for v in ocs.points_to_wcs(
-            [Vec3(p[0], p[1], 0.0) for p in pts])], dtype=float) * scale
+        return np.asarray(np.array([[v.x, v.y] for v in ocs.points_to_wcs(
+            [Vec3(p[0], p[1], 0.0) for p in pts])], dtype=float) * scale, dtype=float)
 
     if kind == "LINE":
         a, b = e.dxf.start, e.dxf.end

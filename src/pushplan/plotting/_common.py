@@ -8,11 +8,14 @@ the plotting modules does not load it.
 from __future__ import annotations
 
 import os
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
 from ..errors import InputError, MissingExtraError
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 
 def pyplot() -> Any:
@@ -27,11 +30,12 @@ def pyplot() -> Any:
     return plt
 
 
-def _axes(ax: Any) -> Any:
+def _axes(ax: Any) -> Axes:
+    """``ax``, or a new figure's Axes where it is None."""
     if ax is None:
         plt = pyplot()
         _, ax = plt.subplots(figsize=(5, 4))
-    return ax
+    return cast("Axes", ax)
 
 
 def _xy(p: Any) -> tuple[float, float]:

@@ -524,7 +524,8 @@ def check_com(push: MujocoPush, *, tol: float = 1e-6) -> FloatArray:
     MuJoCo computes the body's centre of mass from its geoms (the light prism pieces and
     the heavy insert); it must equal ``part_pose.apply(com)``.
     """
-    got = np.asarray(push.data.xipos[push.part_body][:2], dtype=float) / push.scale
+    got = np.asarray(np.asarray(push.data.xipos[push.part_body][:2], dtype=float)
+                     / push.scale, dtype=float)
     want = push.part_pose().apply(push.scene.com)
     size = push.settings.size / push.scale
     if not np.allclose(got, want, atol=tol * size, rtol=0):
