@@ -65,7 +65,7 @@ from pushplan.sim.montecarlo import simulate_parallel
 from pushplan.sim.plan_scene import scene_from_plan
 from pushplan.sim.pressure import PRESSURE_FAMILY, VALIDATION_FAMILY, pressure_family
 from pushplan.sim.quasistatic import SimSettings
-from pushplan.sim.verify import _allowed, verify_plans
+from pushplan.sim.verify import STALLED, _allowed, verify_plans
 from pushplan.tool import Tool
 
 #: Cases per run, in ITEMS test items (the two workers of ``make test`` share them).
@@ -117,11 +117,14 @@ def _plan(case) -> PushPlan | None:
 
 
 def _wider_check(plans: list[PushPlan], parts: list[Part], seeds: list[int],
-                 ) -> list[tuple[int, int, float, int]]:
+                 ) -> list[tuple[int, int, float, int, int]]:
     """Per plan: (failed pushes, pushes, worst |error| in degrees, pushes that ended as
-    planned but still turning by the settle criterion) under the validation family, from
-    ten poses of the box (module docstring), each plan's pushes in a batch of their own (as
-    its check, :func:`~pushplan.sim.verify.verify_plans`)."""
+    planned but still turning by the settle criterion, pushes the simulator left undecided)
+    under the validation family, from ten poses of the box (module docstring), each plan's
+    pushes in a batch of their own (as its check, :func:`~pushplan.sim.verify.verify_plans`).
+
+    Undecided pushes (``stalled`` at the shortest step, ``SimSettings.max_stalled_steps``)
+    are counted apart: neither a success nor a failure of the plan."""
     result = []
     for plan, part, s in zip(plans, parts, seeds, strict=True):
         inside = np.random.default_rng(10_000 + s).uniform(-1, 1, (2, 3))
@@ -138,9 +141,11 @@ def _wider_check(plans: list[PushPlan], parts: list[Part], seeds: list[int],
         lo, hi = _allowed(plan, part, ORIENTATION_TOLERANCE)
         good = out["valid"] & out["success"] & (err >= lo) & (err <= hi)
         unsettled = good & ~np.isfinite(out["settle"])
-        result.append((int(np.count_nonzero(~good)), len(group),
-                       float(np.degrees(np.max(np.abs(err)))),
-                       int(np.count_nonzero(unsettled))))
+        undecided = ~good & (out["stopped"] == STALLED)
+        decided = ~undecided
+        result.append((int(np.count_nonzero(~good & decided)), len(group),
+                       float(np.degrees(np.max(np.abs(err[decided]), initial=0.0))),
+                       int(np.count_nonzero(unsettled)), int(np.count_nonzero(undecided))))
     return result
 
 
@@ -174,10 +179,14 @@ def test_ok_plans_work_under_a_wider_pressure_family(item: int) -> None:
     outcome = _wider_check([p for _, p in handed], [c[0] for c, _ in handed], seeds)
     failures = [(c, p, o) for (c, p), o in zip(handed, outcome, strict=True) if o[0]]
     turning = sum(o[3] for o in outcome)
+    undecided = sum(o[4] for o in outcome)
+    pushes = sum(o[1] for o in outcome)
     print(f"cases {len(cases)}, ok by eqs. 2-7 {len(planned)}, handed out {len(handed)}, "
-          f"pushes {sum(o[1] for o in outcome)}, failed {sum(o[0] for o in outcome)}, "
-          f"as planned but still turning {turning}, worst "
+          f"pushes {pushes}, failed {sum(o[0] for o in outcome)}, "
+          f"as planned but still turning {turning}, undecided {undecided}, worst "
           f"{max((o[2] for o in outcome), default=0.0):.3f} deg")
+    # A push the simulator cannot decide is rare (none in the four items measured).
+    assert undecided <= 0.001 * pushes, (undecided, pushes)
     # Without finger friction: no handed-out plan fails.
     frictionless = [f for f in failures if f[0][5] == 0]
     # With finger friction the check is a sample (docs/planning.md): a rare support outside

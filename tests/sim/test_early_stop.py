@@ -132,3 +132,35 @@ def test_default_is_the_full_push() -> None:
     np.testing.assert_array_equal(a.final_pose, b.final_pose)
     np.testing.assert_array_equal(a.settle_distance, b.settle_distance)
     assert [STOP_REASONS[k] for k in a.stopped] == ["distance", "distance"]
+
+
+def test_a_push_that_creeps_at_the_shortest_step_ends_as_stalled() -> None:
+    """A push whose equilibrium fails at every step length creeps at the shortest one
+    (``min_step`` × L per step) and would hold its whole batch for thousands of rounds;
+    ``max_stalled_steps`` ends it there as ``stalled`` (undecided), not at ``max_steps``.
+
+    Crippled on purpose: with one Newton iteration per mode set, the Table I row-5 push from
+    ϑ0 = 10°, C_x = −10 mm with μ_c = 0.3 fails from its 48th step on (without the limit it
+    crept for over 1,000 steps and settled after 3,658). The travel of each stalled step
+    is checked against min_step × L, with L the largest CoM–vertex distance of the part's
+    outline."""
+    corner, mu = CORNERS[0], 0.3
+    tool = Tool(TABLE_I_FINGER_N, TABLE_I_FINGER_M)
+    tool = tool.with_rotation(best_tool_rotation(corner, tool).gamma)
+    scene = corner_scene(corner, tool, math.radians(10.0), push_distance=200.0,
+                         vertex_x=-10.0, mu_contact=mu)
+    size = float(np.max(np.hypot(*(np.asarray(scene.outline) - scene.com).T)))
+    crippled = SimSettings(newton_iterations=1, max_stalled_steps=200, max_steps=1000)
+    out = simulate_batch([scene], crippled, record=True, stop_early=True)
+    assert STOP_REASONS[out.stopped[0]] == "stalled"
+    assert 200 <= out.steps[0] < 300
+    last = np.diff(out.travel[0])[-200:]
+    np.testing.assert_allclose(last, crippled.min_step * size, rtol=1e-3)
+    assert not out.success[0]  # where it stalled, the corner is not between the fingers
+    unguarded = simulate_batch([scene], replace(crippled, max_stalled_steps=10**6),
+                               stop_early=True)
+    assert STOP_REASONS[unguarded.stopped[0]] == "step_limit"
+    # The default run is not affected: the same push with Newton's default iterations.
+    normal = simulate_batch([scene], SETTINGS, stop_early=True)
+    assert STOP_REASONS[normal.stopped[0]] in ("settled", "escaped", "distance")
+    assert normal.steps[0] < 200

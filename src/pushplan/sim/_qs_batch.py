@@ -84,6 +84,7 @@ class _State:
         self.wig_h = np.where(b.amp > 0, b.speed / (cfg.wiggle_steps_per_cycle *
                                                     np.maximum(b.freq, 1e-300)), np.inf)
         self.retry = np.zeros(m, dtype=bool)
+        self.stalled = np.zeros(m, dtype=int)  # accepted steps in a row at the shortest length
         self.stopped = np.zeros(m, dtype=np.int8)
 
 
@@ -144,11 +145,21 @@ def _advance(b: _Batch, cfg: SimSettings, s: _State, idx: np.ndarray,
     if acc.size:
         s.steps[acc] += 1
         s.rec.append(acc, s.travel, s.th, s.c, s.mode)
+        _count_stalled(cfg, s, acc, hh[ok])
     if early is not None and acc.size:
         code = early.update(acc, s.c[acc], th_before, s.th[acc], s.travel[acc], hh[ok],
                             s.mode[acc], n_end[ok])
         stop = acc[code > 0]
         s.stopped[stop] = code[code > 0]
+
+
+def _count_stalled(cfg: SimSettings, s: _State, acc: np.ndarray, hh: FloatArray) -> None:
+    """Count the accepted steps of ``acc`` (lengths ``hh``) taken in a row at the shortest
+    length; a push with ``max_stalled_steps`` of them stops as stalled (code 4)."""
+    at_min = hh <= s.h_min[acc] * 1.0001
+    s.stalled[acc] = np.where(at_min, s.stalled[acc] + 1, 0)
+    stuck = acc[(s.stalled[acc] >= cfg.max_stalled_steps) & (s.stopped[acc] == 0)]
+    s.stopped[stuck] = 4
 
 
 def _step_length(b: _Batch, cfg: SimSettings, s: _State, idx: np.ndarray,

@@ -26,8 +26,9 @@ __all__ = ["SimSettings", "BatchOutcome", "STOP_REASONS"]
 
 #: Why a push ended, in the order of the codes of :attr:`BatchOutcome.stopped`: the tool
 #: travelled the whole push distance, the part had settled between both fingers or had
-#: escaped them (both only with ``stop_early``), or the simulator's step limit was reached.
-STOP_REASONS = ("distance", "settled", "escaped", "step_limit")
+#: escaped them (both only with ``stop_early``), the simulator's step limit was reached, or
+#: the push stalled at the shortest step (``SimSettings.max_stalled_steps``).
+STOP_REASONS = ("distance", "settled", "escaped", "step_limit", "stalled")
 #: Radius (× L) to which the simulator rounds the part's convex vertices.
 VERTEX_ROUNDING = 2e-4
 
@@ -67,6 +68,10 @@ class SimSettings:
         Points of the uniform pressure used when a scene gives none.
     max_steps : int
         Safety limit on the number of steps per push.
+    max_stalled_steps : int
+        A push that has taken this many steps in a row at the shortest length ``min_step``
+        ends there as ``stalled`` (undecided: it has neither settled nor escaped). A normal
+        push takes at most a few such steps in a row after a step that failed.
     """
 
     max_rotation_step: float = math.radians(2.0)
@@ -83,6 +88,7 @@ class SimSettings:
     mode_iterations: int = 6
     pressure_count: int = DEFAULT_COUNT
     max_steps: int = 20000
+    max_stalled_steps: int = 1000
     schema_version: int = SCHEMA_VERSION
 
     def __post_init__(self) -> None:
@@ -94,7 +100,7 @@ class SimSettings:
         if not self.growth > 1:
             raise InputError("settings.growth", self.growth, "a growth factor > 1")
         for name in ("wiggle_steps_per_cycle", "newton_iterations", "mode_iterations",
-                     "pressure_count", "max_steps"):
+                     "pressure_count", "max_steps", "max_stalled_steps"):
             v = getattr(self, name)
             if not (isinstance(v, int) and v >= 1):
                 raise InputError(f"settings.{name}", v, "an integer >= 1")
@@ -128,7 +134,8 @@ class BatchOutcome:
     stopped : ndarray of int8, shape (M,)
         Why each push ended, a code into :data:`STOP_REASONS`: ``0`` the whole push
         distance, ``1`` settled and ``2`` escaped (only with ``stop_early``), ``3`` the step
-        limit ``SimSettings.max_steps``.
+        limit ``SimSettings.max_steps``, ``4`` stalled at the shortest step
+        (``SimSettings.max_stalled_steps``).
     """
 
     final_pose: FloatArray

@@ -260,6 +260,7 @@ def _run_chunk(args: tuple[list[PushScene], SimSettings, bool]) -> dict[str, Flo
         "success": np.zeros(len(scenes), dtype=bool),
         "settle": np.full(len(scenes), np.nan),
         "valid": valid,
+        "stopped": np.zeros(len(scenes), dtype=np.int8),
     }
     run = [sc for sc, ok in zip(scenes, valid, strict=True) if ok]
     if run:
@@ -268,6 +269,7 @@ def _run_chunk(args: tuple[list[PushScene], SimSettings, bool]) -> dict[str, Flo
         out["com"][valid] = res.final_com
         out["success"][valid] = res.success
         out["settle"][valid] = res.settle_distance
+        out["stopped"][valid] = res.stopped
     return out
 
 
@@ -284,15 +286,16 @@ def simulate_parallel(scenes: list[PushScene], settings: SimSettings, *, workers
     ``stop_early`` stops each push once its outcome is decided
     (:func:`~pushplan.sim.quasistatic.simulate_batch`).
 
-    Returns a dict of ``pose`` (M, 3), ``com`` (M, 2), ``success``, ``settle`` and
-    ``valid`` (M,) — ``valid`` is False where a finger starts inside the part (such a push
-    is not simulated; its other entries are NaN or False).
+    Returns a dict of ``pose`` (M, 3), ``com`` (M, 2), ``success``, ``settle``, ``valid``
+    and ``stopped`` (M,) — ``valid`` is False where a finger starts inside the part (such a
+    push is not simulated; its other entries are NaN, False or 0); ``stopped`` is the code
+    into :data:`~pushplan.sim.quasistatic.STOP_REASONS`.
     """
     n = len(scenes)
     if n == 0:
         return {"pose": np.zeros((0, 3)), "com": np.zeros((0, 2)),
                 "success": np.zeros(0, dtype=bool), "settle": np.zeros(0),
-                "valid": np.zeros(0, dtype=bool)}
+                "valid": np.zeros(0, dtype=bool), "stopped": np.zeros(0, dtype=np.int8)}
     size = chunk_size or int(min(5000, max(16, math.ceil(n / (2 * workers)))))
     if size < 1:
         raise InputError("chunk_size", chunk_size, "a chunk size >= 1")

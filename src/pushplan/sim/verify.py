@@ -37,7 +37,7 @@ from .capture import ORIENTATION_TOLERANCE, CaptureCache, default_resolution
 from .montecarlo import simulate_parallel
 from .plan_scene import scene_from_plan
 from .pressure import PRESSURE_FAMILY, pressure_family
-from .quasistatic import SimSettings
+from .quasistatic import STOP_REASONS, SimSettings
 from .scene import Wiggle
 
 __all__ = ["verify_plan", "verify_plans", "verification_poses", "final_configuration",
@@ -51,6 +51,8 @@ VERIFY_SAMPLES = 8
 #: distance of 19 verified frictionless plans was 0.63–1.71 times the check's (median 1.03;
 #: ``docs/planning.md``).
 SETTLE_FACTOR = 2.0
+#: The stop code of a push that stalled at the simulator's shortest step (undecided).
+STALLED = STOP_REASONS.index("stalled")
 
 
 def verification_poses(plan: PushPlan, samples: int = VERIFY_SAMPLES, seed: int = 0,
@@ -155,6 +157,8 @@ def _judge(plan: PushPlan, part: Part, out: dict[str, Any], pressure_models: tup
         return checked
     bad = n - ver.succeeded
     unsettled = int(np.count_nonzero(landed & ~np.isfinite(out["settle"])))
+    stuck = np.asarray(out["stopped"]) == STALLED
+    stalled = int(np.count_nonzero(stuck))
     why = (f"the check in the simulator failed: {bad} of {n} pushes (the "
            f"uncertainty box's corners and {samples} poses inside it, pressures "
            f"{', '.join(pressure_models)}) did not end as planned")
@@ -163,11 +167,13 @@ def _judge(plan: PushPlan, part: Part, out: dict[str, Any], pressure_models: tup
         why += f", {unsettled} not settled within the push distance)" if unsettled else ")"
     else:
         ends: dict[str, int] = {}
-        for i in np.flatnonzero(~landed & np.asarray(out["valid"], dtype=bool)):
+        for i in np.flatnonzero(~landed & ~stuck & np.asarray(out["valid"], dtype=bool)):
             where = final_configuration(plan, part, out["pose"][i], distance)
             ends[where] = ends.get(where, 0) + 1
         rests = "; ".join(f"{k} ({v})" for k, v in sorted(ends.items(), key=lambda kv: -kv[1]))
         why += f" (competing rests: {rests})" if rests else ""
+    if stalled:
+        why += f"; {stalled} of them undecided (stalled at the simulator's shortest step)"
     return replace(plan, verified=ver, status=PlanStatus.NO_PLAN,
                    warnings=plan.warnings + (why,))
 
