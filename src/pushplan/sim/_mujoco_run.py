@@ -371,10 +371,8 @@ def run_pushes(scenes: Sequence[PushScene],
     n = min(n, max(1, len(items)))
     if n == 1:
         return [run_push(sc, st) for sc, st in bar(items, len(items), progress, desc=desc)]
-    import multiprocessing
+    from ._pool import process_pool
 
-    # forkserver, not fork: a forked worker inherits the locks other threads hold.
-    method = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
-    with multiprocessing.get_context(method).Pool(n) as pool:
+    with process_pool(n) as pool:
         return list(bar(pool.imap(_run_one, items, chunksize=1), len(items), progress,
                         desc=desc))

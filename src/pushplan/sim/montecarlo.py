@@ -19,7 +19,6 @@ uses the bounding box of the final poses instead, log₂(Π max(2ε_j, δ_j) / �
 from __future__ import annotations
 
 import math
-import multiprocessing
 import os
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, replace
@@ -33,6 +32,7 @@ from .._serialize import SCHEMA_VERSION, from_dict, to_dict
 from ..errors import InputError
 from ..geometry import FloatArray, Pose, check_finite, wrap_angle
 from ..progress import Progress
+from ._pool import process_pool
 from .pressure import PRESSURE_KINDS, make_pressure
 from .quasistatic import SimSettings, initial_gaps, simulate_batch
 from .scene import PushScene, Wiggle
@@ -307,12 +307,7 @@ def simulate_parallel(scenes: list[PushScene], settings: SimSettings, *, workers
             if bar is not None:
                 bar.advance(len(p))
     else:
-        # forkserver, not fork: a fork copies the locks other threads hold (a Dask
-        # client's, a progress bar's), and a worker then waits on one for ever.
-        ctx = multiprocessing.get_context("forkserver" if "forkserver" in
-                                          multiprocessing.get_all_start_methods()
-                                          else "spawn")
-        with ctx.Pool(min(workers, len(parts))) as pool:
+        with process_pool(min(workers, len(parts))) as pool:
             for r in pool.imap(_run_chunk, [(p, settings, stop_early) for p in parts]):
                 results.append(r)
                 if bar is not None:
