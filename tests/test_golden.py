@@ -1,6 +1,14 @@
 """The house redesign keeps behaviour: every example plan, Table I row and figure number
 equals, to 1e-9, the files written by ``tests/golden.py`` before the redesign and committed
-in ``tests/data/golden/``."""
+in ``tests/data/golden/``.
+
+Numbers read from simulations are reproducible only to the rounding of the numerical
+libraries: installed afresh on 2026-12-21 (numpy 2.4.6, scipy 1.17.1), the worst errors of
+the checks of five friction plans moved by up to 0.025° (0.3 %), one settle distance by
+8e-6 and a wiggled push's final orientation by 3e-6 relative, every verdict the same. Those
+numbers (a plan's ``verified`` block, and the simulated Figs. 4b, 13 and 14) are compared to
+``SIMULATED_TOLERANCE`` (relative past 1); everything else, booleans and strings exactly.
+"""
 
 from __future__ import annotations
 
@@ -13,11 +21,16 @@ from tests.golden import names, produce
 
 GOLDEN = Path(__file__).parent / "data" / "golden"
 TOLERANCE = 1e-9
+SIMULATED_TOLERANCE = 1e-2
+#: The figures drawn from simulated pushes.
+SIMULATED_FIGURES = {"fig04b-capture-tiers.json", "fig13-simple-push.json",
+                     "fig14-wiggle-push.json"}
 IGNORED = {"pushplan_version"}  # the release, not behaviour
 
 
-def differences(old, new, where="$"):
-    """Every place where ``new`` differs from ``old`` (numbers to 1e-9, relative past 1)."""
+def differences(old, new, where="$", tolerance=TOLERANCE):
+    """Every place where ``new`` differs from ``old`` (numbers to ``tolerance``, relative
+    past 1; below a ``verified`` key to ``SIMULATED_TOLERANCE``)."""
     if isinstance(old, dict) and isinstance(new, dict):
         out = []
         for key in sorted(set(old) | set(new)):
@@ -26,17 +39,19 @@ def differences(old, new, where="$"):
             if key not in old or key not in new:
                 out.append(f"{where}.{key}: only in {'new' if key in new else 'old'}")
             else:
-                out += differences(old[key], new[key], f"{where}.{key}")
+                tol = SIMULATED_TOLERANCE if key == "verified" else tolerance
+                out += differences(old[key], new[key], f"{where}.{key}", tol)
         return out
     if isinstance(old, list) and isinstance(new, list):
         if len(old) != len(new):
             return [f"{where}: {len(old)} items, now {len(new)}"]
         pairs = enumerate(zip(old, new, strict=True))
-        return [d for i, (a, b) in pairs for d in differences(a, b, f"{where}[{i}]")]
+        return [d for i, (a, b) in pairs
+                for d in differences(a, b, f"{where}[{i}]", tolerance)]
     numbers = (int, float)
     if (isinstance(old, numbers) and isinstance(new, numbers)
             and not isinstance(old, bool) and not isinstance(new, bool)):
-        if abs(old - new) <= TOLERANCE * max(1.0, abs(old), abs(new)):
+        if abs(old - new) <= tolerance * max(1.0, abs(old), abs(new)):
             return []
         return [f"{where}: {old!r}, now {new!r}"]
     return [] if old == new else [f"{where}: {old!r}, now {new!r}"]
@@ -46,6 +61,12 @@ def test_differences_sees_a_change():
     assert differences({"a": [1.0, 2.0]}, {"a": [1.0, 2.0 + 1e-12]}) == []
     assert differences({"a": [1.0, 2.0]}, {"a": [1.0, 2.0 + 1e-6]}) == ["$.a[1]: 2.0, now 2.000001"]
     assert differences({"a": 1}, {"b": 1}) == ["$.a: only in old", "$.b: only in new"]
+    # Simulated numbers to 1 %; a verdict below them still exactly.
+    assert differences({"verified": {"worst": 9.433}}, {"verified": {"worst": 9.409}}) == []
+    assert differences({"verified": {"worst": 9.4}}, {"verified": {"worst": 9.6}}) == [
+        "$.verified.worst: 9.4, now 9.6"]
+    assert differences({"verified": {"ok": True}}, {"verified": {"ok": False}}) == [
+        "$.verified.ok: True, now False"]
 
 
 @pytest.mark.parametrize("name", names())
@@ -58,5 +79,6 @@ def test_output_unchanged(name, tmp_path):
     for rel in files:
         old = json.loads((GOLDEN / rel).read_text())
         new = json.loads((tmp_path / rel).read_text())
-        found = differences(old, new)
+        tol = SIMULATED_TOLERANCE if rel.name in SIMULATED_FIGURES else TOLERANCE
+        found = differences(old, new, tolerance=tol)
         assert not found, f"{rel}: " + "; ".join(found[:10])
