@@ -68,9 +68,11 @@ from pushplan.sim.quasistatic import SimSettings
 from pushplan.sim.verify import STALLED, _allowed, verify_plans
 from pushplan.tool import Tool
 
-#: Cases per run, in ITEMS test items (the two workers of ``make test`` share them).
+#: Cases per run, in test items of ITEM_CASES each (item k draws with seed k; the two
+#: workers of ``make test`` share the items).
 CASES = int(os.environ.get("PUSHPLAN_SOUNDNESS_CASES", "400"))
-ITEMS = 4
+ITEM_CASES = 100
+ITEMS = max(1, CASES // ITEM_CASES)
 KINDS = ("convex", "friction", "round", "non-convex")
 FIXED = not os.environ.get("PUSHPLAN_PROPERTY_RANDOM")
 
@@ -158,7 +160,7 @@ def test_the_validation_family_is_wider_and_disjoint() -> None:
 @pytest.mark.parametrize("item", range(ITEMS))
 def test_ok_plans_work_under_a_wider_pressure_family(item: int) -> None:
     rng = np.random.default_rng(item if FIXED else None)
-    count = CASES // ITEMS
+    count = ITEM_CASES
     cases, plans, drawn = [], [], 0
     while len(cases) < count:
         case = draw_case(rng, KINDS[drawn % len(KINDS)])
