@@ -187,7 +187,8 @@ def test_ok_plans_work_under_a_wider_pressure_family(item: int) -> None:
           f"pushes {pushes}, failed {sum(o[0] for o in outcome)}, "
           f"as planned but still turning {turning}, undecided {undecided}, worst "
           f"{max((o[2] for o in outcome), default=0.0):.3f} deg")
-    # A push the simulator cannot decide is rare (none in the four items measured).
+    # A push the simulator cannot decide is rare (item 0: none, at most 9 steps in a row at
+    # the shortest length; the bound held in all 20 items of a 2,000-case run).
     assert undecided <= 0.001 * pushes, (undecided, pushes)
     # Without finger friction: no handed-out plan fails.
     frictionless = [f for f in failures if f[0][5] == 0]
