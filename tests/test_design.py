@@ -68,7 +68,7 @@ def checked_scales(parts, tool, full):
                                    corner=r.corner_index))
         checked = verify_plans(plans, [parts[i] for i in todo],
                                pressure_models=PRESSURE_FAMILY if full else CHECK_MODELS,
-                               samples=VERIFY_SAMPLES if full else 0)
+                               samples=VERIFY_SAMPLES if full else 0, extremes=full)
         for i, plan, v in zip(todo, plans, checked, strict=True):
             r = rankings[i].pop(0)
             if plan.ok and v.ok:

@@ -491,18 +491,24 @@ def test_mujoco_check_reports_progress_and_result(page):
 @pytest.mark.browser
 def test_own_simulator_check_passes_the_guaranteed_plan(page):
     """The own-simulator check (pushplan plan's): the box's 8 corners and VERIFY_SAMPLES
-    draws under every pressure of the family all end as planned for row 5's guaranteed
-    plan (Fig. 11's class holds for every support pressure)."""
-    from pushplan.sim.pressure import PRESSURE_FAMILY
-    from pushplan.sim.verify import VERIFY_SAMPLES
+    draws under every pressure of the family, and the corners on each hull tripod, all end
+    as planned for row 5's guaranteed plan (Fig. 11's class holds for every support
+    pressure)."""
+    from pushplan.io import load_part
+    from pushplan.sim.pressure import PRESSURE_FAMILY, hull_tripods
+    from pushplan.sim.verify import EXTREME_SUPPORTS, VERIFY_SAMPLES
 
     driver, url = page
     _wait(lambda: _cell(driver, "guarantee (Fig. 11)") == "guaranteed", what="row 5's plan")
     driver.find_element("id", "check-own").click()
     result = _wait(lambda: (t := driver.find_element("id", "check-result").text)
                    .startswith("own simulator") and t, timeout=60, what="the check's result")
-    n = (8 + VERIFY_SAMPLES) * len(PRESSURE_FAMILY)
-    assert f": {n} of {n} pushes ended as planned under {len(PRESSURE_FAMILY)} support" in result
+    part = load_part(EXAMPLES / "parts" / "paper-alpha90-row5.yaml")
+    n = (8 + VERIFY_SAMPLES) * len(PRESSURE_FAMILY) + 8 * len(hull_tripods(part.outline,
+                                                                           part.com))
+    names = ", ".join((*PRESSURE_FAMILY, EXTREME_SUPPORTS))
+    assert f": {n} of {n} pushes ended as planned under the support pressures {names};" \
+        in result
     assert result.endswith(": passed")
     _quiet_and_local(driver, url)
 

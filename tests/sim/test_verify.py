@@ -21,7 +21,7 @@ from pushplan.part import Part
 from pushplan.planning import PlanStatus, plan_push
 from pushplan.sim.montecarlo import simulate_parallel
 from pushplan.sim.plan_scene import scene_from_plan
-from pushplan.sim.pressure import pressure_family
+from pushplan.sim.pressure import hull_tripods, pressure_family
 from pushplan.sim.quasistatic import SimSettings
 from pushplan.sim.verify import final_configuration, verification_poses, verify_plan
 from pushplan.tool import Tool
@@ -42,7 +42,9 @@ def test_a_plan_that_fails_in_simulation_is_refused():
     checked = verify_plan(plan, SLIPS)
     assert checked.status is PlanStatus.NO_PLAN
     v = checked.verified
-    assert v is not None and v.pushes == 6 * 16 and v.succeeded < v.pushes
+    # 16 poses under six models, and the box's 8 corners on each hull tripod.
+    corners = 8 * len(hull_tripods(SLIPS.outline, SLIPS.com))
+    assert v is not None and v.pushes == 6 * 16 + corners and v.succeeded < v.pushes
     assert "the check in the simulator failed" in checked.warnings[-1]
     assert "finger off the part" in checked.warnings[-1]
 

@@ -72,7 +72,8 @@ def check_corners(items: Sequence[tuple[Part, Tool, CornerScale]], *, mu_contact
                   full: bool = False) -> list[PushPlan | None]:
     """Each corner's plan at OPERATING_FRACTION of its tolerated box, checked in the own
     simulator (``full``: as ``pushplan plan`` checks, 96 pushes under the six supports of
-    the planner's family; else the box's 8 corners under CHECK_MODELS), all pushes in one
+    the planner's family and the box's corners on the hull tripods; else the box's 8
+    corners under CHECK_MODELS), all pushes in one
     batch (:func:`pushplan.sim.verify.verify_plans`); None where the plan is not ``ok`` or
     fails."""
     from ..sim.pressure import PRESSURE_FAMILY
@@ -81,7 +82,8 @@ def check_corners(items: Sequence[tuple[Part, Tool, CornerScale]], *, mu_contact
     plans = [_operating_plan(part, tool, mu_contact, corner) for part, tool, corner in items]
     checked = verify_plans(plans, [it[0] for it in items], shorten=True,
                            pressure_models=PRESSURE_FAMILY if full else CHECK_MODELS,
-                           samples=VERIFY_SAMPLES if full else 0, speed=REFERENCE_SPEED)
+                           samples=VERIFY_SAMPLES if full else 0, speed=REFERENCE_SPEED,
+                           extremes=full)
     return [c if p.ok and c.ok else None for p, c in zip(plans, checked, strict=True)]
 
 

@@ -256,7 +256,7 @@ def _own_check(plan: PushPlan, part: Any, job: _Job) -> str:
     worst = (f"{math.degrees(v.worst_error):.2f}°" if math.isfinite(v.worst_error)
              else "a push that did not end between the fingers")
     return (f"own simulator, the check of pushplan plan: {v.succeeded} of {v.pushes} pushes "
-            f"ended as planned under {len(v.pressure_models)} support pressures "
-            f"({', '.join(v.pressure_models)}); worst final orientation off the plan's: "
+            f"ended as planned under the support pressures "
+            f"{', '.join(v.pressure_models)}; worst final orientation off the plan's: "
             f"{worst} (tolerance {math.degrees(v.tolerance):.2f}°): "
             f"{'passed' if v.passed else 'failed'}")

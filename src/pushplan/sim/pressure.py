@@ -47,13 +47,20 @@ solution is ``w = w0 (1 + a + b·p)``: the same affine law as the elastic suppor
 from __future__ import annotations
 
 import math
+from itertools import combinations
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import InputError
 from ..geometry import FloatArray, check_finite, check_point, cross2
-from ..polygon import counter_clockwise, grid_points, point_in_polygon, signed_area
+from ..polygon import (
+    convex_hull,
+    counter_clockwise,
+    grid_points,
+    point_in_polygon,
+    signed_area,
+)
 from .scene import SupportPressure
 
 __all__ = [
@@ -68,6 +75,7 @@ __all__ = [
     "rim_pressure",
     "tripod_pressure",
     "hub_pressure",
+    "hull_tripods",
     "PRESSURE_FAMILY",
     "VALIDATION_FAMILY",
     "pressure_family",
@@ -86,6 +94,10 @@ PRESSURE_FAMILY = ("uniform", "com", "rim", "tripod-1", "tripod-2", "tripod-3")
 #: over the face (``random``) and to feet at the edge (``points``, ``tripod``).
 VALIDATION_FAMILY = ("points", "random-1", "random-2", "random-3", "random-4", "tripod-11",
                      "tripod-12", "tripod-13", "tripod-14", "tripod-15", "hub-1", "hub-2")
+
+#: The least weight of a foot of :func:`hull_tripods` (as the ``tripod`` kind's): a foot
+#: nearly unloaded leaves a two-point support, on which the part balances on a line.
+HULL_TRIPOD_WEIGHT = 0.05
 
 #: The radius of the ``hub`` kind's disc, as a fraction of the part size L.
 HUB_RADIUS = 0.1
@@ -250,6 +262,43 @@ def point_pressure(points: ArrayLike, com: ArrayLike) -> SupportPressure:
     return _pressure(p, w, "points")
 
 
+def _barycentric(tri: FloatArray, com: FloatArray) -> FloatArray | None:
+    """The barycentric coordinates of the CoM in the triangle ``tri`` (3, 2): the weights of
+    three feet whose centroid is the CoM; None for a degenerate triangle."""
+    m = np.vstack([np.ones(3), tri.T])
+    try:
+        return np.asarray(np.linalg.solve(m, np.array([1.0, com[0], com[1]])))
+    except np.linalg.LinAlgError:
+        return None
+
+
+def hull_tripods(outline: ArrayLike, com: ArrayLike, *,
+                 min_weight: float = HULL_TRIPOD_WEIGHT) -> tuple[SupportPressure, ...]:
+    """Every triangle of the part's convex-hull vertices that holds the CoM, with the CoM's
+    barycentric weights (each at least ``min_weight``): the part standing on three of its
+    corners.
+
+    Of all distributions with centroid T in the hull these attain the extreme second
+    moments (the maximum of the convex second moment over weights with centroid T lies at
+    three hull vertices, :func:`~pushplan.mechanics.single_contact.support_second_moment`),
+    so they turn the part the slowest for the slide they allow, the end of the support's
+    range opposite to ``com``. The plan check pushes them from the uncertainty box's
+    corners (``docs/planning.md``, "The extreme supports"). Hull vertices are vertices of
+    the outline, so every foot lies on the part. Ordered by the vertices' indices in the
+    counter-clockwise hull; empty when no triangle qualifies.
+    """
+    poly = _outline(outline)
+    c = _check_com(com)
+    hull = convex_hull(poly)
+    out = []
+    for i, j, k in combinations(range(len(hull)), 3):
+        tri = hull[[i, j, k]]
+        w = _barycentric(tri, c)
+        if w is not None and float(w.min()) >= min_weight:
+            out.append(_pressure(tri, w, "tripod"))
+    return tuple(out)
+
+
 def _feet(poly: FloatArray, com: FloatArray) -> FloatArray:
     """Three feet: the outline's vertices pulled 15 % towards the CoM, the triangle of the
     largest area that holds the CoM well inside."""
@@ -261,13 +310,8 @@ def _feet(poly: FloatArray, com: FloatArray) -> FloatArray:
             for k in range(j + 1, n):
                 tri = v[[i, j, k]]
                 d = tri - com
-                # Barycentric weights of the CoM.
-                m = np.vstack([np.ones(3), tri.T])
-                try:
-                    w = np.linalg.solve(m, np.array([1.0, com[0], com[1]]))
-                except np.linalg.LinAlgError:
-                    continue
-                if w.min() <= 0.05:
+                w = _barycentric(tri, com)
+                if w is None or w.min() <= 0.05:
                     continue
                 score = float(w.min()) * abs(float(cross2(d[1] - d[0], d[2] - d[0])))
                 if best is None or score > best[0]:
@@ -348,10 +392,8 @@ def tripod_pressure(outline: ArrayLike, com: ArrayLike, *,
     best: tuple[float, FloatArray, FloatArray] | None = None
     for _ in range(10_000):
         tri = _boundary_points(poly, rng.uniform(0.0, 1.0, 3))
-        m = np.vstack([np.ones(3), tri.T])
-        try:
-            w = np.linalg.solve(m, np.array([1.0, c[0], c[1]]))
-        except np.linalg.LinAlgError:
+        w = _barycentric(tri, c)
+        if w is None:
             continue
         if best is None or w.min() > best[0]:
             best = (float(w.min()), tri, w)

@@ -36,12 +36,12 @@ from ..tool import Tool
 from .capture import ORIENTATION_TOLERANCE, CaptureCache, default_resolution
 from .montecarlo import simulate_parallel
 from .plan_scene import scene_from_plan
-from .pressure import PRESSURE_FAMILY, pressure_family
+from .pressure import PRESSURE_FAMILY, hull_tripods, pressure_family
 from .quasistatic import STOP_REASONS, SimSettings
 from .scene import Wiggle
 
 __all__ = ["verify_plan", "verify_plans", "verification_poses", "final_configuration",
-           "plan_checked", "VERIFY_SAMPLES"]
+           "plan_checked", "VERIFY_SAMPLES", "EXTREME_SUPPORTS"]
 
 #: Poses drawn from inside the uncertainty box besides its eight corners.
 VERIFY_SAMPLES = 8
@@ -51,6 +51,9 @@ VERIFY_SAMPLES = 8
 #: distance of 19 verified frictionless plans was 0.63–1.71 times the check's (median 1.03;
 #: ``docs/planning.md``).
 SETTLE_FACTOR = 2.0
+#: The name the check records for the extreme supports of
+#: :func:`~pushplan.sim.pressure.hull_tripods` among its pressure models.
+EXTREME_SUPPORTS = "hull-tripods"
 #: The stop code of a push that stalled at the simulator's shortest step (undecided).
 STALLED = STOP_REASONS.index("stalled")
 
@@ -110,9 +113,12 @@ def final_configuration(plan: PushPlan, part: Part, final_pose: np.ndarray,
 
 
 def _check_scenes(plan: PushPlan, part: Part, pressure_models: tuple[str, ...], samples: int,
-                  seed: int, wiggle: Wiggle | None, speed: float | None = None) -> list[Any]:
+                  seed: int, wiggle: Wiggle | None, speed: float | None = None,
+                  extremes: bool = True) -> list[Any]:
     """The pushes of a plan's check: every pose of :func:`verification_poses` under every
-    pressure model, along the plan's tool path and push distance."""
+    pressure model, and with ``extremes`` the box's 8 corners on every support of
+    :func:`~pushplan.sim.pressure.hull_tripods`, along the plan's tool path and push
+    distance."""
     distance = plan.push_distance
     if not (math.isfinite(distance) and distance > 0):
         raise InputError("push_distance", distance, "a plan with a finite push distance")
@@ -121,16 +127,21 @@ def _check_scenes(plan: PushPlan, part: Part, pressure_models: tuple[str, ...], 
                    corner_index=pc.index)
     poses = verification_poses(plan, samples, seed)
     models = pressure_family(tuple(pressure_models), part.outline, part.com)
+    pushes = [(model, q) for model in models for q in poses]
+    if extremes:
+        # The extreme supports, from the box's corners (the first 8 poses).
+        pushes += [(model, q) for model in hull_tripods(part.outline, part.com)
+                   for q in poses[:8]]
     return [replace(base, pressure=model, part_pose=Pose(float(q[0]), float(q[1]),
                                                          float(q[2])))
-            for model in models for q in poses]
+            for model, q in pushes]
 
 
 def _judge(plan: PushPlan, part: Part, out: dict[str, Any], pressure_models: tuple[str, ...],
            samples: int, seed: int, tolerance: float, shorten: bool,
-           wiggle: Wiggle | None) -> PushPlan:
-    """The plan with the outcome ``out`` of its check's pushes (see :func:`verify_plan`)."""
-    distance = plan.push_distance
+           wiggle: Wiggle | None, distance: float) -> PushPlan:
+    """The plan with the outcome ``out`` of its check's pushes, pushed ``distance`` (see
+    :func:`verify_plan` and :func:`_probe`)."""
     n = len(out["valid"])
     err = np.asarray(wrap_angle(out["pose"][:, 2] - plan.final_pose.theta))
     lo, hi = _allowed(plan, part, tolerance)
@@ -145,23 +156,30 @@ def _judge(plan: PushPlan, part: Part, out: dict[str, Any], pressure_models: tup
                        wiggle=None if wiggle is None else (wiggle.amplitude, wiggle.frequency))
     if ver.passed:
         checked = replace(plan, verified=ver)
+        # Every push settled by settle_max, and a settled quasi-static push only moves on
+        # with the fingers, so a shorter push ends the same; other supports settle later
+        # (SETTLE_FACTOR), and the margins are those of the capture sets' distances
+        # (DISTANCE_MARGIN_*).
+        need = distance_with_margin(SETTLE_FACTOR * settle_max, part.radius())
         if shorten and plan.push_distance_source == "bound":
-            # Every push settled by settle_max, and a settled quasi-static push only moves
-            # on with the fingers, so a shorter push ends the same; other supports settle
-            # later (SETTLE_FACTOR), and the margins are those of the capture sets'
-            # distances (DISTANCE_MARGIN_*).
-            need = distance_with_margin(SETTLE_FACTOR * settle_max, part.radius())
             if need < distance:
                 checked = replace(checked.with_push_distance(need, "verification"),
                                   push_distance_bound=distance)
+        elif distance > plan.push_distance and need > plan.push_distance:
+            # A capture set's distance that the check's supports need longer (never
+            # further than the bound the check pushed).
+            checked = checked.with_push_distance(min(need, distance), "verification")
         return checked
     bad = n - ver.succeeded
     unsettled = int(np.count_nonzero(landed & ~np.isfinite(out["settle"])))
     stuck = np.asarray(out["stopped"]) == STALLED
     stalled = int(np.count_nonzero(stuck))
+    family = ", ".join(m for m in pressure_models if m != EXTREME_SUPPORTS)
+    if EXTREME_SUPPORTS in pressure_models:
+        family += f"; {EXTREME_SUPPORTS} from the corners"
     why = (f"the check in the simulator failed: {bad} of {n} pushes (the "
            f"uncertainty box's corners and {samples} poses inside it, pressures "
-           f"{', '.join(pressure_models)}) did not end as planned")
+           f"{family}) did not end as planned")
     if math.isfinite(worst):
         why += f" (worst orientation {math.degrees(worst):.2f} deg off"
         why += f", {unsettled} not settled within the push distance)" if unsettled else ")"
@@ -184,7 +202,7 @@ def verify_plans(plans: list[PushPlan], parts: list[Part], *,
                  tolerance: float = ORIENTATION_TOLERANCE,
                  settings: SimSettings | None = None, workers: int = 1,
                  shorten: bool = False, wiggle: Wiggle | None = None,
-                 speed: float | None = None) -> list[PushPlan]:
+                 speed: float | None = None, extremes: bool = True) -> list[PushPlan]:
     """:func:`verify_plan` for many plans (each with its part). Plans that are not ``ok``
     come back unchanged.
 
@@ -201,12 +219,26 @@ def verify_plans(plans: list[PushPlan], parts: list[Part], *,
     todo = [i for i, plan in enumerate(plans) if plan.ok]
     result = list(plans)
     for i in todo:
-        group = _check_scenes(plans[i], parts[i], pressure_models, samples, seed, wiggle, speed)
+        probe = _probe(plans[i])
+        group = _check_scenes(probe, parts[i], pressure_models, samples, seed, wiggle, speed,
+                              extremes)
         out = simulate_parallel(group, settings or SimSettings(), workers=workers,
                                 stop_early=True)
-        result[i] = _judge(plans[i], parts[i], out, pressure_models, samples, seed, tolerance,
-                           shorten, wiggle)
+        names = tuple(pressure_models) + ((EXTREME_SUPPORTS,) if extremes else ())
+        result[i] = _judge(plans[i], parts[i], out, names, samples, seed, tolerance,
+                           shorten, wiggle, probe.push_distance)
     return result
+
+
+def _probe(plan: PushPlan) -> PushPlan:
+    """The plan as its check pushes it: a distance from a capture set is pushed as far as
+    the analytic bound (the set's settle distances are those of its own family; the check's
+    supports may settle later), every other plan its own distance."""
+    bound = plan.push_distance_bound
+    if plan.push_distance_source == "capture-set" and math.isfinite(bound) and \
+            bound > plan.push_distance:
+        return plan.with_push_distance(bound, plan.push_distance_source)
+    return plan
 
 
 def verify_plan(plan: PushPlan, part: Part, *,
@@ -215,7 +247,7 @@ def verify_plan(plan: PushPlan, part: Part, *,
                 tolerance: float = ORIENTATION_TOLERANCE,
                 settings: SimSettings | None = None, workers: int = 1,
                 shorten: bool = False, wiggle: Wiggle | None = None,
-                speed: float | None = None) -> PushPlan:
+                speed: float | None = None, extremes: bool = True) -> PushPlan:
     """The plan with its check in the simulator (:class:`~pushplan.planning.Verification`).
 
     Parameters
@@ -242,6 +274,10 @@ def verify_plan(plan: PushPlan, part: Part, *,
     speed : float, optional
         The pushes' tool speed (default: :func:`~pushplan.sim.plan_scene.scene_from_plan`'s,
         relative to the part's size).
+    extremes : bool
+        Also push the box's 8 corners on every extreme support of
+        :func:`~pushplan.sim.pressure.hull_tripods` (the part on three of its hull's
+        corners; recorded as ``hull-tripods`` among the pressure models).
 
     Returns
     -------
@@ -251,7 +287,7 @@ def verify_plan(plan: PushPlan, part: Part, *,
     """
     return verify_plans([plan], [part], pressure_models=pressure_models, samples=samples,
                         seed=seed, tolerance=tolerance, settings=settings, workers=workers,
-                        shorten=shorten, wiggle=wiggle, speed=speed)[0]
+                        shorten=shorten, wiggle=wiggle, speed=speed, extremes=extremes)[0]
 
 
 def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float],
