@@ -1,13 +1,12 @@
 """The guaranteed tier of the robust capture set (pushplan.mechanics.robust).
 
 The COR bounds are checked against friction wrenches summed directly over random support
-points; the tier against the eqs. 2-7 region of Table I corners (Balorda & Bajd 1994,
-Table I, rows 1 and 5; tool of Table I turned by the best γ of eq. 16).
+points; the tiers' nesting on Table I corners (Balorda & Bajd 1994, Table I, rows 1 and 5;
+tool of Table I turned by the best γ of eq. 16).
 """
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -20,7 +19,6 @@ from pushplan.mechanics.robust import (
     support_second_moment,
     two_finger_contact,
 )
-from pushplan.mechanics.stage2 import capture_region
 from pushplan.mechanics.symmetry import best_tool_rotation
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -89,15 +87,55 @@ GRID_TH = np.radians(np.arange(-30.0, 150.1, 10.0))
 
 @pytest.mark.parametrize("row", [1, 5])
 @pytest.mark.parametrize("mu", [0.0, 0.3])
-def test_analytic_region_inside_the_two_contact_tier(row: int, mu: float) -> None:
+def test_the_guaranteed_tier_inside_the_two_contact_tier(row: int, mu: float) -> None:
+    # The eqs. 2-7 region is not part of either: its starts are proven by the tube or not at
+    # all (tests/sim/test_stage2_slide.py shows one of its starts failing in stage 2).
     part, pc, tool = _setup(row)
     cx, th = np.meshgrid(GRID_CX, GRID_TH)
-    # The region's C_x is that of the effective vertex C' = C + R(ϑ)(−r cot(α/2), −r).
-    r = tool.finger_radius
-    cx_eff = cx - r / math.tan(pc.alpha / 2) * np.cos(th) + r * np.sin(th)
-    analytic = capture_region(pc, tool, mu).contains(cx_eff, th)
     reach = two_finger_contact(part, 0, tool, mu, cx, th)
-    assert not np.any(analytic & ~reach)
     full = guaranteed_capture(part, 0, tool, mu, cx, th)
     assert full.shape == cx.shape
     assert not np.any(full & ~reach)
+
+
+@pytest.mark.parametrize("name, corner", [("trapezoid-90-55x50", 2), ("l-bracket-80x60x35", 0)])
+def test_guaranteed_starts_are_captured_under_supports_outside_every_family(name, corner):
+    """Every start the guaranteed tier proves (5 mm x 5 deg grid, μ_c = 0, the Table I tool
+    at the best γ) ends with the corner between the fingers at ϑ_f in the own simulator,
+    under the twelve supports of the validation family (used by neither the capture sets
+    nor the plan check).
+
+    Not for every part yet: hex-nut-75's corner 0 has four guaranteed starts, and from
+    (C_x, ϑ0) = (−10 mm, 20°) on ``tripod-12`` finger M slides past the end of its facet
+    onto the next edge in stage 3 (docs/capture.md, "Open: a guaranteed start that fails")."""
+    from dataclasses import replace
+
+    from pushplan.capture_set import start_poses
+    from pushplan.geometry import Pose
+    from pushplan.io import load_part_spec
+    from pushplan.mechanics.stage3 import analyze_stage3
+    from pushplan.sim.montecarlo import simulate_parallel
+    from pushplan.sim.pressure import VALIDATION_FAMILY, pressure_family
+    from pushplan.sim.quasistatic import SimSettings
+    from pushplan.sim.scene import PushScene
+
+    part = load_part_spec(ROOT / "examples" / "catalogue" / f"{name}.yaml").part
+    tool0 = load_tool(ROOT / "examples" / "tools" / "paper-tool.yaml").tool
+    pc = part.corner(corner, tool0.finger_radius)
+    tool = tool0.with_rotation(best_tool_rotation(pc.corner, tool0).gamma)
+    cx, th = np.meshgrid(np.arange(-100, 100.1, 5.0), np.radians(np.arange(-90, 180.1, 5.0)))
+    g = guaranteed_capture(part, corner, tool, 0.0, cx, th)
+    assert g.sum() >= 2
+    poses = start_poses(part, pc, tool, cx[g], th[g], 5.0)
+    base = PushScene(outline=part.outline, com=part.com, part_pose=Pose(0, 0, 0),
+                     finger_n=tuple(tool.n), finger_m=tuple(tool.m), tool_start=Pose(0, 0, 0),
+                     push_distance=600.0, corner_index=pc.index,
+                     finger_radius=tool.finger_radius)
+    scenes = [replace(base, pressure=m, part_pose=Pose(*map(float, q)))
+              for m in pressure_family(VALIDATION_FAMILY, part.outline, part.com)
+              for q in poses]
+    out = simulate_parallel(scenes, SimSettings())
+    assert out["success"].all()
+    theta_f = analyze_stage3(pc.corner, tool).theta_f
+    rest = np.degrees(np.asarray(out["pose"][:, 2]) + pc.frame.theta - theta_f)
+    assert np.abs((rest + 180.0) % 360.0 - 180.0).max() <= 0.5

@@ -39,8 +39,12 @@ the disk of radius ρ, the largest CoM–outline distance, about T). The derivat
    where the CoM is in the guaranteed class of Fig. 11 and both contacts are on their
    facets, and the rest contacts lie at least ``rest_margin`` from the facets' ends.
 
-The eqs. 2–7 region is a subset: those starts are accepted on the paper's argument (they
-never change their rotation sense), with the same stage-3 conditions.
+The eqs. 2–7 region is not a subset. Its starts were once accepted on the paper's argument
+(a contact that slides away from the vertex never changes its rotation sense), but the
+contact can slide towards the vertex on a support that turns the part fast (R1 with the
+centre of rotation near the CoM), and drawn plans inside the region fail in the simulator
+on such supports (``docs/planning.md``, "The stage-2 slide can run towards the vertex").
+They are proven by the tube like every other start, or not at all.
 
 Steps 1 and 2, the bounds over every distribution (:func:`support_second_moment`,
 :func:`cor_radius_bound`, :func:`slide_rate_bounds`), are worked out in
@@ -65,7 +69,7 @@ from .friction import friction_ambiguity
 from .guarantee import Guarantee, guaranteed_class, inner_margin, two_contact_positions
 from .single_contact import cor_radius_bound, slide_rate_bounds, support_second_moment
 from .stage2 import capture_region, check_friction
-from .stage3 import analyze_stage3, orientation_domain
+from .stage3 import analyze_stage3
 
 __all__ = ["guaranteed_capture", "two_finger_contact", "slide_rate_bounds", "cor_radius_bound",
            "support_second_moment", "STEP"]
@@ -330,10 +334,9 @@ def _stage2(part: Part, corner_index: int, tool: Tool, mu: float, cx: FloatArray
     """The stage-2 proof for flat arrays of starts.
 
     Returns (tube, analytic, entry_lo, entry_hi): the tube reaches two-finger contact; the
-    start lies in the eqs. 2-7 region (first contact on the corner's facet either way); the
-    orientations at which the tube enters stage 3 (NaN where it does not). For eqs. 2-7
-    starts outside the tube the entry is bounded by the start and the far end of the
-    stage-3 domain (eqs. 14-15) on the other finger's side.
+    start lies in the eqs. 2-7 region (first contact on the corner's facet either way, for
+    reporting: it proves nothing); the orientations at which the tube enters stage 3 (NaN
+    where it does not).
     """
     r = float(tool.finger_radius)
     pc = part.corner(corner_index, r)
@@ -369,7 +372,6 @@ def _stage2(part: Part, corner_index: int, tool: Tool, mu: float, cx: FloatArray
         u_n = (n[0] - ce[:, 0]) / np.cos(th + a)
     analytic = capture_region(pc, tool, mu).contains(ce[:, 0], th)
     sides = _sides(poly_e, pc.reach_m, pc.reach_n, corner, r, mu, m, n, rho, vstar)
-    lo_d, hi_d = (float(v) for v in orientation_domain(a, n, m))
     tube = np.zeros(k, dtype=bool)
     an = np.zeros(k, dtype=bool)
     entry_lo = np.full(k, np.nan)
@@ -390,25 +392,9 @@ def _stage2(part: Part, corner_index: int, tool: Tool, mu: float, cx: FloatArray
         tube[j] = ok
         entry_lo[j] = np.where(ok, np.fmin(e1, e2), np.nan)
         entry_hi[j] = np.where(ok, np.fmax(e1, e2), np.nan)
-        # Eqs. 2-7 starts never change their sense and never slide towards the vertex
-        # (u >= u0): the part turns towards the other finger from ϑ0 and enters stage 3
-        # no later than where the two-contact position λ(ϑ) of eq. (10) falls to u0.
-        a_idx = idx[analytic[idx] & ~tube[idx]]
-        if a_idx.size:
-            grid = np.linspace(lo_d, hi_d, 2001)
-            lam_m, lam_n = two_contact_positions(grid, a, n, m)
-            lam = lam_n if side.mirrored else lam_m
-            for i in a_idx:
-                if side.mirrored:
-                    sel = (grid <= th[i]) & (lam <= u0[i])
-                    k_ = np.flatnonzero(sel)
-                    lo_e = grid[max(k_[-1] - 1, 0)] if k_.size else lo_d
-                    entry_lo[i], entry_hi[i] = lo_e, th[i]
-                else:
-                    sel = (grid >= th[i]) & (lam <= u0[i])
-                    k_ = np.flatnonzero(sel)
-                    hi_e = grid[min(k_[0] + 1, grid.size - 1)] if k_.size else hi_d
-                    entry_lo[i], entry_hi[i] = th[i], hi_e
+        # Eqs. 2-7 starts get no pass: the paper's premise that their contact slides away
+        # from the vertex does not hold for every support (docs/planning.md, "The stage-2
+        # slide can run towards the vertex"), so they are proven by the tube or not at all.
     return tube, an, entry_lo, entry_hi
 
 
@@ -417,9 +403,11 @@ def two_finger_contact(part: Part, corner_index: int, tool: Tool, mu_contact: fl
     """Whether each start provably reaches two-finger contact on the corner's facets.
 
     The stage-2 half of :func:`guaranteed_capture`: the first finger strikes its facet of
-    the corner, and either the start lies in the eqs. (2)-(7) region or the tube of all
-    single-contact motions (R1-R3, Mason's rule) reaches u = λ(ϑ) of eq. (10) with the
-    other finger on its facet before any failure. Stage 3 is not examined.
+    the corner, and the tube of all single-contact motions (R1-R3, Mason's rule) reaches
+    u = λ(ϑ) of eq. (10) with the other finger on its facet before any failure. Stage 3 is
+    not examined. A start of the eqs. (2)-(7) region is not accepted on the paper's
+    argument (its premise, a contact sliding away from the vertex, fails for some supports:
+    docs/planning.md).
 
     Parameters
     ----------
@@ -432,8 +420,8 @@ def two_finger_contact(part: Part, corner_index: int, tool: Tool, mu_contact: fl
     mu = check_friction("mu_contact", mu_contact)
     cx, th = np.broadcast_arrays(np.asarray(vertex_x, dtype=float),
                                  np.asarray(theta, dtype=float))
-    tube, an, _, _ = _stage2(part, corner_index, tool, mu, cx.ravel(), th.ravel())
-    return np.asarray(tube | an).reshape(cx.shape)
+    tube, _, _, _ = _stage2(part, corner_index, tool, mu, cx.ravel(), th.ravel())
+    return np.asarray(tube).reshape(cx.shape)
 
 
 def guaranteed_capture(part: Part, corner_index: int, tool: Tool, mu_contact: float,
@@ -481,10 +469,10 @@ def guaranteed_capture(part: Part, corner_index: int, tool: Tool, mu_contact: fl
     window = _stage3_window(pc.corner, tool, mu, pc.reach_m, pc.reach_n, rest_margin)
     if window is None or cx.size == 0:
         return np.zeros(shape, dtype=bool)
-    tube, an, e_lo, e_hi = _stage2(part, corner_index, tool, mu, cx.ravel(), th.ravel())
+    tube, _, e_lo, e_hi = _stage2(part, corner_index, tool, mu, cx.ravel(), th.ravel())
     # The window's ends lie within 1e-9 of the domain's where nothing else bounds them.
     inside = (e_lo >= window.lo - 2e-9) & (e_hi <= window.hi + 2e-9)
-    return np.asarray((tube | an) & inside).reshape(shape)
+    return np.asarray(tube & inside).reshape(shape)
 
 
 def _sides(poly_e: FloatArray, reach_m: tuple[float, float], reach_n: tuple[float, float],

@@ -66,8 +66,8 @@ __all__ = [
 ]
 
 #: Bumped whenever what a capture set holds changes (a cached set of another version is
-#: computed again).
-CAPTURE_VERSION = 1
+#: computed again). 2: the guaranteed tier no longer takes eqs. 2–7 starts unproven.
+CAPTURE_VERSION = 2
 #: A simulated push ends at the plan's rest when its orientation is within this of ϑ_f.
 ORIENTATION_TOLERANCE = math.radians(0.5)
 #: The default grid spacing across the push, as a fraction of the part's radius ρ.
