@@ -125,7 +125,13 @@ def _advance(b: _Batch, cfg: SimSettings, s: _State, idx: np.ndarray,
     now, hh = _step_length(b, cfg, s, idx)
     st, md, sg, xx, dprev = _begin_step(b, cfg, s, idx, hh)
     n_start = now.n
-    merit, n_end = _solve_modes(st, xx, md, sg, n_start, cfg, s.tiny[idx])
+    if cfg.compiled:
+        from ._qs_kernel import solve_modes  # numba, imported on the first compiled step
+
+        merit, n_end = solve_modes(st, xx, md, sg, cfg.newton_iterations, cfg.mode_iterations,
+                                   s.tiny[idx])
+    else:
+        merit, n_end = _solve_modes(st, xx, md, sg, n_start, cfg, s.tiny[idx])
     if early is not None:
         _rest_without_contact(st, xx, md, merit, hh, s.h_min[idx], dprev)
     q = xx[:, :3]
@@ -204,7 +210,12 @@ def _begin_step(b: _Batch, cfg: SimSettings, s: _State, idx: np.ndarray, hh: Flo
         lever = np.where(sm, (s.h_last[idx] + hh) / (s.h_last[idx] + s.h_prev[idx]), 0.0)
     xx = s.x[idx] + np.nan_to_num(lever)[:, None] * (s.x[idx] - s.x_prev[idx])
     xx[:, :3] *= hh[:, None]
-    _start_guess(st, xx, md, ~sm)
+    if cfg.compiled:
+        from ._qs_kernel import start_guess
+
+        start_guess(st, xx, md, ~sm)
+    else:
+        _start_guess(st, xx, md, ~sm)
     return st, md, sg, xx, dprev
 
 

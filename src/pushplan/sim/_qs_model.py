@@ -72,6 +72,11 @@ class SimSettings:
         A push that has taken this many steps in a row at the shortest length ``min_step``
         ends there as ``stalled`` (undecided: it has neither settled nor escaped). A normal
         push takes at most a few such steps in a row after a step that failed.
+    compiled : bool
+        Solve each step with the compiled kernel (:mod:`pushplan.sim._qs_kernel`, numba),
+        else with the numpy step of :mod:`pushplan.sim._qs_step`, the reference. They agree
+        to rounding; the kernel is faster, after a compilation on its first use (cached on
+        disk for later processes).
     """
 
     max_rotation_step: float = math.radians(2.0)
@@ -89,6 +94,7 @@ class SimSettings:
     pressure_count: int = DEFAULT_COUNT
     max_steps: int = 20000
     max_stalled_steps: int = 1000
+    compiled: bool = True
     schema_version: int = SCHEMA_VERSION
 
     def __post_init__(self) -> None:
@@ -97,6 +103,9 @@ class SimSettings:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise InputError(f"settings.{name}", v, "a number > 0")
+        for name in ("second_order", "compiled"):
+            if not isinstance(getattr(self, name), bool):
+                raise InputError(f"settings.{name}", getattr(self, name), "true or false")
         if not self.growth > 1:
             raise InputError("settings.growth", self.growth, "a growth factor > 1")
         for name in ("wiggle_steps_per_cycle", "newton_iterations", "mode_iterations",
