@@ -2,8 +2,9 @@
 :mod:`pushplan.sim._qs_step`, the reference.
 
 Step by step: on the same inputs the two give the same contact modes and slip signs, and
-solutions equal to ``STEP_TOL`` (displacements relative to the step length, forces in
-units of m g; the largest difference seen was 2e-12). They differ only in the order of
+contacts, geometry, warm starts and solutions equal to ``STEP_TOL`` (displacements of the
+solution relative to the step length, forces in units of m g; the largest difference seen
+was 2e-12). They differ only in the order of
 summation.
 
 Push by push (the same batches with ``SimSettings(compiled=False)`` and ``compiled=True``):
@@ -21,6 +22,7 @@ distance by up to 7 mm, so that there only the outcome and the final orientation
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import replace
 
@@ -116,32 +118,58 @@ def _friction_round_and_wiggle() -> tuple[list[PushScene], list[PushScene]]:
 
 
 def test_every_step_alike(monkeypatch: pytest.MonkeyPatch) -> None:
-    # Each step of the numpy run solved by both on the same inputs.
-    from pushplan.sim import _qs_batch, _qs_kernel, _qs_step
+    # Each step of the numpy run also done by the compiled step on the same inputs: the
+    # contacts at the start, the geometry at zero displacement, the warm start and the
+    # solve.
+    from pushplan.sim import _qs_batch, _qs_contact, _qs_kernel, _qs_step
 
-    worst = [0.0]
+    worst = {"contacts": 0.0, "geometry": 0.0, "start": 0.0, "solve": 0.0}
     rows = [0]
 
-    def both(st: _qs_step._Step, x: np.ndarray, mode: np.ndarray, sigma: np.ndarray,
-             n_start: np.ndarray, cfg: SimSettings, tiny: np.ndarray,
-             ) -> tuple[np.ndarray, np.ndarray]:
+    def note(key: str, diff: float) -> None:
+        worst[key] = max(worst[key], diff)
+
+    def contacts(b: object, idx: np.ndarray, c: np.ndarray, th: np.ndarray,
+                 travel: np.ndarray) -> _qs_contact._Contacts:
+        out = _qs_contact._contacts(b, idx, c, th, travel)  # type: ignore[arg-type]
+        gap, nrm = _qs_kernel.start_contacts(b, idx, c, th, travel)  # type: ignore[arg-type]
+        note("contacts", max(float(np.max(np.abs(gap - out.gap))),
+                             float(np.max(np.abs(nrm - out.n)))))
+        return out
+
+    def start(st: _qs_step._Step, x: np.ndarray, mode: np.ndarray, fresh: np.ndarray,
+              ) -> None:
+        twin = copy.copy(st)
+        _qs_kernel.step_geometry(twin)
+        for key in ("nx", "ny", "a2", "t2", "b", "e", "g0", "g1", "g2"):
+            note("geometry", float(np.max(np.abs(getattr(twin, key) - getattr(st, key)))))
+        xk = x.copy()
+        _qs_step._start_guess(st, x, mode, fresh)
+        _qs_kernel.start_guess(st, xk, mode, fresh)
+        note("start", float(np.max(np.abs(xk - x))))
+
+    def solve(st: _qs_step._Step, x: np.ndarray, mode: np.ndarray, sigma: np.ndarray,
+              n_start: np.ndarray, cfg: SimSettings, tiny: np.ndarray,
+              ) -> tuple[np.ndarray, np.ndarray]:
         xk, mk, sk = x.copy(), mode.copy(), sigma.copy()
         merit, n_end = _qs_step._solve_modes(st, x, mode, sigma, n_start, cfg, tiny)
-        _, nk = _qs_kernel.solve_modes(st, xk, mk, sk, cfg.newton_iterations,
-                                       cfg.mode_iterations, tiny)
+        _, nk = _qs_kernel.solve_modes(st, _qs_kernel.pack_rows(st), xk, mk, sk,
+                                       cfg.newton_iterations, cfg.mode_iterations, tiny)
         assert np.array_equal(mk, mode) and np.array_equal(sk, sigma)
         scale = np.concatenate([np.repeat(st.h[:, None], 3, axis=1), np.ones((len(x), 4))],
                                axis=1)
-        worst[0] = max(worst[0], float(np.max(np.abs(xk - x) / scale)),
-                       float(np.max(np.abs(nk - n_end))))
+        note("solve", max(float(np.max(np.abs(xk - x) / scale)),
+                          float(np.max(np.abs(nk - n_end)))))
         rows[0] += len(x)
         return merit, n_end
 
-    monkeypatch.setattr(_qs_batch, "_solve_modes", both)
+    monkeypatch.setattr(_qs_batch, "_contacts", contacts)
+    monkeypatch.setattr(_qs_batch, "_start_guess", start)
+    monkeypatch.setattr(_qs_batch, "_solve_modes", solve)
     plain, wiggled = _friction_round_and_wiggle()
     simulate_batch(plain + wiggled, replace(SETTINGS, compiled=False))
     assert rows[0] > 1000
-    assert worst[0] < STEP_TOL
+    assert max(worst.values()) < STEP_TOL, worst
 
 
 def test_finger_friction_and_round_fingers_push_alike() -> None:

@@ -13,7 +13,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..geometry import FloatArray
-from ._qs_contact import _OFF, _Contacts, _contacts, _joining
+from ._qs_contact import _OFF, _contacts, _joining
 from ._qs_model import BatchOutcome, SimSettings, _Batch
 from ._qs_outcome import _finish
 from ._qs_step import _solve_modes, _start_guess, _Step, _wiggle_z
@@ -122,14 +122,13 @@ def _advance(b: _Batch, cfg: SimSettings, s: _State, idx: np.ndarray,
              early: _EarlyStop | None) -> None:
     """One step of the pushes ``idx``: its length, its solution, accepting it or repeating
     it shorter, the next step's length, the records and the early stop."""
-    now, hh = _step_length(b, cfg, s, idx)
-    st, md, sg, xx, dprev = _begin_step(b, cfg, s, idx, hh)
-    n_start = now.n
-    if cfg.compiled:
+    n_start, hh = _step_length(b, cfg, s, idx)
+    st, md, sg, xx, dprev, rows = _begin_step(b, cfg, s, idx, hh)
+    if rows is not None:
         from ._qs_kernel import solve_modes  # numba, imported on the first compiled step
 
-        merit, n_end = solve_modes(st, xx, md, sg, cfg.newton_iterations, cfg.mode_iterations,
-                                   s.tiny[idx])
+        merit, n_end = solve_modes(st, rows, xx, md, sg, cfg.newton_iterations,
+                                   cfg.mode_iterations, s.tiny[idx])
     else:
         merit, n_end = _solve_modes(st, xx, md, sg, n_start, cfg, s.tiny[idx])
     if early is not None:
@@ -169,26 +168,33 @@ def _count_stalled(cfg: SimSettings, s: _State, acc: np.ndarray, hh: FloatArray)
 
 
 def _step_length(b: _Batch, cfg: SimSettings, s: _State, idx: np.ndarray,
-                 ) -> tuple[_Contacts, FloatArray]:
-    """The contacts at the start of the step and the step's length: without contact
-    (stage 1) as far as the nearest gap, else the controlled length; at most a wiggle's
-    step and the rest of the push distance."""
-    now = _contacts(b, idx, s.c[idx], s.th[idx], s.travel[idx])
-    gap = now.gap
+                 ) -> tuple[FloatArray, FloatArray]:
+    """The contact normals at the start of the step and the step's length: without
+    contact (stage 1) as far as the nearest gap, else the controlled length; at most a
+    wiggle's step and the rest of the push distance."""
+    if cfg.compiled:
+        from ._qs_kernel import start_contacts
+
+        gap, n_start = start_contacts(b, idx, s.c[idx], s.th[idx], s.travel[idx])
+    else:
+        now = _contacts(b, idx, s.c[idx], s.th[idx], s.travel[idx])
+        gap, n_start = now.gap, now.n
     free = np.all(s.mode[idx] == _OFF, axis=1)
     reach = np.maximum(np.min(gap, axis=1), 0.0)
     hh = np.where(free & ~s.retry[idx],
                   np.clip(reach, cfg.approach_step * b.size[idx], s.h_max[idx]), s.h[idx])
     hh = np.minimum(np.minimum(hh, s.wig_h[idx]), b.dist[idx] - s.travel[idx])
     hh = np.maximum(hh, np.minimum(s.h_min[idx], b.dist[idx] - s.travel[idx]))
-    return now, hh
+    return n_start, hh
 
 
 def _begin_step(b: _Batch, cfg: SimSettings, s: _State, idx: np.ndarray, hh: FloatArray,
-                ) -> tuple[_Step, np.ndarray, FloatArray, FloatArray, FloatArray]:
+                ) -> tuple[_Step, np.ndarray, FloatArray, FloatArray, FloatArray,
+                           FloatArray | None]:
     """The step of length ``hh`` for the pushes ``idx``: its data, the contact modes it
-    starts with (contacts that it would close join in), the slip signs, the warm start and
-    the last step's displacement."""
+    starts with (contacts that it would close join in), the slip signs, the warm start,
+    the last step's displacement, and for the compiled step its packed data
+    (:func:`~pushplan.sim._qs_kernel.step_geometry`; None for the numpy step)."""
     t0 = s.travel[idx] / b.speed[idx]
     z = _wiggle_z(b, idx, t0, hh, cfg.wiggle_steps_per_cycle)
     # The second-order (BDF2) step where the modes stay and the last step exists.
@@ -196,7 +202,13 @@ def _begin_step(b: _Batch, cfg: SimSettings, s: _State, idx: np.ndarray, hh: Flo
     omega = np.where(keep, hh / np.maximum(s.h_last[idx], 1e-300), 0.0)
     omega = np.minimum(omega, 2.0)
     dprev = s.x[idx, :3] * s.h_last[idx, None]
-    st = _Step(b, idx, s.c[idx], s.th[idx], s.travel[idx], hh, z, cfg, dprev, omega)
+    st = _Step(b, idx, s.c[idx], s.th[idx], s.travel[idx], hh, z, cfg, dprev, omega,
+               geometry=not cfg.compiled)
+    rows = None
+    if cfg.compiled:
+        from ._qs_kernel import step_geometry
+
+        rows = step_geometry(st)
     md = s.mode[idx].copy()
     sg = s.sigma[idx].copy()
     # Contacts that the step would close join in; the warm start is the last step's
@@ -216,7 +228,7 @@ def _begin_step(b: _Batch, cfg: SimSettings, s: _State, idx: np.ndarray, hh: Flo
         start_guess(st, xx, md, ~sm)
     else:
         _start_guess(st, xx, md, ~sm)
-    return st, md, sg, xx, dprev
+    return st, md, sg, xx, dprev, rows
 
 
 def _rest_without_contact(st: _Step, xx: FloatArray, md: np.ndarray, merit: FloatArray,

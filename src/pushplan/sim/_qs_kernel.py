@@ -28,6 +28,7 @@ from numba import njit
 
 from ..geometry import FloatArray
 from ._qs_contact import _OFF, _ON, _STICK
+from ._qs_model import _Batch, _fingers_world
 from ._qs_step import LINE_SEARCH, MERIT_TOLERANCE, NEWTON_FINAL, _Step
 
 _F = TypeVar("_F", bound=Callable[..., Any])
@@ -74,17 +75,51 @@ def _c(a: np.ndarray) -> FloatArray:
     return np.ascontiguousarray(a, dtype=float)
 
 
-def solve_modes(st: _Step, x: FloatArray, mode: np.ndarray, sigma: FloatArray,
-                newton_iterations: int, mode_iterations: int, tiny: FloatArray,
-                ) -> tuple[FloatArray, FloatArray]:
-    """:func:`~pushplan.sim._qs_step._solve_modes` compiled: ``x`` (m, 7), ``mode`` (m, 2,
-    int8) and ``sigma`` (m, 2) are updated in place; returns the merit of each solution and
-    the contact normals at the end of the step (m, 2, 2)."""
+def step_geometry(st: _Step) -> FloatArray:
+    """:meth:`~pushplan.sim._qs_step._Step.geometry` at zero displacement compiled (the
+    attributes of ``st`` set as by it); returns the packed scalars (:func:`pack_rows`) for
+    :func:`solve_modes`."""
+    rows = pack_rows(st)
+    geo = np.empty((rows.shape[0], _N_GEO, 2))
+    _geometry_rows(rows, _c(st.e_start), _c(st.e_vec), _c(st.e_len2), _c(st.e_normal),
+                   _c(st.e_normal0), _c(st.e_normal1), geo)
+    st.nx, st.ny = geo[:, _G_NX], geo[:, _G_NY]
+    st.a2, st.t2 = geo[:, _G_A2], geo[:, _G_T2]
+    st.fxn, st.fxt = geo[:, _G_FXN], geo[:, _G_FXT]
+    st.gap_end = geo[:, _G_GAP]
+    st.rbx, st.rby = geo[:, _G_RBX], geo[:, _G_RBY]
+    st.b, st.un, st.e = geo[:, _G_B], geo[:, _G_UN], geo[:, _G_E]
+    st.g0, st.g1, st.g2 = geo[:, _G_G0], geo[:, _G_G1], geo[:, _G_G2]
+    return rows
+
+
+def start_contacts(b: _Batch, idx: np.ndarray, c: FloatArray, th: FloatArray,
+                   travel: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The gaps (m, 2) and world normals (m, 2, 2) of
+    :func:`~pushplan.sim._qs_contact._contacts` compiled."""
+    fw = _fingers_world(b, idx, travel)
+    ed = b.edges
+    m = idx.size
+    gap = np.empty((m, 2))
+    nrm = np.empty((m, 2, 2))
+    _contact_rows(_c(fw), _c(c), _c(th), _c(b.com_b[idx]), _c(b.radius_geom[idx]),
+                  _c(ed.start[idx]), _c(ed.vec[idx]), _c(ed.length2[idx]), _c(ed.normal[idx]),
+                  _c(ed.normal0[idx]), _c(ed.normal1[idx]), gap, nrm)
+    return gap, nrm
+
+
+def solve_modes(st: _Step, rows: FloatArray, x: FloatArray, mode: np.ndarray,
+                sigma: FloatArray, newton_iterations: int, mode_iterations: int,
+                tiny: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """:func:`~pushplan.sim._qs_step._solve_modes` compiled, with the packed scalars
+    ``rows`` of :func:`step_geometry`: ``x`` (m, 7), ``mode`` (m, 2, int8) and ``sigma``
+    (m, 2) are updated in place; returns the merit of each solution and the contact normals
+    at the end of the step (m, 2, 2)."""
     m = x.shape[0]
     merit = np.zeros(m)
     n_end = np.zeros((m, 2, 2))
     xc, mc, sc = _c(x), np.ascontiguousarray(mode, dtype=np.int8), _c(sigma)
-    _solve_rows(pack_rows(st), _c(st.jx), _c(st.jy), _c(st.pw), _c(st.prb), _c(st.e_start),
+    _solve_rows(rows, _c(st.jx), _c(st.jy), _c(st.pw), _c(st.prb), _c(st.e_start),
                 _c(st.e_vec), _c(st.e_len2), _c(st.e_normal), _c(st.e_normal0),
                 _c(st.e_normal1), xc, mc, sc, _c(tiny), newton_iterations, mode_iterations,
                 merit, n_end)
@@ -254,6 +289,48 @@ def _geometry(q0: float, q1: float, q2: float, rd: FloatArray, es: FloatArray,
             geo[_G_G2, k] = 1.0 / size
         geo[_G_G0, k] = ny * inv_rho
         geo[_G_G1, k] = -nx * inv_rho
+
+
+@_compiled
+def _edge_scale(es: FloatArray) -> float:
+    """The largest |coordinate| of a polygon's vertices (``nearest_on_boundary``'s scale)."""
+    scale = 0.0
+    for j in range(es.shape[0]):
+        scale = max(scale, abs(es[j, 0]), abs(es[j, 1]))
+    return scale
+
+
+@_compiled
+def _geometry_rows(rows: FloatArray, es: FloatArray, ev: FloatArray, el: FloatArray,
+                   en: FloatArray, en0: FloatArray, en1: FloatArray, geo: FloatArray,
+                   ) -> None:
+    """:func:`_geometry` at zero displacement of every push into ``geo`` (m, 15, 2)."""
+    for r in range(rows.shape[0]):
+        _geometry(0.0, 0.0, 0.0, rows[r], es[r], ev[r], el[r], en[r], en0[r], en1[r],
+                  _edge_scale(es[r]), geo[r])
+
+
+@_compiled
+def _contact_rows(fw: FloatArray, c: FloatArray, th: FloatArray, com_b: FloatArray,
+                  radius: FloatArray, es: FloatArray, ev: FloatArray, el: FloatArray,
+                  en: FloatArray, en0: FloatArray, en1: FloatArray, gap: FloatArray,
+                  nrm: FloatArray) -> None:
+    """The gaps and world normals of the fingers ``fw`` (m, 2, 2) against the parts at
+    (c, θ)."""
+    for r in range(fw.shape[0]):
+        cs = math.cos(th[r])
+        sn = math.sin(th[r])
+        scale = _edge_scale(es[r])
+        for k in range(2):
+            dx = fw[r, k, 0] - c[r, 0]
+            dy = fw[r, k, 1] - c[r, 1]
+            pbx = cs * dx + sn * dy + com_b[r, 0]
+            pby = -sn * dx + cs * dy + com_b[r, 1]
+            sd, _, _, nbx, nby, _ = _nearest(pbx, pby, es[r], ev[r], el[r], en[r], en0[r],
+                                             en1[r], scale)
+            gap[r, k] = sd - radius[r]
+            nrm[r, k, 0] = cs * nbx - sn * nby
+            nrm[r, k, 1] = sn * nbx + cs * nby
 
 
 @_compiled
@@ -461,9 +538,7 @@ def _solve_rows(rows: FloatArray, jx: FloatArray, jy: FloatArray, pw: FloatArray
     slip = np.zeros(2)
     for r in range(x.shape[0]):
         rd = rows[r]
-        scale = 0.0
-        for j in range(es.shape[1]):
-            scale = max(scale, abs(es[r, j, 0]), abs(es[r, j, 1]))
+        scale = _edge_scale(es[r])
         h = rd[_R_H]
         xr = x[r]
         md = mode[r]

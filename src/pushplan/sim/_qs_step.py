@@ -55,7 +55,9 @@ class _Step:
 
     def __init__(self, b: _Batch, idx: np.ndarray, c: FloatArray, th: FloatArray,
                  travel: FloatArray, h: FloatArray, z: FloatArray, settings: SimSettings,
-                 dprev: FloatArray, omega: FloatArray) -> None:
+                 dprev: FloatArray, omega: FloatArray, geometry: bool = True) -> None:
+        """The data of the step of the pushes ``idx``, and (with ``geometry``) the contact
+        geometry at zero displacement (the compiled step computes it itself)."""
         size = b.size[idx]
         # BDF2 with the step ratio ω = h/h_prev (ω = 0: implicit Euler).
         self.ca = (1.0 + 2.0 * omega) / (1.0 + omega)
@@ -88,7 +90,8 @@ class _Step:
         self.e_start, self.e_vec, self.e_len2 = ed.start[idx], ed.vec[idx], ed.length2[idx]
         self.e_normal, self.e_normal0 = ed.normal[idx], ed.normal0[idx]
         self.e_normal1 = ed.normal1[idx]
-        self.geometry(np.zeros((idx.size, 3)))
+        if geometry:
+            self.geometry(np.zeros((idx.size, 3)))
 
     def geometry(self, q: FloatArray) -> None:
         """Contact data at the end of the step for the displacement ``q``.
