@@ -9,9 +9,14 @@ models). Prints, measured in the same run:
 * planning time per case, and checking time per ``ok`` plan, one plan at a time
   (``verify_plan``) and all plans in one batch (``verify_plans``), with their ratios to
   the planning time;
-* the share of cases planned ``ok`` before the check and after it.
+* the share of cases planned ``ok`` before the check and after it, and each ``ok`` plan's
+  verdict.
 
-Run: ``python benchmarks/bench_verify.py [--cases N] [--seed S]`` (default 40 cases).
+With ``--numpy`` the check uses the numpy step of the simulator (``SimSettings(compiled=
+False)``) instead of the compiled one.
+
+Run: ``python benchmarks/bench_verify.py [--cases N] [--seed S] [--numpy]`` (default 40
+cases).
 """
 
 from __future__ import annotations
@@ -25,6 +30,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from tests.property.test_soundness import KINDS, _plan, draw_case  # noqa: E402
 
+from pushplan.sim.quasistatic import SimSettings  # noqa: E402
 from pushplan.sim.verify import verify_plan, verify_plans  # noqa: E402
 
 
@@ -32,7 +38,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cases", type=int, default=40)
     ap.add_argument("--seed", type=int, default=7)
+    ap.add_argument("--numpy", action="store_true", help="the numpy step, not the compiled")
     args = ap.parse_args()
+    settings = SimSettings(compiled=not args.numpy)
     import numpy as np
 
     rng = np.random.default_rng(args.seed)
@@ -49,10 +57,11 @@ def main() -> None:
         print("no ok plan among the cases; draw more (--cases)")
         return
     t0 = time.perf_counter()
-    one = [verify_plan(p, part, shorten=True) for part, p in ok]
+    one = [verify_plan(p, part, shorten=True, settings=settings) for part, p in ok]
     t_one = (time.perf_counter() - t0) / len(ok)
     t0 = time.perf_counter()
-    bulk = verify_plans([p for _, p in ok], [part for part, _ in ok], shorten=True)
+    bulk = verify_plans([p for _, p in ok], [part for part, _ in ok], shorten=True,
+                        settings=settings)
     t_bulk = (time.perf_counter() - t0) / len(ok)
     same = all(a.ok == b.ok for a, b in zip(one, bulk, strict=True))
     gap = max(abs(a.push_distance - b.push_distance) for a, b in zip(one, bulk, strict=True))
@@ -67,6 +76,9 @@ def main() -> None:
     # the same verdicts, push distances equal to rounding.
     print(f"batch and one-at-a-time verdicts identical: {same}; largest push distance "
           f"difference {gap:.2e} mm")
+    step = "numpy" if args.numpy else "compiled"
+    print(f"{step} step; verdicts of the ok plans (1 kept): "
+          + "".join("1" if p.ok else "0" for p in bulk))
 
 
 if __name__ == "__main__":
