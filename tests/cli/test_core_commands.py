@@ -166,13 +166,14 @@ def test_console_script_exit_status_and_no_traceback():
 
 
 def test_help_imports_neither_matplotlib_nor_mujoco():
-    # Issue 6, item 3: start-up stays light.
+    # Issue 6, item 3: start-up stays light (nor numba: only a simulation imports it).
     code = ("import sys; from pushplan.cli import main\n"
             "assert main(['--help']) == 0\n"
             "main(['analyze', '--alpha-deg', '90', '--com', '39.6,30.2', '--finger-n=-28.5,-2.5',"
             " '--finger-m=29.4,-2.5'])\n"
             "assert 'matplotlib' not in sys.modules, 'matplotlib'\n"
-            "assert 'mujoco' not in sys.modules, 'mujoco'\n")
+            "assert 'mujoco' not in sys.modules, 'mujoco'\n"
+            "assert 'numba' not in sys.modules, 'numba'\n")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
 
@@ -186,7 +187,7 @@ def test_plan_of_a_valid_part_file_imports_neither_pydantic_nor_scipy(tmp_path):
             f" '--tool', {str(EXAMPLES / 'tools' / 'paper-tool.yaml')!r},"
             " '--pose', '100,50,10', '--uncertainty', '2,2,5', '--json']) == 0\n"
             "bad = [m for m in ('pydantic', 'scipy', 'matplotlib', 'mujoco', 'ezdxf', 'trimesh',"
-            " 'svgelements', 'shapely') if m in sys.modules]\n"
+            " 'svgelements', 'shapely', 'numba') if m in sys.modules]\n"
             "assert not bad, bad\n")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           cwd=tmp_path)
