@@ -9,7 +9,9 @@ exact 7 × 7 Jacobian, Newton's method with the cap on a step, the shortcut of t
 step, the backtracking line search (the longest of the step lengths 2^-1 … 2^-12 that
 lowers the merit enough) and the stop on a vanishing step, then the active set's pivots
 (:func:`~pushplan.sim._qs_contact._mode_changes`) for at most ``mode_iterations`` rounds;
-and the warm start of :func:`~pushplan.sim._qs_step._start_guess`.
+and the warm start of :func:`~pushplan.sim._qs_step._start_guess`, the geometry at zero
+displacement of :class:`~pushplan.sim._qs_step._Step` and the gaps and normals at the start
+of the step of :func:`~pushplan.sim._qs_contact._contacts`.
 
 The numpy step stays the reference (``SimSettings(compiled=False)``); the two agree to
 rounding (``tests/sim/test_qs_kernel.py``). The data are those gathered by
@@ -37,6 +39,7 @@ _F = TypeVar("_F", bound=Callable[..., Any])
 def _compiled(fn: _F) -> _F:
     """``fn`` compiled in nopython mode, the machine code cached beside the module."""
     return cast(_F, njit(cache=True)(fn))
+
 
 # The columns of the packed per-push scalars.
 _R_CA, _R_CB, _R_SIZE, _R_TH, _R_H, _R_MUS, _R_MUC, _R_WIG, _R_Z, _R_EPS2 = range(10)
