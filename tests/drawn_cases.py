@@ -1,8 +1,25 @@
 """Drawn cases of the soundness family (``tests/property/test_soundness.py``) that tests and
-``docs/planning.md`` take apart: items 6 and 7 of a 2,000-case run
-(``PUSHPLAN_SOUNDNESS_CASES=2000``), two frictionless plans that the paper's method and the
+``docs/planning.md`` take apart: items 6, 7 and 10 of a 2,000-case run
+(``PUSHPLAN_SOUNDNESS_CASES=2000``), frictionless plans that the paper's method and the
 six-model check handed out and supports outside that family send off the part. Point
 fingers, μ_c = 0; lengths in mm, angles in radians."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from pushplan.part import Part
+from pushplan.planning import PushPlan, plan_push
+from pushplan.tool import Tool
+
+
+def planned(case: dict[str, Any]) -> tuple[Part, PushPlan]:
+    """The case's part and its plan by the paper's method (``plan_push``, unchecked)."""
+    part = Part(case["outline"], case["com"])
+    tool = Tool(case["finger_n"], case["finger_m"], 0.0)
+    return part, plan_push(part, tool, case["pose"], case["uncertainty"], mu_contact=0.0,
+                           target=case["target"])
+
 
 #: Item 6: corner 4, α = 128.8°, finger M strikes first; `analytic`, scale 1.48.
 ITEM6 = dict(
@@ -27,3 +44,16 @@ ITEM7 = dict(
     pose=(101.35361963835288, -12.072812246415111, 0.6064657473479573),
     uncertainty=(1.018556875570421, 1.2469592843901944, 0.12708628884099907),
     target=0.36288938731939757)
+
+#: Item 10: corner 3, α = 125.6°, finger M strikes first; `analytic`, scale 1.42, Fig. 11
+#: `may-fail` (the CoM leaves the contact normals' inner half-planes in stage 3).
+ITEM10 = dict(
+    outline=[(27.37145381973792, -17.421432348641943), (4.035971982622482, 32.193380056151916),
+             (-4.801242666806752, 32.08817318170026), (-29.532015526097773, 13.437367608675205),
+             (-28.823776300412156, -14.896063542699869), (22.36647252489268, -23.504120831836588),
+             (25.639888872773913, -19.882124833029245)],
+    com=(5.435079250287124, -2.492174188770875),
+    finger_n=(-20.522574749727823, 0.0), finger_m=(20.522574749727823, -3.4307890223416058),
+    pose=(49.67923460129461, -194.4467802748901, 2.8357479214697072),
+    uncertainty=(1.0896306921610903, 0.6629042218600374, 0.0928683980723087),
+    target=2.47043184347558)

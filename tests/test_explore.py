@@ -496,7 +496,7 @@ def test_own_simulator_check_passes_the_guaranteed_plan(page):
     pressure)."""
     from pushplan.io import load_part
     from pushplan.sim.pressure import PRESSURE_FAMILY, hull_tripods
-    from pushplan.sim.verify import EXTREME_SUPPORTS, VERIFY_SAMPLES
+    from pushplan.sim.verify import CORNER_MODELS, CORNER_SUPPORTS, VERIFY_SAMPLES
 
     driver, url = page
     _wait(lambda: _cell(driver, "guarantee (Fig. 11)") == "guaranteed", what="row 5's plan")
@@ -504,9 +504,9 @@ def test_own_simulator_check_passes_the_guaranteed_plan(page):
     result = _wait(lambda: (t := driver.find_element("id", "check-result").text)
                    .startswith("own simulator") and t, timeout=60, what="the check's result")
     part = load_part(EXAMPLES / "parts" / "paper-alpha90-row5.yaml")
-    n = (8 + VERIFY_SAMPLES) * len(PRESSURE_FAMILY) + 8 * len(hull_tripods(part.outline,
-                                                                           part.com))
-    names = ", ".join((*PRESSURE_FAMILY, EXTREME_SUPPORTS))
+    corner = len(hull_tripods(part.outline, part.com)) + len(CORNER_MODELS)
+    n = (8 + VERIFY_SAMPLES) * len(PRESSURE_FAMILY) + 8 * corner
+    names = ", ".join((*PRESSURE_FAMILY, CORNER_SUPPORTS))
     assert f": {n} of {n} pushes ended as planned under the support pressures {names};" \
         in result
     assert result.endswith(": passed")

@@ -65,7 +65,7 @@ from pushplan.sim.montecarlo import simulate_parallel
 from pushplan.sim.plan_scene import scene_from_plan
 from pushplan.sim.pressure import PRESSURE_FAMILY, VALIDATION_FAMILY, pressure_family
 from pushplan.sim.quasistatic import SimSettings
-from pushplan.sim.verify import STALLED, _allowed, verify_plans
+from pushplan.sim.verify import CORNER_MODELS, STALLED, _allowed, verify_plans
 from pushplan.tool import Tool
 
 #: Cases per run, in test items of ITEM_CASES each (item k draws with seed k; the two
@@ -153,7 +153,7 @@ def _wider_check(plans: list[PushPlan], parts: list[Part], seeds: list[int],
 
 def test_the_validation_family_is_wider_and_disjoint() -> None:
     assert len(VALIDATION_FAMILY) > len(PRESSURE_FAMILY)
-    assert not set(VALIDATION_FAMILY) & set(PRESSURE_FAMILY)
+    assert not set(VALIDATION_FAMILY) & (set(PRESSURE_FAMILY) | set(CORNER_MODELS))
 
 
 @pytest.mark.slow

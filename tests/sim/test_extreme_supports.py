@@ -17,12 +17,12 @@ import numpy as np
 import pytest
 from scipy.optimize import linprog
 from scipy.spatial import ConvexHull
-from tests.drawn_cases import ITEM6
+from tests.drawn_cases import ITEM6, ITEM10, planned
 
 from pushplan.geometry import Pose, wrap_angle
 from pushplan.part import Part
-from pushplan.planning import plan_push
 from pushplan.polygon import grid_points, point_in_polygon
+from pushplan.sim.montecarlo import simulate_parallel
 from pushplan.sim.plan_scene import scene_from_plan
 from pushplan.sim.pressure import (
     HULL_TRIPOD_WEIGHT,
@@ -30,9 +30,15 @@ from pushplan.sim.pressure import (
     hull_tripods,
     pressure_family,
 )
-from pushplan.sim.quasistatic import simulate_push
-from pushplan.sim.verify import EXTREME_SUPPORTS, verify_plan
-from pushplan.tool import Tool
+from pushplan.sim.quasistatic import SimSettings, simulate_push
+from pushplan.sim.verify import (
+    CORNER_MODELS,
+    CORNER_SUPPORTS,
+    DISC_LADDER,
+    DISC_SUPPORTS,
+    verification_poses,
+    verify_plan,
+)
 
 
 def _parts(count: int, seed: int) -> list[Part]:
@@ -65,6 +71,21 @@ def test_hull_tripods_stand_the_part_on_three_hull_corners(part: Part) -> None:
         assert np.allclose(w @ feet, part.com, atol=1e-9)
 
 
+@pytest.mark.parametrize("part", _parts(6, 7))
+def test_discs_spread_over_their_radius_about_the_com(part: Part) -> None:
+    size = float(np.max(np.hypot(*(np.asarray(part.outline) - part.com).T)))
+    for name, frac in (("disc-10", 0.10), ("disc-25", 0.25)):
+        (d,) = pressure_family((name,), part.outline, part.com)
+        pts, w = np.asarray(d.points), np.asarray(d.weights)
+        assert np.allclose(w @ pts, part.com, atol=1e-9) and math.isclose(w.sum(), 1.0)
+        assert np.all(w >= 0)
+        near = np.hypot(*(pts - part.com).T) <= frac * size * (1 + 1e-9)
+        if near.sum() >= 3:  # else the outline's vertices join in (a CoM in a notch)
+            assert near.all()  # (points where the refit would turn negative drop out)
+        (again,) = pressure_family((name,), part.outline, part.com)
+        assert again == d  # deterministic
+
+
 @pytest.mark.parametrize("part", _parts(4, 5))
 def test_no_support_in_the_hull_has_a_larger_second_moment(part: Part) -> None:
     """A linear programme over every distribution on a dense grid of the hull (its
@@ -88,10 +109,7 @@ def test_no_support_in_the_hull_has_a_larger_second_moment(part: Part) -> None:
 
 
 def test_the_check_pushes_the_extreme_supports_from_the_corners() -> None:
-    part = Part(ITEM6["outline"], ITEM6["com"])
-    tool = Tool(ITEM6["finger_n"], ITEM6["finger_m"], 0.0)
-    plan = plan_push(part, tool, ITEM6["pose"], ITEM6["uncertainty"], mu_contact=0.0,
-                     target=ITEM6["target"])
+    part, plan = planned(ITEM6)
     assert plan.ok and plan.corner_index == 4
     # The physics: from the box's corner (+x, +y, −ϑ), on feet outside both families
     # (the validation family's tripod-11), the part turns until its facet 4-5 lies flat
@@ -110,9 +128,39 @@ def test_the_check_pushes_the_extreme_supports_from_the_corners() -> None:
     assert six.ok and six.verified is not None and six.verified.succeeded == 96
     # The part on three corners of its hull does, from the box's corners.
     tripods = hull_tripods(part.outline, part.com)
+    corners = verification_poses(plan)[:8]
+    on_hull = [replace(scene, pressure=t, part_pose=Pose(*map(float, q)))
+               for t in tripods for q in corners]
+    assert not simulate_parallel(on_hull, SimSettings(), stop_early=True)["success"].all()
     checked = verify_plan(plan, part)
     assert not checked.ok
     assert checked.verified is not None
-    assert checked.verified.pushes == 16 * len(PRESSURE_FAMILY) + 8 * len(tripods)
-    assert checked.verified.pressure_models == PRESSURE_FAMILY + (EXTREME_SUPPORTS,)
-    assert f"{EXTREME_SUPPORTS} from the corners" in checked.warnings[-1]
+    corner = len(tripods) + len(CORNER_MODELS)
+    assert checked.verified.pushes == 16 * len(PRESSURE_FAMILY) + 8 * corner
+    assert checked.verified.pressure_models == PRESSURE_FAMILY + (CORNER_SUPPORTS,)
+    assert f"{CORNER_SUPPORTS} from the corners" in checked.warnings[-1]
+
+
+def test_where_fig_11_cannot_decide_the_check_scans_the_disc_ladder() -> None:
+    part, plan = planned(ITEM10)
+    assert plan.ok and plan.corner_index == 3 and plan.guarantee == "may-fail"
+    # The physics: from a pose inside the box, on points within 0.1 L of the CoM (hub-1 of
+    # the validation family), the part ends held on edges 2-3 and 4-5, 52 degrees off.
+    ex, ey, et = plan.uncertainty
+    start = Pose(plan.pose.x - 0.8194642954906026 * ex, plan.pose.y - 0.4314988003142961 * ey,
+                 plan.pose.theta - 0.5943893070116959 * et)
+    pc = part.corner(plan.corner_index, plan.finger_radius)
+    hub = pressure_family(("hub-1",), part.outline, part.com)[0]
+    out = simulate_push(replace(scene_from_plan(plan, part), corner_index=pc.index,
+                                pressure=hub, part_pose=start))
+    off = abs(math.degrees(float(wrap_angle(out.final_pose.theta - plan.final_pose.theta))))
+    assert not out.success and off > 45.0
+    # The ladder sees it (erratically over the radius: disc-3, -7, -12 and -20 do, the
+    # corner supports and the other discs do not); the plan is refused.
+    checked = verify_plan(plan, part)
+    assert not checked.ok and checked.verified is not None
+    assert checked.verified.pressure_models[-1] == DISC_SUPPORTS
+    corner = len(hull_tripods(part.outline, part.com)) + len(CORNER_MODELS)
+    assert checked.verified.pushes == 16 * (len(PRESSURE_FAMILY) + len(DISC_LADDER)) + \
+        8 * corner
+    assert f"the {DISC_SUPPORTS}" in checked.warnings[-1]

@@ -21,13 +21,11 @@ import math
 from dataclasses import replace
 
 import numpy as np
-from tests.drawn_cases import ITEM6, ITEM7
+from tests.drawn_cases import ITEM6, ITEM7, planned
 
 from pushplan.geometry import Pose
 from pushplan.mechanics.robust import two_finger_contact
 from pushplan.mechanics.stage2 import capture_region
-from pushplan.part import Part
-from pushplan.planning import plan_push
 from pushplan.sim.plan_scene import scene_from_plan
 from pushplan.sim.pressure import pressure_family
 from pushplan.sim.quasistatic import simulate_push
@@ -62,10 +60,7 @@ def _stage2(plan, part, out):
 
 
 def test_the_first_contact_slides_towards_the_vertex_inside_the_paper_region() -> None:
-    part = Part(ITEM7["outline"], ITEM7["com"])
-    tool = Tool(ITEM7["finger_n"], ITEM7["finger_m"], 0.0)
-    plan = plan_push(part, tool, ITEM7["pose"], ITEM7["uncertainty"], mu_contact=0.0,
-                     target=ITEM7["target"])
+    part, plan = planned(ITEM7)
     assert plan.ok and plan.corner_index == 3 and plan.capture == "analytic"
     assert plan.scale >= 1.0  # the start below lies in the eqs. 2-7 region
     entry_bound = plan.guarantee_interval[0]  # the earliest entry the bound allows
@@ -83,10 +78,7 @@ def test_the_first_contact_slides_towards_the_vertex_inside_the_paper_region() -
 
 
 def test_a_start_of_the_paper_region_that_fails_in_stage_2_is_not_proven() -> None:
-    part = Part(ITEM6["outline"], ITEM6["com"])
-    tool = Tool(ITEM6["finger_n"], ITEM6["finger_m"], 0.0)
-    plan = plan_push(part, tool, ITEM6["pose"], ITEM6["uncertainty"], mu_contact=0.0,
-                     target=ITEM6["target"])
+    part, plan = planned(ITEM6)
     assert plan.ok and plan.capture == "analytic" and plan.scale >= 1.0
     # The start (+x, +y, −ϑ) of the box in (C_x, ϑ0): C_x of the real vertex along x_G.
     ex, ey, et = plan.uncertainty

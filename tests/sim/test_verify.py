@@ -23,7 +23,13 @@ from pushplan.sim.montecarlo import simulate_parallel
 from pushplan.sim.plan_scene import scene_from_plan
 from pushplan.sim.pressure import hull_tripods, pressure_family
 from pushplan.sim.quasistatic import SimSettings
-from pushplan.sim.verify import final_configuration, verification_poses, verify_plan
+from pushplan.sim.verify import (
+    CORNER_MODELS,
+    DISC_LADDER,
+    final_configuration,
+    verification_poses,
+    verify_plan,
+)
 from pushplan.tool import Tool
 
 # A random convex part of the soundness issue's kind: its analytic plan is `ok` (the band
@@ -42,9 +48,12 @@ def test_a_plan_that_fails_in_simulation_is_refused():
     checked = verify_plan(plan, SLIPS)
     assert checked.status is PlanStatus.NO_PLAN
     v = checked.verified
-    # 16 poses under six models, and the box's 8 corners on each hull tripod.
-    corners = 8 * len(hull_tripods(SLIPS.outline, SLIPS.com))
-    assert v is not None and v.pushes == 6 * 16 + corners and v.succeeded < v.pushes
+    # 16 poses under six models, the box's 8 corners on each corner support, and where
+    # Fig. 11 cannot decide stage 3 the 16 poses on each disc of the ladder.
+    corners = 8 * (len(hull_tripods(SLIPS.outline, SLIPS.com)) + len(CORNER_MODELS))
+    ladder = 16 * len(DISC_LADDER) if plan.guarantee == "may-fail" else 0
+    assert v is not None and v.pushes == 6 * 16 + corners + ladder
+    assert v.succeeded < v.pushes
     assert "the check in the simulator failed" in checked.warnings[-1]
     assert "finger off the part" in checked.warnings[-1]
 

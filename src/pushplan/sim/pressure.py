@@ -33,6 +33,10 @@ constructor here puts the centroid exactly on the CoM:
     (Dirichlet) weights, refitted (a part on a small boss or pad near its CoM). Less
     concentrated than ``com``, but of the same kind: the part turns much faster for its
     translation than on its whole face.
+``disc``
+    Evenly spread over a disc about the CoM (the centre and two rings), inside the outline,
+    refitted; ``disc-P`` has the radius P % of L (``disc-10``, ``disc-25``): a ladder between
+    ``com``'s ring and the whole face. Deterministic.
 
 A *pressure family* (:func:`pressure_family`) names several of them, a seeded kind with its
 seed after a dash: ``("uniform", "com", "rim", "tripod-1", "tripod-2", "tripod-3")`` is the
@@ -76,13 +80,14 @@ __all__ = [
     "tripod_pressure",
     "hub_pressure",
     "hull_tripods",
+    "disc_pressure",
     "PRESSURE_FAMILY",
     "VALIDATION_FAMILY",
     "pressure_family",
 ]
 
 #: The pressure kinds :func:`make_pressure` knows.
-PRESSURE_KINDS = ("uniform", "com", "points", "random", "rim", "tripod", "hub")
+PRESSURE_KINDS = ("uniform", "com", "points", "random", "rim", "tripod", "hub", "disc")
 
 #: The pressure models the capture sets and the plan check are built with: a bracket of the
 #: support's behaviour from all pressure at the CoM (the fastest turning) to all on the rim
@@ -101,6 +106,8 @@ HULL_TRIPOD_WEIGHT = 0.05
 
 #: The radius of the ``hub`` kind's disc, as a fraction of the part size L.
 HUB_RADIUS = 0.1
+#: The radius of the ``disc`` kind made by :func:`make_pressure`, as a fraction of L.
+DISC_RADIUS = 0.1
 
 #: Default number of support points of the ``uniform`` and ``random`` kinds.
 DEFAULT_COUNT = 24
@@ -360,6 +367,26 @@ def hub_pressure(outline: ArrayLike, com: ArrayLike, *, rng: np.random.Generator
     return _pressure(pts, w, "hub")
 
 
+def disc_pressure(outline: ArrayLike, com: ArrayLike, *, radius: float) -> SupportPressure:
+    """Pressure spread evenly over the disc of ``radius`` about the CoM: the centre, 8 points
+    at half the radius and 16 on it, those inside the outline, refitted to the CoM (where
+    the outline leaves fewer than three, its vertices join in as for ``random``)."""
+    poly = _outline(outline)
+    c = _check_com(com)
+    r = check_finite("radius", radius)
+    if r <= 0:
+        raise InputError("radius", radius, "a disc radius > 0")
+    a8 = 2 * np.pi * np.arange(8) / 8
+    a16 = 2 * np.pi * (np.arange(16) + 0.5) / 16
+    ring = np.concatenate([[[0.0, 0.0]],
+                           0.5 * r * np.stack([np.cos(a8), np.sin(a8)], axis=-1),
+                           r * np.stack([np.cos(a16), np.sin(a16)], axis=-1)])
+    pts = c + ring
+    pts = pts[point_in_polygon(pts, poly)]
+    pts, w = _fit_inside(pts, np.ones(len(pts)), poly, c)
+    return _pressure(pts, w, "disc")
+
+
 def _boundary_points(poly: FloatArray, t: FloatArray) -> FloatArray:
     """Points on the closed outline at the arc-length fractions ``t`` (in [0, 1))."""
     q = np.roll(poly, -1, axis=0)
@@ -425,6 +452,14 @@ def pressure_family(names: tuple[str, ...] | list[str], outline: ArrayLike, com:
         if kind not in PRESSURE_KINDS or (seed and not seed.isdigit()):
             raise InputError("pressure", name, f"one of {', '.join(PRESSURE_KINDS)}, a seeded "
                              "kind optionally with '-SEED' (e.g. tripod-3)")
+        if kind == "disc":
+            # The number after the dash is the radius in per cent of L (default 10).
+            poly = _outline(outline)
+            radius = (int(seed) if seed else 10) / 100 * part_size(poly, com)
+            if radius <= 0:
+                raise InputError("pressure", name, "a disc radius of at least 1 % (disc-10)")
+            out.append(disc_pressure(poly, com, radius=radius))
+            continue
         rng = np.random.default_rng(int(seed) if seed else 0)
         out.append(make_pressure(kind, outline, com, rng=rng))
     return tuple(out)
@@ -445,7 +480,7 @@ def make_pressure(kind: str, outline: ArrayLike, com: ArrayLike, *,
 
     Parameters
     ----------
-    kind : {"uniform", "com", "points", "random", "rim", "tripod", "hub"}
+    kind : {"uniform", "com", "points", "random", "rim", "tripod", "hub", "disc"}
     outline, com : the part in its body frame.
     rng : numpy.random.Generator, optional
         For ``random`` (default: seeded with 0).
@@ -479,5 +514,8 @@ def make_pressure(kind: str, outline: ArrayLike, com: ArrayLike, *,
         poly = _outline(outline)
         return hub_pressure(poly, com, rng=rng or np.random.default_rng(0),
                             radius=HUB_RADIUS * part_size(poly, com))
+    if kind == "disc":
+        poly = _outline(outline)
+        return disc_pressure(poly, com, radius=DISC_RADIUS * part_size(poly, com))
     raise InputError("pressure", kind, f"one of {', '.join(PRESSURE_KINDS)}")
 

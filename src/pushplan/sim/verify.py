@@ -22,6 +22,7 @@ import numpy as np
 from ..errors import InputError
 from ..geometry import Pose, wrap_angle
 from ..mechanics.friction import friction_ambiguity
+from ..mechanics.guarantee import Guarantee
 from ..part import Part
 from ..planning import (
     PlanStatus,
@@ -41,7 +42,7 @@ from .quasistatic import STOP_REASONS, SimSettings
 from .scene import Wiggle
 
 __all__ = ["verify_plan", "verify_plans", "verification_poses", "final_configuration",
-           "plan_checked", "VERIFY_SAMPLES", "EXTREME_SUPPORTS"]
+           "plan_checked", "VERIFY_SAMPLES", "CORNER_SUPPORTS"]
 
 #: Poses drawn from inside the uncertainty box besides its eight corners.
 VERIFY_SAMPLES = 8
@@ -51,9 +52,22 @@ VERIFY_SAMPLES = 8
 #: distance of 19 verified frictionless plans was 0.63–1.71 times the check's (median 1.03;
 #: ``docs/planning.md``).
 SETTLE_FACTOR = 2.0
-#: The name the check records for the extreme supports of
-#: :func:`~pushplan.sim.pressure.hull_tripods` among its pressure models.
-EXTREME_SUPPORTS = "hull-tripods"
+#: The supports the check pushes from the uncertainty box's 8 corners besides the hull
+#: tripods (:func:`~pushplan.sim.pressure.hull_tripods`): two discs about the CoM (0.1 L
+#: and 0.25 L, between ``com``'s ring and the whole face) and 24 random tripods on the
+#: outline (seeds 16–39; the validation family has 11–15). ``docs/planning.md``, "The
+#: corner supports".
+CORNER_MODELS = ("disc-10", "disc-25") + tuple(f"tripod-{k}" for k in range(16, 40))
+#: The name the check records for the corner supports (the hull tripods and
+#: :data:`CORNER_MODELS`) among its pressure models.
+CORNER_SUPPORTS = "corner-supports"
+#: Where Fig. 11 cannot decide stage 3 (``guarantee`` ``may-fail``) the check also pushes
+#: every pose of the box on discs about the CoM from 0.03 L to 0.3 L: there the outcome
+#: turns on how concentrated the support is, and not monotonically (``docs/planning.md``).
+DISC_LADDER = ("disc-3", "disc-5", "disc-7", "disc-10", "disc-12", "disc-15", "disc-20",
+               "disc-25", "disc-30")
+#: The name the check records for :data:`DISC_LADDER`.
+DISC_SUPPORTS = "disc-ladder"
 #: The stop code of a push that stalled at the simulator's shortest step (undecided).
 STALLED = STOP_REASONS.index("stalled")
 
@@ -117,8 +131,8 @@ def _check_scenes(plan: PushPlan, part: Part, pressure_models: tuple[str, ...], 
                   extremes: bool = True) -> list[Any]:
     """The pushes of a plan's check: every pose of :func:`verification_poses` under every
     pressure model, and with ``extremes`` the box's 8 corners on every support of
-    :func:`~pushplan.sim.pressure.hull_tripods`, along the plan's tool path and push
-    distance."""
+    :func:`~pushplan.sim.pressure.hull_tripods` and :data:`CORNER_MODELS`, along the plan's
+    tool path and push distance."""
     distance = plan.push_distance
     if not (math.isfinite(distance) and distance > 0):
         raise InputError("push_distance", distance, "a plan with a finite push distance")
@@ -129,9 +143,13 @@ def _check_scenes(plan: PushPlan, part: Part, pressure_models: tuple[str, ...], 
     models = pressure_family(tuple(pressure_models), part.outline, part.com)
     pushes = [(model, q) for model in models for q in poses]
     if extremes:
-        # The extreme supports, from the box's corners (the first 8 poses).
-        pushes += [(model, q) for model in hull_tripods(part.outline, part.com)
-                   for q in poses[:8]]
+        # The corner supports, from the box's corners (the first 8 poses).
+        corner = hull_tripods(part.outline, part.com) + \
+            pressure_family(CORNER_MODELS, part.outline, part.com)
+        pushes += [(model, q) for model in corner for q in poses[:8]]
+        if plan.guarantee is Guarantee.MAY_FAIL:
+            pushes += [(model, q) for model in pressure_family(DISC_LADDER, part.outline,
+                                                                part.com) for q in poses]
     return [replace(base, pressure=model, part_pose=Pose(float(q[0]), float(q[1]),
                                                          float(q[2])))
             for model, q in pushes]
@@ -174,9 +192,11 @@ def _judge(plan: PushPlan, part: Part, out: dict[str, Any], pressure_models: tup
     unsettled = int(np.count_nonzero(landed & ~np.isfinite(out["settle"])))
     stuck = np.asarray(out["stopped"]) == STALLED
     stalled = int(np.count_nonzero(stuck))
-    family = ", ".join(m for m in pressure_models if m != EXTREME_SUPPORTS)
-    if EXTREME_SUPPORTS in pressure_models:
-        family += f"; {EXTREME_SUPPORTS} from the corners"
+    family = ", ".join(m for m in pressure_models if m not in (CORNER_SUPPORTS, DISC_SUPPORTS))
+    if CORNER_SUPPORTS in pressure_models:
+        family += f"; {CORNER_SUPPORTS} from the corners"
+    if DISC_SUPPORTS in pressure_models:
+        family += f"; the {DISC_SUPPORTS}"
     why = (f"the check in the simulator failed: {bad} of {n} pushes (the "
            f"uncertainty box's corners and {samples} poses inside it, pressures "
            f"{family}) did not end as planned")
@@ -224,7 +244,9 @@ def verify_plans(plans: list[PushPlan], parts: list[Part], *,
                               extremes)
         out = simulate_parallel(group, settings or SimSettings(), workers=workers,
                                 stop_early=True)
-        names = tuple(pressure_models) + ((EXTREME_SUPPORTS,) if extremes else ())
+        names = tuple(pressure_models) + ((CORNER_SUPPORTS,) if extremes else ()) + \
+            ((DISC_SUPPORTS,) if extremes and plans[i].guarantee is Guarantee.MAY_FAIL
+             else ())
         result[i] = _judge(plans[i], parts[i], out, names, samples, seed, tolerance,
                            shorten, wiggle, probe.push_distance)
     return result
@@ -275,9 +297,11 @@ def verify_plan(plan: PushPlan, part: Part, *,
         The pushes' tool speed (default: :func:`~pushplan.sim.plan_scene.scene_from_plan`'s,
         relative to the part's size).
     extremes : bool
-        Also push the box's 8 corners on every extreme support of
+        Also push the box's 8 corners on the corner supports: every hull tripod of
         :func:`~pushplan.sim.pressure.hull_tripods` (the part on three of its hull's
-        corners; recorded as ``hull-tripods`` among the pressure models).
+        corners) and :data:`CORNER_MODELS` (recorded as ``corner-supports`` among the
+        pressure models); and for a plan whose ``guarantee`` is ``may-fail`` every pose on
+        :data:`DISC_LADDER` (``disc-ladder``).
 
     Returns
     -------
