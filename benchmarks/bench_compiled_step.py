@@ -3,7 +3,7 @@
 Draws random cases as ``benchmarks/bench_verify.py`` does (the soundness family: convex and
 non-convex parts, point and round fingers, μ_c = 0 and 0.3), plans each with
 ``plan_push`` and checks the first ``--plans`` ``ok`` plans with the planner's check
-(``verify_plan``, 96 pushes each), once with ``SimSettings(compiled=False)`` (the numpy
+(``verify_plan``), once with ``SimSettings(compiled=False)`` (the numpy
 step, the baseline) and once with the compiled step. Prints, measured in the same run:
 
 * the check's time per plan with each, and their ratio, and the same per step call (one
@@ -148,10 +148,13 @@ def main() -> None:
     _check(ok[:1], True)  # compiled (or loaded from the cache) outside the timing
     t_np, s_np, calls_np, ref = _check(ok, False)
     t_nb, s_nb, calls_nb, fast = _check(ok, True)
-    same = all(a.ok == b.ok and a.verified.succeeded == b.verified.succeeded
-               for a, b in zip(ref, fast, strict=True))
+    same = all(a.ok == b.ok for a, b in zip(ref, fast, strict=True))
+    counts = sum(a.verified.succeeded != b.verified.succeeded
+                 for a, b in zip(ref, fast, strict=True))
     gap = max(abs(a.push_distance - b.push_distance) for a, b in zip(ref, fast, strict=True))
-    print(f"{len(ok)} ok plans of {n} cases, checked with 96 pushes each")
+    pushes = [b.verified.pushes for b in fast]
+    print(f"{len(ok)} ok plans of {n} cases, checked with {min(pushes)}-{max(pushes)} pushes "
+          "each (the family from 16 poses, the corner supports from the box's corners)")
     print(f"plan check per plan:  numpy step {1e3 * t_np:8.1f} ms   compiled {1e3 * t_nb:8.1f} ms"
           f"   ratio {t_np / t_nb:5.1f}x")
     print(f"plan check per step call: numpy {1e3 * t_np * len(ok) / calls_np:7.3f} ms   "
@@ -162,7 +165,8 @@ def main() -> None:
           f"ratio {(s_np / calls_np) / (s_nb / calls_nb):5.1f}x")
     print(f"step's solve, share of the check: numpy {s_np / (t_np * len(ok)):.0%}, compiled "
           f"{s_nb / (t_nb * len(ok)):.0%}")
-    print(f"verdicts identical: {same}; largest push distance difference {gap:.2e} mm")
+    print(f"verdicts identical: {same}; plans whose count of pushes as planned differs: "
+          f"{counts}; largest push distance difference {gap:.2e} mm")
 
 
 if __name__ == "__main__":
