@@ -14,102 +14,58 @@ displacement of :class:`~pushplan.sim._qs_step._Step` and the gaps and normals a
 of the step of :func:`~pushplan.sim._qs_contact._contacts`.
 
 The numpy step stays the reference (``SimSettings(compiled=False)``); the two agree to
-rounding (``tests/sim/test_qs_kernel.py``). The data are those gathered by
-:class:`~pushplan.sim._qs_step._Step`: the per-push scalars packed into one (m, 28) array
-(the columns ``_R_*``), the pressure points (m, K) and the edges (m, E) as they are.
+rounding (``tests/sim/test_qs_kernel.py``). The contact geometry and the packed data are
+in :mod:`pushplan.sim._qs_kernel_geometry`.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from typing import Any, TypeVar, cast
 
 import numpy as np
-from numba import njit
 
 from ..geometry import FloatArray
 from ._qs_contact import _OFF, _ON, _STICK
-from ._qs_model import _Batch, _fingers_world
+from ._qs_kernel_geometry import (
+    _EPS,
+    _G_A2,
+    _G_B,
+    _G_E,
+    _G_FXN,
+    _G_FXT,
+    _G_G0,
+    _G_G1,
+    _G_G2,
+    _G_GAP,
+    _G_NX,
+    _G_NY,
+    _G_RBX,
+    _G_RBY,
+    _G_T2,
+    _G_UN,
+    _N_GEO,
+    _R_CA,
+    _R_CB,
+    _R_DP,
+    _R_EPS2,
+    _R_H,
+    _R_MUC,
+    _R_MUS,
+    _R_SINV,
+    _R_SIZE,
+    _R_WIG,
+    _R_Z,
+    _c,
+    _compiled,
+    _edge_scale,
+    _geometry,
+    pack_rows,
+    start_contacts,
+    step_geometry,
+)
 from ._qs_step import LINE_SEARCH, MERIT_TOLERANCE, NEWTON_FINAL, _Step
 
-_F = TypeVar("_F", bound=Callable[..., Any])
-
-
-def _compiled(fn: _F) -> _F:
-    """``fn`` compiled in nopython mode, the machine code cached beside the module."""
-    return cast(_F, njit(cache=True)(fn))
-
-
-# The columns of the packed per-push scalars.
-_R_CA, _R_CB, _R_SIZE, _R_TH, _R_H, _R_MUS, _R_MUC, _R_WIG, _R_Z, _R_EPS2 = range(10)
-_R_UX, _R_UY, _R_RG, _R_DP, _R_C, _R_FW, _R_COM, _R_SINV = 10, 11, 12, 13, 16, 18, 22, 24
-_N_ROW = 28
-
-# The rows of the contact geometry of one push, (15, 2): per contact k (axis 1) the
-# normal, A₂ and T₂, (f − c) × n and (f − c) × t, the gap at the end of the step, the
-# contact point (body frame, from the CoM), b, û·n, the tool's slip term e, and g.
-_G_NX, _G_NY, _G_A2, _G_T2, _G_FXN, _G_FXT, _G_GAP, _G_RBX, _G_RBY = range(9)
-_G_B, _G_UN, _G_E, _G_G0, _G_G1, _G_G2 = range(9, 15)
-_N_GEO = 15
-
-#: The machine epsilon: ``rcond`` of the least-squares fallback is numpy's default, n ε.
-_EPS = 2.220446049250313e-16
-
-
-def pack_rows(st: _Step) -> FloatArray:
-    """The per-push scalars of the step ``st`` as one contiguous (m, 28) array."""
-    m = st.size.shape[0]
-    out = np.empty((m, _N_ROW))
-    for col, arr in ((_R_CA, st.ca), (_R_CB, st.cb), (_R_SIZE, st.size), (_R_TH, st.th),
-                     (_R_H, st.h), (_R_MUS, st.mu_s), (_R_MUC, st.mu_c), (_R_WIG, st.wiggle),
-                     (_R_Z, st.z), (_R_EPS2, st.eps2), (_R_UX, st.ux), (_R_UY, st.uy),
-                     (_R_RG, st.rgeom)):
-        out[:, col] = arr
-    out[:, _R_DP:_R_DP + 3] = st.dprev
-    out[:, _R_C:_R_C + 2] = st.c
-    out[:, _R_FW:_R_FW + 4] = st.fw.reshape(m, 4)
-    out[:, _R_COM:_R_COM + 2] = st.com_b
-    out[:, _R_SINV:_R_SINV + 4] = st.s_inv.reshape(m, 4)
-    return out
-
-
-def _c(a: np.ndarray) -> FloatArray:
-    return np.ascontiguousarray(a, dtype=float)
-
-
-def step_geometry(st: _Step) -> FloatArray:
-    """:meth:`~pushplan.sim._qs_step._Step.geometry` at zero displacement compiled (the
-    attributes of ``st`` set as by it); returns the packed scalars (:func:`pack_rows`) for
-    :func:`solve_modes`."""
-    rows = pack_rows(st)
-    geo = np.empty((rows.shape[0], _N_GEO, 2))
-    _geometry_rows(rows, _c(st.e_start), _c(st.e_vec), _c(st.e_len2), _c(st.e_normal),
-                   _c(st.e_normal0), _c(st.e_normal1), geo)
-    st.nx, st.ny = geo[:, _G_NX], geo[:, _G_NY]
-    st.a2, st.t2 = geo[:, _G_A2], geo[:, _G_T2]
-    st.fxn, st.fxt = geo[:, _G_FXN], geo[:, _G_FXT]
-    st.gap_end = geo[:, _G_GAP]
-    st.rbx, st.rby = geo[:, _G_RBX], geo[:, _G_RBY]
-    st.b, st.un, st.e = geo[:, _G_B], geo[:, _G_UN], geo[:, _G_E]
-    st.g0, st.g1, st.g2 = geo[:, _G_G0], geo[:, _G_G1], geo[:, _G_G2]
-    return rows
-
-
-def start_contacts(b: _Batch, idx: np.ndarray, c: FloatArray, th: FloatArray,
-                   travel: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """The gaps (m, 2) and world normals (m, 2, 2) of
-    :func:`~pushplan.sim._qs_contact._contacts` compiled."""
-    fw = _fingers_world(b, idx, travel)
-    ed = b.edges
-    m = idx.size
-    gap = np.empty((m, 2))
-    nrm = np.empty((m, 2, 2))
-    _contact_rows(_c(fw), _c(c), _c(th), _c(b.com_b[idx]), _c(b.radius_geom[idx]),
-                  _c(ed.start[idx]), _c(ed.vec[idx]), _c(ed.length2[idx]), _c(ed.normal[idx]),
-                  _c(ed.normal0[idx]), _c(ed.normal1[idx]), gap, nrm)
-    return gap, nrm
-
+__all__ = ["solve_modes", "start_guess", "start_contacts", "step_geometry", "pack_rows"]
 
 def solve_modes(st: _Step, rows: FloatArray, x: FloatArray, mode: np.ndarray,
                 sigma: FloatArray, newton_iterations: int, mode_iterations: int,
@@ -191,176 +147,12 @@ def _solve_linear(a: FloatArray, r: FloatArray, lu: FloatArray, out: FloatArray)
 
 
 @_compiled
-def _nearest(px: float, py: float, start: FloatArray, vec: FloatArray, len2: FloatArray,
-             normal: FloatArray, normal0: FloatArray, normal1: FloatArray, scale: float,
-             ) -> tuple[float, float, float, float, float, bool]:
-    """:func:`~pushplan.polygon.nearest_on_boundary` for one point: the signed distance,
-    the nearest point, the outward normal there and whether it is at a vertex."""
-    best = np.inf
-    k = 0
-    tk = 0.0
-    ddx = 0.0
-    ddy = 0.0
-    for j in range(len2.shape[0]):
-        ee = len2[j]
-        if not ee > 0.0:
-            continue
-        rx = px - start[j, 0]
-        ry = py - start[j, 1]
-        t = (rx * vec[j, 0] + ry * vec[j, 1]) / ee
-        if t != t:
-            t = 0.0
-        if t < 0.0:
-            t = 0.0
-        elif t > 1.0:
-            t = 1.0
-        dx = rx - t * vec[j, 0]
-        dy = ry - t * vec[j, 1]
-        d2 = dx * dx + dy * dy
-        if d2 < best or d2 != d2:
-            best, k, tk, ddx, ddy = d2, j, t, dx, dy
-            if d2 != d2:
-                break
-    dist = math.sqrt(best)
-    if tk <= 0.0:
-        sx, sy = normal0[k, 0], normal0[k, 1]
-    elif tk >= 1.0:
-        sx, sy = normal1[k, 0], normal1[k, 1]
-    else:
-        sx, sy = normal[k, 0], normal[k, 1]
-    sign = 1.0 if ddx * sx + ddy * sy >= 0.0 else -1.0
-    on_edge = dist <= 1e-12 * max(scale, 1.0)
-    if on_edge:
-        nbx, nby = normal[k, 0], normal[k, 1]
-    else:
-        nbx = sign * ddx / dist
-        nby = sign * ddy / dist
-    vert = (tk <= 0.0 or tk >= 1.0) and not on_edge
-    return sign * dist, px - ddx, py - ddy, nbx, nby, vert
-
-
-@_compiled
-def _geometry(q0: float, q1: float, q2: float, rd: FloatArray, es: FloatArray,
-              ev: FloatArray, el: FloatArray, en: FloatArray, en0: FloatArray,
-              en1: FloatArray, scale: float, geo: FloatArray) -> None:
-    """:meth:`~pushplan.sim._qs_step._Step.geometry` of one push into ``geo`` (15, 2)."""
-    size = rd[_R_SIZE]
-    th_end = rd[_R_TH] + q2 / size
-    cs = math.cos(th_end)
-    sn = math.sin(th_end)
-    com0 = rd[_R_COM]
-    com1 = rd[_R_COM + 1]
-    ux = rd[_R_UX]
-    uy = rd[_R_UY]
-    h = rd[_R_H]
-    for k in range(2):
-        dx = rd[_R_FW + 2 * k] - (rd[_R_C] + q0)
-        dy = rd[_R_FW + 2 * k + 1] - (rd[_R_C + 1] + q1)
-        pbx = cs * dx + sn * dy + com0
-        pby = -sn * dx + cs * dy + com1
-        sd, nearx, neary, nbx, nby, vert = _nearest(pbx, pby, es, ev, el, en, en0, en1,
-                                                     scale)
-        nx = cs * nbx - sn * nby
-        ny = sn * nbx + cs * nby
-        rbx = nearx - com0
-        rby = neary - com1
-        rx = cs * rbx - sn * rby
-        ry = sn * rbx + cs * rby
-        fxn = dx * ny - dy * nx
-        fxt = dx * nx + dy * ny
-        gap = sd - rd[_R_RG]
-        a2 = fxn / size
-        geo[_G_NX, k] = nx
-        geo[_G_NY, k] = ny
-        geo[_G_A2, k] = a2
-        geo[_G_T2, k] = (fxt - sd) / size
-        geo[_G_FXN, k] = fxn
-        geo[_G_FXT, k] = fxt
-        geo[_G_GAP, k] = gap
-        geo[_G_RBX, k] = rbx
-        geo[_G_RBY, k] = rby
-        geo[_G_B, k] = gap + nx * q0 + ny * q1 + a2 * q2
-        geo[_G_UN, k] = ux * nx + uy * ny
-        geo[_G_E, k] = h * (-ux * ny + uy * nx)
-        if vert:
-            lim = 1e-12 * size
-            inv_rho = 1.0 / (sd if not sd < lim else lim)
-            kxr_t = (ry * ny + rx * nx) / size
-            geo[_G_G2, k] = -kxr_t * inv_rho
-        else:
-            inv_rho = 0.0
-            geo[_G_G2, k] = 1.0 / size
-        geo[_G_G0, k] = ny * inv_rho
-        geo[_G_G1, k] = -nx * inv_rho
-
-
-@_compiled
-def _edge_scale(es: FloatArray) -> float:
-    """The largest |coordinate| of a polygon's vertices (``nearest_on_boundary``'s scale)."""
-    scale = 0.0
-    for j in range(es.shape[0]):
-        scale = max(scale, abs(es[j, 0]), abs(es[j, 1]))
-    return scale
-
-
-@_compiled
-def _geometry_rows(rows: FloatArray, es: FloatArray, ev: FloatArray, el: FloatArray,
-                   en: FloatArray, en0: FloatArray, en1: FloatArray, geo: FloatArray,
-                   ) -> None:
-    """:func:`_geometry` at zero displacement of every push into ``geo`` (m, 15, 2)."""
-    for r in range(rows.shape[0]):
-        _geometry(0.0, 0.0, 0.0, rows[r], es[r], ev[r], el[r], en[r], en0[r], en1[r],
-                  _edge_scale(es[r]), geo[r])
-
-
-@_compiled
-def _contact_rows(fw: FloatArray, c: FloatArray, th: FloatArray, com_b: FloatArray,
-                  radius: FloatArray, es: FloatArray, ev: FloatArray, el: FloatArray,
-                  en: FloatArray, en0: FloatArray, en1: FloatArray, gap: FloatArray,
-                  nrm: FloatArray) -> None:
-    """The gaps and world normals of the fingers ``fw`` (m, 2, 2) against the parts at
-    (c, θ)."""
-    for r in range(fw.shape[0]):
-        cs = math.cos(th[r])
-        sn = math.sin(th[r])
-        scale = _edge_scale(es[r])
-        for k in range(2):
-            dx = fw[r, k, 0] - c[r, 0]
-            dy = fw[r, k, 1] - c[r, 1]
-            pbx = cs * dx + sn * dy + com_b[r, 0]
-            pby = -sn * dx + cs * dy + com_b[r, 1]
-            sd, _, _, nbx, nby, _ = _nearest(pbx, pby, es[r], ev[r], el[r], en[r], en0[r],
-                                             en1[r], scale)
-            gap[r, k] = sd - radius[r]
-            nrm[r, k, 0] = cs * nbx - sn * nby
-            nrm[r, k, 1] = sn * nbx + cs * nby
-
-
-@_compiled
-def _residual(x: FloatArray, mode: np.ndarray, sigma: FloatArray, rd: FloatArray,
-              jx: FloatArray, jy: FloatArray, pw: FloatArray, prb: FloatArray,
-              geo: FloatArray, res: FloatArray, jac: FloatArray, sv_out: FloatArray,
-              ) -> float:
-    """:meth:`~pushplan.sim._qs_step._Step.residual` (with the Jacobian) and
-    :meth:`~pushplan.sim._qs_step._Step.merit` of one push at ``x`` with the geometry
-    ``geo`` there; the slip velocities (× h) into ``sv_out``. Returns the merit."""
-    ca = rd[_R_CA]
-    cb = rd[_R_CB]
-    size = rd[_R_SIZE]
-    h = rd[_R_H]
-    mus = rd[_R_MUS]
-    mu = rd[_R_MUC]
-    wig = rd[_R_WIG] > 0.0
-    q0, q1, q2 = x[0], x[1], x[2]
-    qe0 = ca * q0 - cb * rd[_R_DP]
-    qe1 = ca * q1 - cb * rd[_R_DP + 1]
-    qe2 = ca * q2 - cb * rd[_R_DP + 2]
-    zf = rd[_R_Z] if wig else 1.0
-    # Per contact: slip, slip velocity, the friction direction and the vertical share.
-    sl = np.empty(2)
-    rho_s = np.empty(2)
-    fric = np.empty(2)
-    chi_z = np.empty(2)
+def _slips(q0: float, q1: float, q2: float, qe0: float, qe1: float, qe2: float, zf: float,
+           wig: bool, sigma: FloatArray, geo: FloatArray, sl: FloatArray, sv_out: FloatArray,
+           rho_s: FloatArray, fric: FloatArray, chi_z: FloatArray) -> None:
+    """Per contact, the slip over the step (``sl``), the slip velocity × h (``sv_out``),
+    sqrt(sv² + z²) (``rho_s``), the friction direction (the slip sign, or the wiggle's
+    smooth law) and the vertical share of the wiggle's friction (``chi_z``)."""
     for k in range(2):
         nx, ny, t2, e = geo[_G_NX, k], geo[_G_NY, k], geo[_G_T2, k], geo[_G_E, k]
         sl[k] = -ny * q0 + nx * q1 + t2 * q2 - e
@@ -374,7 +166,20 @@ def _residual(x: FloatArray, mode: np.ndarray, sigma: FloatArray, rd: FloatArray
         else:
             fric[k] = sigma[k]
             chi_z[k] = 0.0
-    # The load shift of the fingers' vertical friction (wiggle only).
+
+
+@_compiled
+def _support(x: FloatArray, qe0: float, qe1: float, qe2: float, rd: FloatArray,
+             jx: FloatArray, jy: FloatArray, pw: FloatArray, prb: FloatArray, geo: FloatArray,
+             chi_z: FloatArray, res: FloatArray, jac: FloatArray) -> None:
+    """The support's friction wrench for the velocity × h ``qe`` into ``res[:3]`` and its
+    derivative into ``jac[:3, :3]`` (the rest of both zeroed): the first three rows of
+    :meth:`~pushplan.sim._qs_step._Step.residual`, with the load shift of the wiggling
+    fingers' vertical friction (:meth:`~pushplan.sim._qs_step._Step.weights`)."""
+    ca = rd[_R_CA]
+    mus = rd[_R_MUS]
+    mu = rd[_R_MUC]
+    wig = rd[_R_WIG] > 0.0
     shift_a = 0.0
     shift_bx = 0.0
     shift_by = 0.0
@@ -390,7 +195,6 @@ def _residual(x: FloatArray, mode: np.ndarray, sigma: FloatArray, rd: FloatArray
         res[i] = 0.0
         for j in range(7):
             jac[i, j] = 0.0
-    # The support.
     r0 = 0.0
     r1 = 0.0
     r2 = 0.0
@@ -443,6 +247,57 @@ def _residual(x: FloatArray, mode: np.ndarray, sigma: FloatArray, rd: FloatArray
     jac[1, 2] = j12
     jac[2, 1] = j12
     jac[2, 2] = j22
+    res[0] = r0
+    res[1] = r1
+    res[2] = r2
+
+
+@_compiled
+def _slip_row(jac: FloatArray, cp: int, k: int, geo: FloatArray, q0: float, q1: float,
+              q2: float, ca: float, scale: float, h: float, size: float) -> None:
+    """Row ``cp`` of the Jacobian, columns 0-2, for a sticking contact k (``q`` the
+    displacement, ``ca`` = ``scale`` = 1): ∂(slip)/∂q = T + (b·q + h û·n) g + (−n_x q₂/L,
+    −n_y q₂/L, 0); for a wiggling one the same of the slip velocity (``q`` the velocity × h,
+    ``ca`` its derivative, ``scale`` the smooth law's)."""
+    nx, ny = geo[_G_NX, k], geo[_G_NY, k]
+    a2, t2 = geo[_G_A2, k], geo[_G_T2, k]
+    beta = -nx * q0 - ny * q1 - a2 * q2 + h * geo[_G_UN, k]
+    q2l = q2 / size
+    jac[cp, 0] = scale * (-ca * ny + beta * geo[_G_G0, k] - nx * q2l)
+    jac[cp, 1] = scale * (ca * nx + beta * geo[_G_G1, k] - ny * q2l)
+    jac[cp, 2] = scale * (ca * t2 + beta * geo[_G_G2, k])
+
+
+@_compiled
+def _residual(x: FloatArray, mode: np.ndarray, sigma: FloatArray, rd: FloatArray,
+              jx: FloatArray, jy: FloatArray, pw: FloatArray, prb: FloatArray,
+              geo: FloatArray, res: FloatArray, jac: FloatArray, sv_out: FloatArray,
+              ) -> float:
+    """:meth:`~pushplan.sim._qs_step._Step.residual` (with the Jacobian) and
+    :meth:`~pushplan.sim._qs_step._Step.merit` of one push at ``x`` with the geometry
+    ``geo`` there; the slip velocities (× h) into ``sv_out``. Returns the merit."""
+    ca = rd[_R_CA]
+    cb = rd[_R_CB]
+    size = rd[_R_SIZE]
+    h = rd[_R_H]
+    mus = rd[_R_MUS]
+    mu = rd[_R_MUC]
+    wig = rd[_R_WIG] > 0.0
+    q0, q1, q2 = x[0], x[1], x[2]
+    qe0 = ca * q0 - cb * rd[_R_DP]
+    qe1 = ca * q1 - cb * rd[_R_DP + 1]
+    qe2 = ca * q2 - cb * rd[_R_DP + 2]
+    zf = rd[_R_Z] if wig else 1.0
+    # Per contact: slip, slip velocity, the friction direction and the vertical share.
+    sl = np.empty(2)
+    rho_s = np.empty(2)
+    fric = np.empty(2)
+    chi_z = np.empty(2)
+    _slips(q0, q1, q2, qe0, qe1, qe2, zf, wig, sigma, geo, sl, sv_out, rho_s, fric, chi_z)
+    _support(x, qe0, qe1, qe2, rd, jx, jy, pw, prb, geo, chi_z, res, jac)
+    r0 = res[0]
+    r1 = res[1]
+    r2 = res[2]
     # The contacts.
     merit = 0.0
     for k in range(2):
@@ -491,20 +346,11 @@ def _residual(x: FloatArray, mode: np.ndarray, sigma: FloatArray, rd: FloatArray
         jac[cl, 2] = nk * a2
         jac[cl, cl] = 1.0 - nk
         if st:
-            # ∂(slip)/∂q = T + (b·q + h û·n) g + (−n_x q₂/L, −n_y q₂/L, 0).
-            beta = -nx * q0 - ny * q1 - a2 * q2 + h * geo[_G_UN, k]
-            q2l = q2 / size
-            jac[cp, 0] = -ny + beta * g0 - nx * q2l
-            jac[cp, 1] = nx + beta * g1 - ny * q2l
-            jac[cp, 2] = t2 + beta * g2
+            _slip_row(jac, cp, k, geo, q0, q1, q2, 1.0, 1.0, h, size)
         elif on and wig:
             # The same for the slip velocity T·qe − e, through the wiggle's smooth law.
-            beta_v = -nx * qe0 - ny * qe1 - a2 * qe2 + h * geo[_G_UN, k]
-            qe2l = qe2 / size
-            tv = mu * lam * (zf * zf / rho_s[k] ** 3)
-            jac[cp, 0] = tv * (-ca * ny + beta_v * g0 - nx * qe2l)
-            jac[cp, 1] = tv * (ca * nx + beta_v * g1 - ny * qe2l)
-            jac[cp, 2] = tv * (ca * t2 + beta_v * g2)
+            _slip_row(jac, cp, k, geo, qe0, qe1, qe2, ca, mu * lam * (zf * zf / rho_s[k] ** 3),
+                      h, size)
         jac[cp, cl] = mu * fric[k] if on else 0.0
         jac[cp, cp] = 0.0 if st else 1.0
         # The merit: forces by μ_s, lengths by h.
