@@ -46,7 +46,8 @@ t.append(time.perf_counter())
 from pushplan.cli import build_parser
 import pushplan.cli.plan
 from pushplan.io import load_part_spec, load_tool
-from pushplan.planning import plan_push, plan_to_json
+from pushplan.planning import final_orientation, plan_push
+from pushplan.plan_result import plan_to_json
 from pushplan._serialize import _plain
 t.append(time.perf_counter())
 args = build_parser("plan").parse_args(ARGV)
@@ -56,7 +57,7 @@ t.append(time.perf_counter())
 plan = plan_push(spec.part, tool.tool, (100, 50, math.radians(10)), (2, 2, math.radians(5)),
                  mu_contact=tool.mu_contact or 0.0, target=0.0)
 t.append(time.perf_counter())
-pushplan.cli.plan._rest_interval(plan, spec.part)
+pushplan.cli.plan._rest_interval(plan, final_orientation(plan, spec.part))
 t.append(time.perf_counter())
 json.dumps(_plain(plan_to_json(plan)), indent=2)
 t.append(time.perf_counter())
