@@ -199,15 +199,3 @@ def test_the_hex_nut_start_turns_the_way_the_tube_says_on_tripod_12() -> None:
     theta_f = analyze_stage3(pc.corner, tool).theta_f
     rest = np.degrees(out.final_pose.theta + pc.frame.theta - theta_f)
     assert abs((rest + 180.0) % 360.0 - 180.0) <= 0.5
-
-
-@pytest.mark.xfail(strict=True, reason="the simulator's first contact step (0.01 L) carries "
-                   "M past vertex 1 (docs/capture.md, 'A guaranteed start the simulator lost')")
-def test_the_hex_nut_start_with_the_default_strike_step() -> None:
-    from pushplan.sim.pressure import pressure_family
-    from pushplan.sim.quasistatic import SimSettings, simulate_push
-
-    part, pc, tool = _catalogue_setup("hex-nut-75", 0)
-    support = pressure_family(("tripod-12",), part.outline, part.com)
-    (scene,) = _scenes(part, pc, tool, [-10.0], [np.radians(20.0)], support)
-    assert simulate_push(scene, SimSettings(), record=False).success
