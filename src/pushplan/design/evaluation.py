@@ -72,8 +72,9 @@ def check_corners(items: Sequence[tuple[Part, Tool, CornerScale]], *, mu_contact
                   full: bool = False) -> list[PushPlan | None]:
     """Each corner's plan at OPERATING_FRACTION of its tolerated box, checked in the own
     simulator (``full``: as ``pushplan plan`` checks, 96 pushes under the six supports of
-    the planner's family and the box's corners on the hull tripods; else the box's 8
-    corners under CHECK_MODELS), all pushes in one
+    the planner's family and the box's corners on the corner supports (with the disc
+    ladder for a Fig. 11 may-fail plan); else the box's 8 corners under CHECK_MODELS), all
+    pushes in one
     batch (:func:`pushplan.sim.verify.verify_plans`); None where the plan is not ``ok`` or
     fails."""
     from ..sim.pressure import PRESSURE_FAMILY

@@ -290,7 +290,7 @@ def hull_tripods(outline: ArrayLike, com: ArrayLike, *,
     three hull vertices, :func:`~pushplan.mechanics.single_contact.support_second_moment`),
     so they turn the part the slowest for the slide they allow, the end of the support's
     range opposite to ``com``. The plan check pushes them from the uncertainty box's
-    corners (``docs/planning.md``, "The extreme supports"). Hull vertices are vertices of
+    corners (``docs/planning.md``, "The hull tripods"). Hull vertices are vertices of
     the outline, so every foot lies on the part. Ordered by the vertices' indices in the
     counter-clockwise hull; empty when no triangle qualifies.
     """

@@ -126,13 +126,23 @@ def final_configuration(plan: PushPlan, part: Part, final_pose: np.ndarray,
            f"{src[m_edge]}-{src[(m_edge + 1) % nv]}"
 
 
+def _extra_supports(plan: PushPlan, extremes: bool) -> tuple[str, ...]:
+    """The names of the supports the check adds to its family for ``plan``: the corner
+    supports with ``extremes``, and the disc ladder too where Fig. 11 cannot decide."""
+    if not extremes:
+        return ()
+    return (CORNER_SUPPORTS,) + ((DISC_SUPPORTS,) if plan.guarantee is Guarantee.MAY_FAIL
+                                 else ())
+
+
 def _check_scenes(plan: PushPlan, part: Part, pressure_models: tuple[str, ...], samples: int,
                   seed: int, wiggle: Wiggle | None, speed: float | None = None,
                   extremes: bool = True) -> list[Any]:
     """The pushes of a plan's check: every pose of :func:`verification_poses` under every
     pressure model, and with ``extremes`` the box's 8 corners on every support of
-    :func:`~pushplan.sim.pressure.hull_tripods` and :data:`CORNER_MODELS`, along the plan's
-    tool path and push distance."""
+    :func:`~pushplan.sim.pressure.hull_tripods` and :data:`CORNER_MODELS` and, for a
+    may-fail plan, every pose on :data:`DISC_LADDER` (:func:`_extra_supports`), along the
+    plan's tool path and push distance."""
     distance = plan.push_distance
     if not (math.isfinite(distance) and distance > 0):
         raise InputError("push_distance", distance, "a plan with a finite push distance")
@@ -142,14 +152,15 @@ def _check_scenes(plan: PushPlan, part: Part, pressure_models: tuple[str, ...], 
     poses = verification_poses(plan, samples, seed)
     models = pressure_family(tuple(pressure_models), part.outline, part.com)
     pushes = [(model, q) for model in models for q in poses]
-    if extremes:
+    extra = _extra_supports(plan, extremes)
+    if CORNER_SUPPORTS in extra:
         # The corner supports, from the box's corners (the first 8 poses).
         corner = hull_tripods(part.outline, part.com) + \
             pressure_family(CORNER_MODELS, part.outline, part.com)
         pushes += [(model, q) for model in corner for q in poses[:8]]
-        if plan.guarantee is Guarantee.MAY_FAIL:
-            pushes += [(model, q) for model in pressure_family(DISC_LADDER, part.outline,
-                                                                part.com) for q in poses]
+    if DISC_SUPPORTS in extra:
+        pushes += [(model, q) for model in pressure_family(DISC_LADDER, part.outline,
+                                                            part.com) for q in poses]
     return [replace(base, pressure=model, part_pose=Pose(float(q[0]), float(q[1]),
                                                          float(q[2])))
             for model, q in pushes]
@@ -244,9 +255,7 @@ def verify_plans(plans: list[PushPlan], parts: list[Part], *,
                               extremes)
         out = simulate_parallel(group, settings or SimSettings(), workers=workers,
                                 stop_early=True)
-        names = tuple(pressure_models) + ((CORNER_SUPPORTS,) if extremes else ()) + \
-            ((DISC_SUPPORTS,) if extremes and plans[i].guarantee is Guarantee.MAY_FAIL
-             else ())
+        names = tuple(pressure_models) + _extra_supports(plans[i], extremes)
         result[i] = _judge(plans[i], parts[i], out, names, samples, seed, tolerance,
                            shorten, wiggle, probe.push_distance)
     return result
