@@ -106,43 +106,49 @@ def _placement(region: CaptureRegion, vertex_b: FloatArray, phi: float, pose: Po
 
 
 def _stage_entry(region: CaptureRegion, s3: Stage3Result, cx: FloatArray, th: FloatArray,
-                 gap_m: FloatArray, gap_n: FloatArray,
-                 ) -> tuple[np.ndarray, FloatArray, FloatArray, np.ndarray]:
-    """First finger, stage-2 rotation and the stage-3 entry bound for sample starts.
+                 gap_m: FloatArray, gap_n: FloatArray, floor: tuple[float, float] = (0.0, 0.0),
+                 ) -> tuple[np.ndarray, FloatArray, FloatArray]:
+    """First finger and the stage-3 entry bound for sample starts, on no premise about the
+    stage-2 slide (``docs/planning.md``, "The stage-3 entry bound").
 
-    During stage 2 a contact only slides away from the vertex (or sticks), so for M first
-    the part enters stage 3 at the latest where the two-contact position λ_M^(2)(ϑ) =
-    |D| sin(α + ϑ − β)/sin α falls to the first contact λ_0; for N first, λ_N^(2)(ϑ) =
-    |D| sin(ϑ − β)/sin α (``docs/planning.md``).
+    The part enters stage 3 where the first contact λ(ϑ) meets the two-contact position
+    λ^(2)(ϑ) (eq. 10): λ_M^(2)(ϑ) = |D| sin(α + ϑ − β)/sin α for M first, λ_N^(2)(ϑ) =
+    |D| sin(ϑ − β)/sin α for N first (D = M − N, β its angle). The paper's §II has the
+    contact slide only away from the vertex, so that λ >= λ_0 and the part enters before
+    λ^(2) falls to λ_0; that premise fails for supports that turn the part fast (the slide
+    runs towards C), and drawn parts enter stage 3 beyond that bound. Without it the first
+    finger still lies on its facet while the push can succeed (λ >= λ_min, the start of the
+    facet's flat part: 0 for a point finger, r cot(α/2) for a round one; ``floor`` holds it
+    for M and N), so the part enters no later than where λ^(2) falls to λ_min: for a point
+    finger the end of the stage-3 domain (eqs. 14–15) on the side the part turns to (ϑ
+    rises for M first, falls for N first). The bound is cut to the domain, in which two
+    fingers can touch the facets at all.
 
     Returns
     -------
     m_first : bool array
-    entry : the entry-orientation bound per sample
+    entry : the entry-orientation bound per sample, inside the domain
     lam0 : the first contact's distance from C'
-    beyond : bool array
-        Where the bound lies outside the stage-3 domain: the entry is then cut to the
-        domain's end, and the part may turn past it before the second finger strikes.
     """
     a = region.alpha
     n = np.asarray(region.finger_n)
     m = np.asarray(region.finger_m)
     d = m - n
-    dd = float(np.hypot(*d))
     beta = math.atan2(float(d[1]), float(d[0]))
     lo, hi = s3.domain
     m_first = gap_m <= gap_n
     lam_m0 = (m[0] - cx) / np.cos(th)
     lam_n0 = (n[0] - cx) / np.cos(th + a)
-    q_m = np.clip(lam_m0 * math.sin(a) / dd, -1.0, 1.0)
-    q_n = np.clip(lam_n0 * math.sin(a) / dd, -1.0, 1.0)
-    raw_m = np.maximum(th, np.pi - np.arcsin(q_m) - a + beta)
-    raw_n = np.minimum(th, beta + np.arcsin(q_n))
-    raw = np.where(m_first, raw_m, raw_n)
+    dd = float(np.hypot(*d))
+    q_m = min(1.0, max(-1.0, floor[0] * math.sin(a) / dd))
+    q_n = min(1.0, max(-1.0, floor[1] * math.sin(a) / dd))
+    # λ_M^(2) = λ_min at ϑ = π − arcsin(λ_min sin α/|D|) − α + β (0: π − α + β), and
+    # λ_N^(2) = λ_min at ϑ = β + arcsin(λ_min sin α/|D|).
+    raw = np.where(m_first, np.maximum(th, np.pi - math.asin(q_m) - a + beta),
+                   np.minimum(th, beta + math.asin(q_n)))
     entry = np.clip(raw, lo, hi)
     lam0 = np.where(m_first, lam_m0, lam_n0)
-    return m_first, entry, lam0, np.asarray((raw < lo) | (raw > hi))
-
+    return m_first, entry, lam0
 
 
 def _fit_tiers(pc: PartCorner, theta_f: float, tiers: dict[str, Any], names: tuple[str, ...],

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -91,7 +92,6 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
     pc, s3 = c.pc, c.s3
     psi = c.psi
     tool = base.with_rotation(rot.gamma)
-    n, m = tool.n, tool.m
     u = np.array([math.sin(psi), -math.cos(psi)])  # x_G in W
     v = np.array([math.cos(psi), math.sin(psi)])  # y_G in W
     warnings: list[str] = []
@@ -99,10 +99,14 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
     tool_start = Pose(float(g[0]), float(g[1]), psi - math.pi / 2)
     blocked, cx, th, gap_m, gap_n = _approach(part, c, tool, samples, world, g, u, v,
                                               warnings)
-    m_first, entry, lam0, beyond = _stage_entry(c.analytic, s3, cx, th, gap_m, gap_n)
-    interval = (float(min(np.min(entry), s3.theta_f)), float(max(np.max(entry), s3.theta_f)))
-    gres = guaranteed_class(pc.corner, n, m, interval)
-    proof_gaps = _proof_gaps(pc, tool, s3, beyond, interval)
+    m_first, entry, lam0 = _stage_entry(c.analytic, s3, cx, th, gap_m, gap_n,
+                                        (pc.reach_m[0], pc.reach_n[0]))
+    # Stage 3 passes from the entry (between the start's ϑ0 and the bound) to ϑ_f.
+    lo_d, hi_d = s3.domain
+    first = np.clip(th, lo_d, hi_d)
+    interval = (float(min(np.min(entry), np.min(first), s3.theta_f)),
+                float(max(np.max(entry), np.max(first), s3.theta_f)))
+    gres, proof_gaps = _stage3_guarantee(pc, tool, interval, c.tier)
     # Only the guaranteed tier proves a plan. The paper's method (eqs. 2–7 with Fig. 11 and
     # the checks above) is not a proof: a drawn plan that passes all of them still failed
     # in the simulator (docs/planning.md).
@@ -111,7 +115,7 @@ def _finish(part: Part, c: _Candidate, base: Tool, pose: Pose,
     def details() -> dict[str, Any]:
         distance, bound = _distance(c, tool, samples, g, u, th, gap_m, gap_n, m_first, entry,
                                     lam0, interval, mu, rho, tol, warnings)
-        warnings.extend(proof_gaps if c.tier in ("analytic", "guaranteed") else ())
+        warnings.extend(proof_gaps)
         return _fields(part, c, tool, tool_start, pose, unc, mu, omega, g, u, v, distance,
                        bound, gres, verdict, warnings)
 
@@ -187,27 +191,32 @@ def _approach(part: Part, c: _Candidate, tool: Tool, samples: FloatArray, world:
     return blocked, cx, th, gap_m, gap_n
 
 
-def _proof_gaps(pc: PartCorner, tool: Tool, s3: Stage3Result, beyond: np.ndarray,
-                interval: tuple[float, float]) -> list[str]:
-    """What the stage-3 proof rests on besides Fig. 11, where it does not hold: the entry
-    bound inside the domain (else the part may turn past it first) and both contacts on
-    their facets at every orientation between entry and rest (gaps (b) and (c) of
-    docs/planning.md)."""
-    proof_gaps: list[str] = []
-    if np.any(beyond):
-        lo_d, hi_d = s3.domain
-        proof_gaps.append(f"in {100 * float(np.mean(beyond)):.0f}% of the sampled start poses "
-                          "the stage-2 turn may pass the end of the stage-3 domain "
-                          f"({math.degrees(lo_d):.1f} to {math.degrees(hi_d):.1f} deg) before "
-                          "the second finger strikes")
+def _stage3_guarantee(pc: PartCorner, tool: Tool, interval: tuple[float, float], tier: str,
+                      ) -> tuple[GuaranteeResult, list[str]]:
+    """The plan's stage-3 guarantee over the orientations ``interval`` the part can pass
+    through in stage 3 (from :func:`~pushplan.placement._stage_entry`'s bound to rest):
+    Fig. 11's class (:func:`~pushplan.mechanics.guarantee.guaranteed_class`) with both
+    contacts on their facets at every one of them (eq. 10; gap (b) of docs/planning.md),
+    else ``may-fail`` with what leaves. A band in a capture set's guaranteed tier is proven
+    with its own, narrower entry interval (docs/capture.md, "Stage 3"), so it stays
+    ``guaranteed``. Returns the result and the warnings on the contacts."""
+    gres = guaranteed_class(pc.corner, tool.n, tool.m, interval)
+    gaps: list[str] = []
     passing = np.linspace(interval[0], interval[1], 181)
-    on = rest_contacts_clear(pc, tool, passing, 0.0)
+    # (At a bound's end the first finger lies exactly at its flat part's start: allow the
+    # rounding there, 1e-9 of the facet.)
+    on = rest_contacts_clear(pc, tool, passing, -1e-9)
     if not np.all(on):
-        off = passing[~on]
-        proof_gaps.append("a finger leaves its facet in stage 3 between ϑ = "
-                          f"{math.degrees(float(off.min())):.1f} and "
-                          f"{math.degrees(float(off.max())):.1f} deg")
-    return proof_gaps
+        idx = np.flatnonzero(~on)
+        runs = np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1)
+        where = ", ".join(f"{math.degrees(float(passing[r[0]])):.1f} to "
+                          f"{math.degrees(float(passing[r[-1]])):.1f} deg" for r in runs)
+        gaps.append(f"a finger leaves its facet in stage 3 at ϑ = {where}")
+    if tier == "guaranteed":
+        return replace(gres, status=Guarantee.GUARANTEED, leaves=()), []
+    if gaps:
+        gres = replace(gres, status=Guarantee.MAY_FAIL)
+    return gres, gaps
 
 
 def _distance(c: _Candidate, tool: Tool, samples: FloatArray, g: FloatArray, u: FloatArray,
@@ -271,7 +280,7 @@ def _fields(part: Part, c: _Candidate, tool: Tool, tool_start: Pose, pose: Pose,
     spread = recommended_spread(part, pc, tool, mu, lateral_uncertainty=unc[0] + unc[1])
     if c.tier not in ("guaranteed", "simulated"):
         warnings.extend(spread.warnings)  # (advice on eqs. 2–7's region)
-    if gres.status is Guarantee.MAY_FAIL:
+    if gres.status is Guarantee.MAY_FAIL and gres.leaves:
         leaves = ", ".join(f"{math.degrees(a0):.1f} to {math.degrees(b0):.1f} deg"
                            for a0, b0 in gres.leaves)
         warnings.append(f"not in the guaranteed class (Fig. 11): the CoM leaves the contact "
