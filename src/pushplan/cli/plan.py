@@ -58,7 +58,8 @@ def add_plan_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--resolution", metavar="MM,DEG", default="5,5",
                    help="grid spacing of the capture sets: mm, degrees (default 5,5)")
     p.add_argument("--no-cache", action="store_true",
-                   help="compute the capture sets even when stored ones exist")
+                   help="plan and compute the capture sets again even when stored ones "
+                        "exist (a repeated plan is read back, its check included)")
     p.add_argument("--no-verify", action="store_true",
                    help="skip the check of the plan in the simulator")
 
@@ -335,13 +336,17 @@ def plan_from_args(args: argparse.Namespace, *, check: Any = None) -> tuple[Any,
                 plan = verify_plan(plan, spec.part, speed=SIM_SPEED_MM_S)
         else:
             from ..sim.capture import CaptureCache
+            from ..sim.plan_cache import PlanCache
             from ..sim.verify import plan_checked
+
+            stored = not getattr(args, "no_cache", False)
 
             plan = plan_checked(spec.part, tool.tool, pose, unc, mu_contact=mu, target=target,
                                 corner=corner, clearance=START_CLEARANCE_MM,
                                 speed=SIM_SPEED_MM_S,
                                 resolution=(dx, math.radians(dth)),
-                                cache=CaptureCache(enabled=not getattr(args, "no_cache", False)),
+                                cache=CaptureCache(enabled=stored),
+                                plan_cache=PlanCache(enabled=stored),
                                 verify=not getattr(args, "no_verify", False),
                                 paper_first=not getattr(args, "capture_sets", False),
                                 progress=False if getattr(args, "json", False) else None)

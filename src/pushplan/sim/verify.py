@@ -36,6 +36,7 @@ from ..polygon import edge_distances
 from ..tool import Tool
 from .capture import ORIENTATION_TOLERANCE, CaptureCache, default_resolution
 from .montecarlo import simulate_parallel
+from .plan_cache import PlanCache
 from .plan_scene import scene_from_plan
 from .pressure import PRESSURE_FAMILY, hull_tripods, pressure_family
 from .quasistatic import STOP_REASONS, SimSettings
@@ -331,7 +332,8 @@ def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float]
                  cache: CaptureCache | None = None, capture: bool = True,
                  verify: bool = True, progress: bool | None = None,
                  paper_first: bool = True, wiggle: Wiggle | None = None,
-                 speed: float | None = None, **options: Any) -> PushPlan:
+                 speed: float | None = None, plan_cache: PlanCache | None = None,
+                 **options: Any) -> PushPlan:
     """Plan a push and check it in the simulator: in the paper's region (eqs. 2–7) when a
     plan there passes the check, else in the capture sets.
 
@@ -345,12 +347,30 @@ def plan_checked(part: Part, tool: Tool, pose: Pose | tuple[float, float, float]
     :func:`~pushplan.planning.default_clearance` of the part (for the plan and the capture
     sets alike); ``resolution`` is the capture sets' grid, default
     :func:`~pushplan.sim.capture.default_resolution` of the part (0.1 ρ × 5°); ``speed`` is
-    the checked pushes' (:func:`verify_plan`).
+    the checked pushes' (:func:`verify_plan`). With ``plan_cache`` a plan made before from
+    the same inputs by the same code is read back instead (:mod:`pushplan.sim.plan_cache`).
     """
     if clearance is None:
         clearance = default_clearance(part)
     if resolution is None:
         resolution = default_resolution(part)
+    if plan_cache is not None:
+        # (A pose or a wiggle is keyed by its repr, which holds every field exactly.)
+        inputs = dict(pose=pose, uncertainty=uncertainty, mu_contact=mu_contact,
+                      target=target, corner=corner, clearance=clearance,
+                      resolution=resolution, capture=capture, verify=verify,
+                      paper_first=paper_first, speed=speed, options=options, wiggle=wiggle)
+        where = plan_cache.path(part, tool, inputs)
+        cached = plan_cache.load(where)
+        if cached is not None:
+            return cached
+        plan = plan_checked(part, tool, pose, uncertainty, mu_contact=mu_contact,
+                            target=target, corner=corner, clearance=clearance,
+                            resolution=resolution, cache=cache, capture=capture,
+                            verify=verify, progress=progress, paper_first=paper_first,
+                            wiggle=wiggle, speed=speed, **options)
+        plan_cache.store(where, plan)
+        return plan
     if capture and verify and paper_first:
         # The paper's method first: where its region holds the band and the check in the
         # simulator passes, the plan needs no capture set (minutes of simulation).
