@@ -307,12 +307,10 @@ def _cache_dir() -> Path:
     return Path(base) / "pushplan"
 
 
-class CaptureCache:
-    """Capture sets on disk, one JSON file each, keyed by everything they depend on.
-
-    The folder is ``$PUSHPLAN_CACHE``, else ``$XDG_CACHE_HOME/pushplan``, else
-    ``~/.cache/pushplan``. A file that cannot be read is computed again.
-    """
+class DiskCache:
+    """A folder of cached JSON files: ``$PUSHPLAN_CACHE``, else ``$XDG_CACHE_HOME/pushplan``,
+    else ``~/.cache/pushplan``. ``enabled=False`` neither reads nor writes; ``hits`` and
+    ``misses`` count the reads."""
 
     def __init__(self, folder: str | os.PathLike[str] | None = None, *,
                  enabled: bool = True) -> None:
@@ -320,6 +318,25 @@ class CaptureCache:
         self.enabled = enabled
         self.hits = 0
         self.misses = 0
+
+    def _write(self, path: Path, text: str) -> None:
+        """Keep ``text`` at ``path`` when enabled (a cache that cannot be written only
+        costs time)."""
+        if not self.enabled:
+            return
+        from ..output import write_atomic
+
+        try:
+            self.folder.mkdir(parents=True, exist_ok=True)
+            write_atomic(path, text, force=True, field="cache")
+        except (OSError, InputError):
+            pass
+
+
+class CaptureCache(DiskCache):
+    """Capture sets on disk, one JSON file each, keyed by everything they depend on
+    (:class:`DiskCache`'s folder). A file that cannot be read is computed again.
+    """
 
     @staticmethod
     def key(part: Part, tool: Tool, options: dict[str, Any]) -> str:
@@ -361,12 +378,5 @@ class CaptureCache:
                 pass
         self.misses += 1
         cs = capture_set(part, tool, **options)
-        if self.enabled:
-            from ..output import write_atomic
-
-            try:
-                self.folder.mkdir(parents=True, exist_ok=True)
-                write_atomic(path, json.dumps(cs.to_dict()), force=True, field="cache")
-            except (OSError, InputError):
-                pass  # a cache that cannot be written only costs time
+        self._write(path, json.dumps(cs.to_dict()))
         return cs

@@ -14,7 +14,6 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
-import os
 from pathlib import Path
 from typing import Any
 
@@ -22,7 +21,7 @@ from ..errors import InputError
 from ..part import Part
 from ..plan_result import PushPlan
 from ..tool import Tool
-from .capture import _cache_dir
+from .capture import DiskCache
 
 __all__ = ["PlanCache", "source_digest"]
 
@@ -38,19 +37,11 @@ def source_digest() -> str:
     return h.hexdigest()[:32]
 
 
-class PlanCache:
-    """Checked plans on disk, one JSON file each, keyed by their inputs and the code.
-
-    ``enabled=False`` (``pushplan plan --no-cache``) neither reads nor writes. A file that
-    cannot be read is planned again; one that cannot be written only costs time.
+class PlanCache(DiskCache):
+    """Checked plans on disk, one JSON file each, keyed by their inputs and the code
+    (:class:`~pushplan.sim.capture.DiskCache`'s folder). ``enabled=False`` (``pushplan plan
+    --no-cache``) neither reads nor writes. A file that cannot be read is planned again.
     """
-
-    def __init__(self, folder: str | os.PathLike[str] | None = None, *,
-                 enabled: bool = True) -> None:
-        self.folder = Path(folder) if folder is not None else _cache_dir()
-        self.enabled = enabled
-        self.hits = 0
-        self.misses = 0
 
     def path(self, part: Part, tool: Tool, inputs: dict[str, Any]) -> Path:
         """The file of the plan of ``part``, ``tool`` (at γ = 0) and ``inputs``."""
@@ -77,12 +68,5 @@ class PlanCache:
 
     def store(self, path: Path, plan: PushPlan) -> None:
         """Keep ``plan`` at ``path`` (when enabled)."""
-        if not self.enabled:
-            return
-        from ..output import write_atomic
-
-        try:
-            self.folder.mkdir(parents=True, exist_ok=True)
-            write_atomic(path, json.dumps(plan.to_dict()), force=True, field="cache")
-        except (OSError, InputError):
-            pass
+        if self.enabled:
+            self._write(path, json.dumps(plan.to_dict()))
