@@ -69,8 +69,8 @@ from pushplan.sim.verify import CORNER_MODELS, STALLED, _allowed, verify_plans
 from pushplan.tool import Tool
 
 #: Cases per run, in test items of ITEM_CASES each (item k draws with seed k; the two
-#: workers of ``make test`` share the items).
-CASES = int(os.environ.get("PUSHPLAN_SOUNDNESS_CASES", "400"))
+#: workers of ``make test`` share the items): the soundness issue's 2,000 in every run.
+CASES = int(os.environ.get("PUSHPLAN_SOUNDNESS_CASES", "2000"))
 ITEM_CASES = 100
 ITEMS = max(1, CASES // ITEM_CASES)
 KINDS = ("convex", "friction", "round", "non-convex")
@@ -173,8 +173,8 @@ def test_ok_plans_work_under_a_wider_pressure_family(item: int) -> None:
     checked = verify_plans([p for _, p in planned], [c[0] for c, _ in planned], shorten=True)
     handed = [(c, p) for (c, _), p in zip(planned, checked, strict=True) if p.ok]
     # Soundness is not bought by refusing everything: the paper's method plans about a
-    # third of the cases `ok`, and the check keeps about two in three of those (65 % over
-    # 2,000 cases, 52-78 % per item; the figures are in docs/planning.md).
+    # third of the cases `ok`, and the check keeps about two in three of those (64 % over
+    # 2,000 cases, 52-76 % per item; the figures are in docs/planning.md).
     assert len(planned) >= 0.2 * len(cases), (len(planned), len(cases))
     assert len(handed) >= 0.5 * len(planned), (len(handed), len(planned))
     seeds = [item * count + k for k in range(len(handed))]
