@@ -89,15 +89,31 @@ class _State:
 
 
 def _run(scenes: Sequence[PushScene], cfg: SimSettings, record: bool, stop_early: bool,
-         ) -> BatchOutcome:
+         loop: bool | None = None) -> BatchOutcome:
     """The body of :func:`~pushplan.sim.quasistatic.simulate_batch`: step the active pushes
-    until each has travelled its push distance, stopped early or reached the step limit."""
+    until each has travelled its push distance, stopped early or reached the step limit.
+
+    With the compiled step and no wiggled push, the compiled loop runs each push from
+    start to end (:func:`~pushplan.sim._qs_loop.run_pushes`; ``docs/simulator.md``, "The
+    compiled step"); else this batch loop steps all active pushes together. ``loop``
+    forces the choice (False: this loop, with the compiled step if ``cfg.compiled``).
+    """
     if len(scenes) == 0:
         e = np.zeros((0,))
         return BatchOutcome(np.zeros((0, 3)), np.zeros((0, 2)), np.zeros(0, bool), e,
                             np.zeros(0, int), [], [], [] if record else None,
                             [] if record else None, np.zeros(0, dtype=np.int8))
     b = _Batch(scenes, cfg)
+    if loop is None:
+        loop = _loop_covers(b, cfg)
+    if loop:
+        from ._qs_loop import run_pushes  # numba, imported on the first compiled push
+
+        c, th, travel, count, rs, rt, rc, rm, steps, stopped = run_pushes(b, cfg, stop_early)
+        out = _finish(b, cfg, c, th, travel, count, rs, rt, rc if record else None,
+                      rm if record else None, steps)
+        out.stopped = stopped
+        return out
     s = _State(b, cfg, record)
     early = _EarlyStop(b, cfg) if stop_early else None
     active = np.flatnonzero(s.travel < b.dist - s.tiny)
@@ -116,6 +132,12 @@ def _run(scenes: Sequence[PushScene], cfg: SimSettings, record: bool, stop_early
                   s.steps)
     out.stopped = s.stopped
     return out
+
+
+def _loop_covers(b: _Batch, cfg: SimSettings) -> bool:
+    """Whether the compiled loop runs the batch ``b``: with the compiled step, and where
+    no push wiggles (a wiggled push is stepped by this batch loop)."""
+    return cfg.compiled and not bool(np.any(b.amp > 0))
 
 
 def _advance(b: _Batch, cfg: SimSettings, s: _State, idx: np.ndarray,
