@@ -7,7 +7,10 @@ solution relative to the step length, forces in units of m g; the largest differ
 was 2e-12). They differ only in the order of
 summation.
 
-Push by push (the same batches with ``SimSettings(compiled=False)`` and ``compiled=True``):
+Push by push (the same batches with ``SimSettings(compiled=False)`` and ``compiled=True``,
+the latter in the batch's own loop; only the plan check takes the compiled loop that
+``compiled=True`` runs for unwiggled pushes, compared push by push in
+``tests/sim/test_qs_loop.py``):
 the paper's nine Table I parts (``examples/parts``) pushed by their plans from corners of
 the uncertainty box under a uniform and a random pressure, with and without the early stop,
 Table I row 5 with μ_c = 0.3 and with a round finger, and the plan check of a part that
@@ -61,8 +64,12 @@ PAPER_PARTS = ("paper-alpha60-row1", "paper-alpha60-row2", "paper-alpha60-row3",
 
 def _both(scenes: list[PushScene], stop_early: bool = False,
           ) -> tuple[BatchOutcome, BatchOutcome]:
+    from pushplan.sim import _qs_batch
+
     ref = simulate_batch(scenes, replace(SETTINGS, compiled=False), stop_early=stop_early)
-    fast = simulate_batch(scenes, replace(SETTINGS, compiled=True), stop_early=stop_early)
+    # The compiled step in the batch's own loop (the compiled loop: test_qs_loop.py).
+    fast = _qs_batch._run(scenes, replace(SETTINGS, compiled=True), True, stop_early,
+                          loop=False)
     return ref, fast
 
 
