@@ -375,34 +375,46 @@ def _solve_rows(rows: FloatArray, jx: FloatArray, jy: FloatArray, pw: FloatArray
                 mode: np.ndarray, sigma: FloatArray, tiny: FloatArray, newton_iterations: int,
                 mode_iterations: int, merit: FloatArray, n_end: FloatArray) -> None:
     """The active-set rounds of Newton solves of every push (row) of a step, in place."""
-    geo = np.zeros((2, _N_GEO, 2))  # the current iterate's and a trial point's
-    res = np.zeros((2, 7))
-    jac = np.zeros((2, 7, 7))
-    sv = np.zeros((2, 2))
-    xt = np.zeros(7)
-    dx = np.zeros(7)
-    rhs = np.zeros(7)
-    lu = np.zeros((7, 7))
-    gap = np.zeros(2)
-    slip = np.zeros(2)
+    buf = _solve_buffers()
     for r in range(x.shape[0]):
-        rd = rows[r]
-        scale = _edge_scale(es[r])
-        h = rd[_R_H]
-        xr = x[r]
-        md = mode[r]
-        sg = sigma[r]
-        for _ in range(mode_iterations):
-            f, cur = _newton(xr, md, sg, rd, jx[r], jy[r], pw[r], prb[r], es[r], ev[r],
-                             el[r], en[r], en0[r], en1[r], scale, newton_iterations, geo,
-                             res, jac, sv, xt, dx, rhs, lu, gap, slip)
-            merit[r] = f
-            for k in range(2):
-                n_end[r, k, 0] = geo[cur, _G_NX, k]
-                n_end[r, k, 1] = geo[cur, _G_NY, k]
-            if not _mode_changes(xr, md, sg, gap, slip, rd[_R_MUC], rd[_R_WIG] > 0.0, h,
-                                 tiny[r]):
-                break
+        merit[r] = _solve_push(rows[r], jx[r], jy[r], pw[r], prb[r], es[r], ev[r], el[r],
+                               en[r], en0[r], en1[r], x[r], mode[r], sigma[r], tiny[r],
+                               newton_iterations, mode_iterations, n_end[r], buf)
+
+
+@_compiled
+def _solve_buffers() -> tuple[FloatArray, ...]:
+    """The work arrays of :func:`_solve_push`: the contact geometry, residual, Jacobian and
+    slip velocities of the current iterate and of a trial point, the trial point, the
+    Newton step, the right-hand side, the elimination's matrix, the gaps and the slips."""
+    return (np.zeros((2, _N_GEO, 2)), np.zeros((2, 7)), np.zeros((2, 7, 7)), np.zeros((2, 2)),
+            np.zeros(7), np.zeros(7), np.zeros(7), np.zeros((7, 7)), np.zeros(2), np.zeros(2))
+
+
+@_compiled
+def _solve_push(rd: FloatArray, jx: FloatArray, jy: FloatArray, pw: FloatArray,
+                prb: FloatArray, es: FloatArray, ev: FloatArray, el: FloatArray,
+                en: FloatArray, en0: FloatArray, en1: FloatArray, xr: FloatArray,
+                md: np.ndarray, sg: FloatArray, tiny: float, newton_iterations: int,
+                mode_iterations: int, n_end: FloatArray, buf: tuple[FloatArray, ...],
+                ) -> float:
+    """The active-set rounds of Newton solves of one push's step (packed scalars ``rd``),
+    ``xr``, ``md``, ``sg`` in place and the contact normals at the end of the step into
+    ``n_end`` (2, 2), with the work arrays ``buf`` (:func:`_solve_buffers`). Returns the
+    merit of the solution."""
+    geo, res, jac, sv, xt, dx, rhs, lu, gap, slip = buf
+    scale = _edge_scale(es)
+    h = rd[_R_H]
+    f = 0.0
+    for _ in range(mode_iterations):
+        f, cur = _newton(xr, md, sg, rd, jx, jy, pw, prb, es, ev, el, en, en0, en1, scale,
+                         newton_iterations, geo, res, jac, sv, xt, dx, rhs, lu, gap, slip)
+        for k in range(2):
+            n_end[k, 0] = geo[cur, _G_NX, k]
+            n_end[k, 1] = geo[cur, _G_NY, k]
+        if not _mode_changes(xr, md, sg, gap, slip, rd[_R_MUC], rd[_R_WIG] > 0.0, h, tiny):
+            break
+    return f
 
 
 @_compiled
@@ -507,35 +519,49 @@ def _start_rows(nx: FloatArray, ny: FloatArray, a2: FloatArray, b: FloatArray, h
                 ux: FloatArray, uy: FloatArray, x: FloatArray, mode: np.ndarray,
                 fresh: np.ndarray) -> None:
     """The warm start of :func:`~pushplan.sim._qs_step._start_guess` for every push."""
-    a = np.zeros((2, 3))
-    aat = np.zeros((2, 2))
-    rhs = np.zeros(2)
-    y = np.zeros(2)
-    lu = np.zeros((2, 2))
-    base = np.zeros(3)
+    buf = _start_buffers()
     for r in range(x.shape[0]):
-        on0 = mode[r, 0] != _OFF
-        on1 = mode[r, 1] != _OFF
-        if not (on0 or on1):
-            continue
-        still = max(abs(x[r, 0]), abs(x[r, 1]), abs(x[r, 2])) < 1e-3 * h[r]
-        if not (still or fresh[r]):
-            continue
-        base[0] = h[r] * ux[r]
-        base[1] = h[r] * uy[r]
-        base[2] = 0.0
-        for k in range(2):
-            on = 1.0 if mode[r, k] != _OFF else 0.0
-            a[k, 0] = nx[r, k] * on
-            a[k, 1] = ny[r, k] * on
-            a[k, 2] = a2[r, k] * on
-            rhs[k] = b[r, k] * on - (a[k, 0] * base[0] + a[k, 1] * base[1]
-                                     + a[k, 2] * base[2])
-        for k in range(2):
-            for m in range(2):
-                aat[k, m] = a[k, 0] * a[m, 0] + a[k, 1] * a[m, 1] + a[k, 2] * a[m, 2]
-            if mode[r, k] == _OFF:
-                aat[k, k] += 1.0
-        _solve_linear(aat, rhs, lu, y)
-        for i in range(3):
-            x[r, i] = base[i] + a[0, i] * y[0] + a[1, i] * y[1]
+        _start_push(nx[r], ny[r], a2[r], b[r], h[r], ux[r], uy[r], x[r], mode[r], fresh[r],
+                    buf)
+
+
+@_compiled
+def _start_buffers() -> tuple[FloatArray, ...]:
+    """The work arrays of :func:`_start_push`: the active rows, their Gram matrix, the
+    right-hand side, the solution, the elimination's matrix and the motion with the tool."""
+    return (np.zeros((2, 3)), np.zeros((2, 2)), np.zeros(2), np.zeros(2), np.zeros((2, 2)),
+            np.zeros(3))
+
+
+@_compiled
+def _start_push(nx: FloatArray, ny: FloatArray, a2: FloatArray, b: FloatArray, h: float,
+                ux: float, uy: float, x: FloatArray, mode: np.ndarray, fresh: bool,
+                buf: tuple[FloatArray, ...]) -> None:
+    """The warm start of :func:`~pushplan.sim._qs_step._start_guess` for one push (the
+    contact geometry ``nx`` … ``b`` (2,), ``x`` (7,) in place), with the work arrays
+    ``buf`` (:func:`_start_buffers`)."""
+    a, aat, rhs, y, lu, base = buf
+    on0 = mode[0] != _OFF
+    on1 = mode[1] != _OFF
+    if not (on0 or on1):
+        return
+    still = max(abs(x[0]), abs(x[1]), abs(x[2])) < 1e-3 * h
+    if not (still or fresh):
+        return
+    base[0] = h * ux
+    base[1] = h * uy
+    base[2] = 0.0
+    for k in range(2):
+        on = 1.0 if mode[k] != _OFF else 0.0
+        a[k, 0] = nx[k] * on
+        a[k, 1] = ny[k] * on
+        a[k, 2] = a2[k] * on
+        rhs[k] = b[k] * on - (a[k, 0] * base[0] + a[k, 1] * base[1] + a[k, 2] * base[2])
+    for k in range(2):
+        for m in range(2):
+            aat[k, m] = a[k, 0] * a[m, 0] + a[k, 1] * a[m, 1] + a[k, 2] * a[m, 2]
+        if mode[k] == _OFF:
+            aat[k, k] += 1.0
+    _solve_linear(aat, rhs, lu, y)
+    for i in range(3):
+        x[i] = base[i] + a[0, i] * y[0] + a[1, i] * y[1]

@@ -232,18 +232,26 @@ def _contact_rows(fw: FloatArray, c: FloatArray, th: FloatArray, com_b: FloatArr
     """The gaps and world normals of the fingers ``fw`` (m, 2, 2) against the parts at
     (c, θ)."""
     for r in range(fw.shape[0]):
-        cs = math.cos(th[r])
-        sn = math.sin(th[r])
-        scale = _edge_scale(es[r])
-        for k in range(2):
-            dx = fw[r, k, 0] - c[r, 0]
-            dy = fw[r, k, 1] - c[r, 1]
-            pbx = cs * dx + sn * dy + com_b[r, 0]
-            pby = -sn * dx + cs * dy + com_b[r, 1]
-            sd, _, _, nbx, nby, _ = _nearest(pbx, pby, es[r], ev[r], el[r], en[r], en0[r],
-                                             en1[r], scale)
-            gap[r, k] = sd - radius[r]
-            nrm[r, k, 0] = cs * nbx - sn * nby
-            nrm[r, k, 1] = sn * nbx + cs * nby
+        _contact_push(fw[r], c[r, 0], c[r, 1], th[r], com_b[r, 0], com_b[r, 1], radius[r],
+                      es[r], ev[r], el[r], en[r], en0[r], en1[r], gap[r], nrm[r])
 
 
+@_compiled
+def _contact_push(fw: FloatArray, cx: float, cy: float, th: float, com_x: float,
+                  com_y: float, radius: float, es: FloatArray, ev: FloatArray,
+                  el: FloatArray, en: FloatArray, en0: FloatArray, en1: FloatArray,
+                  gap: FloatArray, nrm: FloatArray) -> None:
+    """The gaps (2,) and world normals (2, 2) of the fingers ``fw`` (2, 2) against one part
+    at (c, θ) (its CoM ``com`` in the body frame, the rounded finger's ``radius``)."""
+    cs = math.cos(th)
+    sn = math.sin(th)
+    scale = _edge_scale(es)
+    for k in range(2):
+        dx = fw[k, 0] - cx
+        dy = fw[k, 1] - cy
+        pbx = cs * dx + sn * dy + com_x
+        pby = -sn * dx + cs * dy + com_y
+        sd, _, _, nbx, nby, _ = _nearest(pbx, pby, es, ev, el, en, en0, en1, scale)
+        gap[k] = sd - radius
+        nrm[k, 0] = cs * nbx - sn * nby
+        nrm[k, 1] = sn * nbx + cs * nby

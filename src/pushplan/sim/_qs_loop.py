@@ -27,7 +27,7 @@ from numba import njit, prange, set_parallel_chunksize
 from ..geometry import FloatArray
 from ._qs_batch import FAILED_MERIT
 from ._qs_contact import _OFF, _ON, _STICK
-from ._qs_kernel import _solve_rows, _start_rows
+from ._qs_kernel import _solve_buffers, _solve_push, _start_buffers, _start_push
 from ._qs_kernel_geometry import (
     _G_A2,
     _G_B,
@@ -55,8 +55,9 @@ from ._qs_kernel_geometry import (
     _R_Z,
     _c,
     _compiled,
-    _contact_rows,
-    _geometry_rows,
+    _contact_push,
+    _edge_scale,
+    _geometry,
 )
 from ._qs_loop_stop import (
     _N_S,
@@ -121,24 +122,20 @@ def pack_settings(cfg: SimSettings, stop_early: bool) -> FloatArray:
 
 
 @_compiled
-def _step_length(p: int, sc: FloatArray, es: FloatArray, ev: FloatArray, el: FloatArray,
+def _step_length(sc: FloatArray, es: FloatArray, ev: FloatArray, el: FloatArray,
                  en: FloatArray, en0: FloatArray, en1: FloatArray, kf: FloatArray,
-                 s: FloatArray, mode: np.ndarray, fw: FloatArray, c1: FloatArray,
-                 th1: FloatArray, gap: FloatArray, n_start: FloatArray) -> float:
-    """:func:`~pushplan.sim._qs_batch._step_length` of push ``p``: the contact normals at
-    the start of the step into ``n_start`` (1, 2, 2); returns the step's length."""
-    _fingers(sc[p], s[_S_TRAVEL], fw.reshape(4))
-    c1[0, 0] = s[_S_C]
-    c1[0, 1] = s[_S_C + 1]
-    th1[0] = s[_S_TH]
-    _contact_rows(fw, c1, th1, sc[p:p + 1, _P_COM:_P_COM + 2], sc[p:p + 1, _P_RG],
-                  es[p:p + 1], ev[p:p + 1], el[p:p + 1], en[p:p + 1], en0[p:p + 1],
-                  en1[p:p + 1], gap, n_start)
-    size = sc[p, _P_SIZE]
-    rest = sc[p, _P_DIST] - s[_S_TRAVEL]
+                 s: FloatArray, mode: np.ndarray, fw: FloatArray, gap: FloatArray,
+                 n_start: FloatArray) -> float:
+    """:func:`~pushplan.sim._qs_batch._step_length` of the push with the scalars ``sc``
+    and the edges ``es`` … ``en1``: the contact normals at the start of the step into
+    ``n_start`` (2, 2); returns the step's length."""
+    _fingers(sc, s[_S_TRAVEL], fw)
+    _contact_push(fw.reshape((2, 2)), s[_S_C], s[_S_C + 1], s[_S_TH], sc[_P_COM],
+                  sc[_P_COM + 1], sc[_P_RG], es, ev, el, en, en0, en1, gap, n_start)
+    rest = sc[_P_DIST] - s[_S_TRAVEL]
     if mode[0] == _OFF and mode[1] == _OFF and s[_S_RETRY] == 0.0:
-        reach = max(min(gap[0, 0], gap[0, 1]), 0.0)
-        hh = min(max(reach, kf[_K_APPROACH] * size), s[_S_HMAX])
+        reach = max(min(gap[0], gap[1]), 0.0)
+        hh = min(max(reach, kf[_K_APPROACH] * sc[_P_SIZE]), s[_S_HMAX])
     else:
         hh = s[_S_H]
     hh = min(hh, rest)
@@ -146,15 +143,14 @@ def _step_length(p: int, sc: FloatArray, es: FloatArray, ev: FloatArray, el: Flo
 
 
 @_compiled
-def _step_data(p: int, sc: FloatArray, pr: FloatArray, kf: FloatArray, s: FloatArray,
-               x: FloatArray, hh: float, rows: FloatArray, jx: FloatArray,
+def _step_data(sc: FloatArray, pr: FloatArray, kf: FloatArray, s: FloatArray,
+               x: FloatArray, hh: float, rd: FloatArray, jx: FloatArray,
                jy: FloatArray) -> None:
-    """The data of the step of length ``hh`` of push ``p`` as
-    :class:`~pushplan.sim._qs_step._Step` gathers it, packed as by
-    :func:`~pushplan.sim._qs_kernel_geometry.pack_rows` into ``rows`` (1, 28), with the
-    pressure points' lever arms ``jx``, ``jy`` (1, K)."""
-    rd = rows[0]
-    size = sc[p, _P_SIZE]
+    """The data of the step of length ``hh`` of the push with the scalars ``sc`` and the
+    pressure points ``pr`` as :class:`~pushplan.sim._qs_step._Step` gathers it, packed as
+    by :func:`~pushplan.sim._qs_kernel_geometry.pack_rows` into ``rd`` (28,), with the
+    pressure points' lever arms ``jx``, ``jy`` (K,)."""
+    size = sc[_P_SIZE]
     th = s[_S_TH]
     h_last = s[_S_HLAST]
     # The second-order (BDF2) step where the modes stay and the last step exists.
@@ -166,48 +162,50 @@ def _step_data(p: int, sc: FloatArray, pr: FloatArray, kf: FloatArray, s: FloatA
     rd[_R_SIZE] = size
     rd[_R_TH] = th
     rd[_R_H] = hh
-    rd[_R_MUS] = sc[p, _P_MUS]
-    rd[_R_MUC] = sc[p, _P_MUC]
+    rd[_R_MUS] = sc[_P_MUS]
+    rd[_R_MUC] = sc[_P_MUC]
     rd[_R_WIG] = 0.0
     rd[_R_Z] = 0.0
     eps = kf[_K_SMOOTH] * hh
     rd[_R_EPS2] = eps * eps
-    rd[_R_UX] = sc[p, _P_UX]
-    rd[_R_UY] = sc[p, _P_UY]
-    rd[_R_RG] = sc[p, _P_RG]
+    rd[_R_UX] = sc[_P_UX]
+    rd[_R_UY] = sc[_P_UY]
+    rd[_R_RG] = sc[_P_RG]
     for i in range(3):
         rd[_R_DP + i] = x[i] * h_last
     rd[_R_C] = s[_S_C]
     rd[_R_C + 1] = s[_S_C + 1]
-    _fingers(sc[p], s[_S_TRAVEL] + hh, rd[_R_FW:_R_FW + 4])
-    rd[_R_COM] = sc[p, _P_COM]
-    rd[_R_COM + 1] = sc[p, _P_COM + 1]
+    _fingers(sc, s[_S_TRAVEL] + hh, rd[_R_FW:_R_FW + 4])
+    rd[_R_COM] = sc[_P_COM]
+    rd[_R_COM + 1] = sc[_P_COM + 1]
     for i in range(4):
-        rd[_R_SINV + i] = sc[p, _P_SINV + i]
+        rd[_R_SINV + i] = sc[_P_SINV + i]
     cs = math.cos(th)
     sn = math.sin(th)
-    for i in range(pr.shape[1]):
-        px = cs * pr[p, i, 0] - sn * pr[p, i, 1]
-        py = sn * pr[p, i, 0] + cs * pr[p, i, 1]
-        jx[0, i] = -py / size
-        jy[0, i] = px / size
+    for i in range(pr.shape[0]):
+        px = cs * pr[i, 0] - sn * pr[i, 1]
+        py = sn * pr[i, 0] + cs * pr[i, 1]
+        jx[i] = -py / size
+        jy[i] = px / size
 
 
 @_compiled
-def _warm_start(p: int, sc: FloatArray, s: FloatArray, x: FloatArray, xp: FloatArray,
+def _warm_start(sc: FloatArray, s: FloatArray, x: FloatArray, xp: FloatArray,
                 mode: np.ndarray, sigma: FloatArray, hh: float, geo: FloatArray,
-                md: np.ndarray, sg: FloatArray, xx: FloatArray) -> None:
-    """The contact modes the step of push ``p`` starts with (a contact that it would close
-    joins in), its slip signs and its warm start (:func:`~pushplan.sim._qs_batch.
-    _begin_step`, :func:`~pushplan.sim._qs_step._start_guess`), from the geometry ``geo``
-    (1, 15, 2) at zero displacement, into ``md``, ``sg`` (1, 2) and ``xx`` (1, 7)."""
+                md: np.ndarray, sg: FloatArray, xx: FloatArray,
+                buf: tuple[FloatArray, ...]) -> None:
+    """The contact modes the step of the push with the scalars ``sc`` starts with (a
+    contact that it would close joins in), its slip signs and its warm start
+    (:func:`~pushplan.sim._qs_batch._begin_step`, :func:`~pushplan.sim._qs_step.
+    _start_guess`), from the geometry ``geo`` (15, 2) at zero displacement, into ``md``,
+    ``sg`` (2,) and ``xx`` (7,)."""
     same = True
     for k in range(2):
         m = mode[k]
-        if m == _OFF and geo[0, _G_B, k] < s[_S_TINY]:
-            m = _STICK if sc[p, _P_MUC] > 0 else _ON
-        md[0, k] = m
-        sg[0, k] = sigma[k]
+        if m == _OFF and geo[_G_B, k] < s[_S_TINY]:
+            m = _STICK if sc[_P_MUC] > 0 else _ON
+        md[k] = m
+        sg[k] = sigma[k]
         same = same and m == mode[k]
     sm = s[_S_SMOOTH] != 0.0 and same
     lever = 0.0
@@ -216,14 +214,11 @@ def _warm_start(p: int, sc: FloatArray, s: FloatArray, x: FloatArray, xp: FloatA
         if not math.isfinite(lever):
             lever = 0.0
     for i in range(7):
-        xx[0, i] = x[i] + lever * (x[i] - xp[i])
+        xx[i] = x[i] + lever * (x[i] - xp[i])
     for i in range(3):
-        xx[0, i] *= hh
-    h1 = np.full(1, hh)
-    fresh = np.full(1, not sm)
-    _start_rows(np.ascontiguousarray(geo[:, _G_NX]), np.ascontiguousarray(geo[:, _G_NY]),
-                np.ascontiguousarray(geo[:, _G_A2]), np.ascontiguousarray(geo[:, _G_B]),
-                h1, sc[p:p + 1, _P_UX], sc[p:p + 1, _P_UY], xx, md, fresh)
+        xx[i] *= hh
+    _start_push(geo[_G_NX], geo[_G_NY], geo[_G_A2], geo[_G_B], hh, sc[_P_UX], sc[_P_UY], xx,
+                md, not sm, buf)
 
 
 @_compiled
@@ -301,54 +296,51 @@ def _record(s: FloatArray, mode: np.ndarray, r: int, count: np.ndarray, rec_s: F
 
 
 @_compiled
-def _advance(p: int, sc: FloatArray, pr: FloatArray, pw: FloatArray,
-             es: FloatArray, ev: FloatArray, el: FloatArray, en: FloatArray, en0: FloatArray,
-             en1: FloatArray, kf: FloatArray, s: FloatArray, x: FloatArray, xp: FloatArray,
-             mode: np.ndarray, sigma: FloatArray, cp: FloatArray) -> bool:
-    """One step of push ``p`` (:func:`~pushplan.sim._qs_batch._advance`): its length, its
-    solution, accepting it or repeating it shorter, the next step's length, the stall
-    count and the early stop. Returns whether the step was accepted."""
-    k_pr = pr.shape[1]
-    fw = np.empty((1, 2, 2))
-    gap = np.empty((1, 2))
-    n_start = np.empty((1, 2, 2))
-    hh = _step_length(p, sc, es, ev, el, en, en0, en1, kf, s, mode, fw, np.empty((1, 2)),
-                      np.empty(1), gap, n_start)
-    rows = np.empty((1, _N_ROW))
-    jx = np.empty((1, k_pr))
-    jy = np.empty((1, k_pr))
-    _step_data(p, sc, pr, kf, s, x, hh, rows, jx, jy)
-    geo = np.empty((1, _N_GEO, 2))
-    q = p + 1
-    _geometry_rows(rows, es[p:q], ev[p:q], el[p:q], en[p:q], en0[p:q], en1[p:q], geo)
-    md = np.empty((1, 2), dtype=np.int8)
-    sg = np.empty((1, 2))
-    xx = np.empty((1, 7))
-    _warm_start(p, sc, s, x, xp, mode, sigma, hh, geo, md, sg, xx)
-    merit = np.zeros(1)
-    n_end = np.zeros((1, 2, 2))
-    tiny = np.full(1, s[_S_TINY])
-    _solve_rows(rows, jx, jy, pw[p:q], pr[p:q], es[p:q], ev[p:q], el[p:q], en[p:q],
-                en0[p:q], en1[p:q], xx, md, sg, tiny, int(kf[_K_NEWTON]), int(kf[_K_MODES]),
-                merit, n_end)
+def _work(k: int) -> tuple[FloatArray, ...]:
+    """The work arrays of :func:`_advance` for K pressure points: the fingers, the gaps
+    and normals at the start of the step, the packed step data, the lever arms, the
+    geometry at zero displacement, the slip signs, the warm start and solution, and the
+    normals at the end of the step."""
+    return (np.zeros(4), np.zeros(2), np.zeros((2, 2)), np.zeros(_N_ROW), np.zeros(k),
+            np.zeros(k), np.zeros((_N_GEO, 2)), np.zeros(2), np.zeros(7), np.zeros((2, 2)))
+
+
+@_compiled
+def _advance(sc: FloatArray, pr: FloatArray, pw: FloatArray, es: FloatArray, ev: FloatArray,
+             el: FloatArray, en: FloatArray, en0: FloatArray, en1: FloatArray, kf: FloatArray,
+             s: FloatArray, x: FloatArray, xp: FloatArray, mode: np.ndarray,
+             sigma: FloatArray, cp: FloatArray, md: np.ndarray, ws: tuple[FloatArray, ...],
+             solve_buf: tuple[FloatArray, ...], start_buf: tuple[FloatArray, ...]) -> bool:
+    """One step of the push with the scalars ``sc`` (:func:`~pushplan.sim._qs_batch.
+    _advance`): its length, its solution, accepting it or repeating it shorter, the next
+    step's length, the stall count and the early stop, with the work arrays ``md`` (its
+    modes), ``ws`` (:func:`_work`) and those of the solve and the warm start. Returns
+    whether the step was accepted."""
+    fw, gap, n_start, rd, jx, jy, geo, sg, xx, n_end = ws
+    hh = _step_length(sc, es, ev, el, en, en0, en1, kf, s, mode, fw, gap, n_start)
+    _step_data(sc, pr, kf, s, x, hh, rd, jx, jy)
+    _geometry(0.0, 0.0, 0.0, rd, es, ev, el, en, en0, en1, _edge_scale(es), geo)
+    _warm_start(sc, s, x, xp, mode, sigma, hh, geo, md, sg, xx, start_buf)
+    merit = _solve_push(rd, jx, jy, pw, pr, es, ev, el, en, en0, en1, xx, md, sg,
+                        s[_S_TINY], int(kf[_K_NEWTON]), int(kf[_K_MODES]), n_end, solve_buf)
     early = kf[_K_EARLY] != 0.0
     h_min = s[_S_HMIN]
-    if early and md[0, 0] == _OFF and md[0, 1] == _OFF and merit[0] > FAILED_MERIT and \
+    if early and md[0] == _OFF and md[1] == _OFF and merit > FAILED_MERIT and \
             hh <= h_min * 1.0001:
         # No finger in contact: the exact solution where Newton's method stalled on the
         # kink of D at zero velocity (:func:`~pushplan.sim._qs_batch._rest_without_contact`).
-        ratio = rows[0, _R_CB] / rows[0, _R_CA]
+        ratio = rd[_R_CB] / rd[_R_CA]
         for i in range(7):
-            xx[0, i] = ratio * rows[0, _R_DP + i] if i < 3 else 0.0
-        merit[0] = 0.0
-    size = sc[p, _P_SIZE]
-    turn = _turn(xx[0], size, n_start[0], n_end[0], mode, md[0])
+            xx[i] = ratio * rd[_R_DP + i] if i < 3 else 0.0
+        merit = 0.0
+    size = sc[_P_SIZE]
+    turn = _turn(xx, size, n_start, n_end, mode, md)
     # Steps that turn too far, or whose equilibrium was not found, are repeated shorter.
-    failed = merit[0] > FAILED_MERIT
+    failed = merit > FAILED_MERIT
     reject = (turn > 2 * kf[_K_ROT] or failed) and hh > h_min * 1.0001
     th_before = s[_S_TH]
     if not reject:
-        _accept(s, x, xp, mode, sigma, xx[0], md[0], sg[0], hh, size)
+        _accept(s, x, xp, mode, sigma, xx, md, sg, hh, size)
     _next_length(kf, s, x, xp, not reject, hh, turn, failed)
     s[_S_RETRY] = 1.0 if reject else 0.0
     if reject:
@@ -359,8 +351,7 @@ def _advance(p: int, sc: FloatArray, pr: FloatArray, pw: FloatArray,
     if s[_S_STALLED] >= kf[_K_MAX_STALLED] and s[_S_STOPPED] == 0.0:
         s[_S_STOPPED] = 4.0
     if early:
-        code = _settled_or_escaped(p, sc, es, ev, kf[_K_TOL], s, th_before, hh, mode,
-                                   n_end[0], cp)
+        code = _settled_or_escaped(sc, es, ev, kf[_K_TOL], s, th_before, hh, mode, n_end, cp)
         if code > 0:
             s[_S_STOPPED] = code
     return True
@@ -377,42 +368,48 @@ def _push(p: int, r: int, sc: FloatArray, pr: FloatArray, pw: FloatArray, es: Fl
     its final state into row ``r`` of ``state`` and its samples into row ``r`` of the
     records. Returns False where the records were too short for its samples."""
     s = state[r]
-    size = sc[p, _P_SIZE]
+    sp = sc[p]
+    size = sp[_P_SIZE]
     s[:] = 0.0
-    s[_S_C] = sc[p, _P_C0]
-    s[_S_C + 1] = sc[p, _P_C0 + 1]
-    s[_S_TH] = sc[p, _P_TH0]
+    s[_S_C] = sp[_P_C0]
+    s[_S_C + 1] = sp[_P_C0 + 1]
+    s[_S_TH] = sp[_P_TH0]
     s[_S_H] = kf[_K_APPROACH] * size
     s[_S_NEXT] = np.inf
     s[_S_TINY] = 1e-9 * size
     s[_S_HMIN] = kf[_K_MIN_STEP] * size
     s[_S_HMAX] = kf[_K_MAX_STEP] * size
-    # The last two steps' solutions per unit of travel, the modes, the slip signs and the
-    # orientation at the early stop's last five checkpoints.
+    # The last two steps' solutions per unit of travel, the modes, the slip signs, the
+    # orientation at the early stop's last five checkpoints, and the work arrays.
     x = np.zeros(7)
     xp = np.zeros(7)
     mode = np.zeros(2, dtype=np.int8)
     sigma = np.ones(2)
     cp = np.zeros(5)
+    md = np.zeros(2, dtype=np.int8)
+    ws = _work(pr.shape[1])
+    solve_buf = _solve_buffers()
+    start_buf = _start_buffers()
     count[r] = 0
     _record(s, mode, r, count, rec_s, rec_th, rec_c, rec_mode)
-    dist = sc[p, _P_DIST]
+    dist = sp[_P_DIST]
     attempts = 0
     while s[_S_TRAVEL] < dist - s[_S_TINY] and s[_S_STOPPED] == 0.0:
         attempts += 1
         if attempts > kf[_K_MAX_STEPS]:
             s[_S_STOPPED] = 3.0
             break
-        if _advance(p, sc, pr, pw, es, ev, el, en, en0, en1, kf, s, x, xp, mode, sigma,
-                    cp) and not _record(s, mode, r, count, rec_s, rec_th, rec_c, rec_mode):
+        if _advance(sp, pr[p], pw[p], es[p], ev[p], el[p], en[p], en0[p], en1[p], kf, s, x,
+                    xp, mode, sigma, cp, md, ws, solve_buf, start_buf) and \
+                not _record(s, mode, r, count, rec_s, rec_th, rec_c, rec_mode):
             return False
     code = s[_S_STOPPED]
     if kf[_K_EARLY] != 0.0 and (code == 1.0 or code == 2.0):
         # A settled part moves on with the tool, an escaped one stays.
         if code == 1.0:
             rest = dist - s[_S_TRAVEL]
-            s[_S_C] += rest * sc[p, _P_UX]
-            s[_S_C + 1] += rest * sc[p, _P_UY]
+            s[_S_C] += rest * sp[_P_UX]
+            s[_S_C + 1] += rest * sp[_P_UY]
         s[_S_TRAVEL] = dist
         return _record(s, mode, r, count, rec_s, rec_th, rec_c, rec_mode)
     return True

@@ -66,22 +66,23 @@ def _fingers(sc: FloatArray, travel: float, out: FloatArray) -> None:
 
 
 @_compiled
-def _settled_or_escaped(p: int, sc: FloatArray, es: FloatArray, ev: FloatArray, tol: float,
+def _settled_or_escaped(sc: FloatArray, es: FloatArray, ev: FloatArray, tol: float,
                         s: FloatArray, th0: float, h: float, mode: np.ndarray,
                         normal: FloatArray, cp: FloatArray) -> float:
-    """:meth:`~pushplan.sim._qs_stop._EarlyStop.update` of push ``p`` after an accepted
-    step of length ``h`` (orientation ``th0`` before it; its state ``s``, modes and contact
-    normals (2, 2) after it; the orientation at the last five checkpoints ``cp``, in
-    place): the stop code (0 to go on, 1 settled, 2 escaped)."""
+    """:meth:`~pushplan.sim._qs_stop._EarlyStop.update` of the push with the scalars
+    ``sc`` and the edges ``es``, ``ev`` after an accepted step of length ``h``
+    (orientation ``th0`` before it; its state ``s``, modes and contact normals (2, 2) after
+    it; the orientation at the last five checkpoints ``cp``, in place): the stop code (0
+    to go on, 1 settled, 2 escaped)."""
     cross = normal[0, 0] * normal[1, 1] - normal[0, 1] * normal[1, 0]
     both = mode[0] != _OFF and mode[1] != _OFF and abs(cross) >= NONPARALLEL
-    quarter = 0.25 * sc[p, _P_SIZE]
+    quarter = 0.25 * sc[_P_SIZE]
     travel = s[_S_TRAVEL]
     th = s[_S_TH]
     if not both:
         s[_S_COUNT] = 0.0
         s[_S_NEXT] = np.inf
-        if mode[0] == _OFF and mode[1] == _OFF and _escaped(p, sc, es, ev, s):
+        if mode[0] == _OFF and mode[1] == _OFF and _escaped(sc, es, ev, s):
             return 2.0
         return 0.0
     if s[_S_COUNT] == 0.0:
@@ -102,7 +103,7 @@ def _settled_or_escaped(p: int, sc: FloatArray, es: FloatArray, ev: FloatArray, 
     s[_S_NEXT] = mark + quarter
     a1 = cp[3] - cp[2]
     a2 = cp[4] - cp[3]
-    left = max(sc[p, _P_DIST] - travel, 0.0) / quarter
+    left = max(sc[_P_DIST] - travel, 0.0) / quarter
     geo = np.inf
     if a1 * a2 > 0 and abs(a2) < abs(a1):
         rho = a2 / a1
@@ -114,22 +115,23 @@ def _settled_or_escaped(p: int, sc: FloatArray, es: FloatArray, ev: FloatArray, 
 
 
 @_compiled
-def _escaped(p: int, sc: FloatArray, es: FloatArray, ev: FloatArray, s: FloatArray) -> bool:
-    """:meth:`~pushplan.sim._qs_stop._EarlyStop._escaped` of push ``p``: whether neither
-    finger's path along the push meets the part any more."""
+def _escaped(sc: FloatArray, es: FloatArray, ev: FloatArray, s: FloatArray) -> bool:
+    """:meth:`~pushplan.sim._qs_stop._EarlyStop._escaped` of the push with the scalars
+    ``sc`` and the edges ``es``, ``ev``: whether neither finger's path along the push meets
+    the part any more."""
     cs = math.cos(s[_S_TH])
     sn = math.sin(s[_S_TH])
-    ux = sc[p, _P_UX]
-    uy = sc[p, _P_UY]
+    ux = sc[_P_UX]
+    uy = sc[_P_UY]
     f = np.empty(4)
-    _fingers(sc[p], s[_S_TRAVEL], f)
-    rad = sc[p, _P_RG] + ESCAPE_MARGIN * sc[p, _P_SIZE]
+    _fingers(sc, s[_S_TRAVEL], f)
+    rad = sc[_P_RG] + ESCAPE_MARGIN * sc[_P_SIZE]
     for k in range(2):
-        for j in range(es.shape[1]):
-            sx = es[p, j, 0] - sc[p, _P_COM]
-            sy = es[p, j, 1] - sc[p, _P_COM + 1]
-            ex = cs * ev[p, j, 0] - sn * ev[p, j, 1]
-            ey = sn * ev[p, j, 0] + cs * ev[p, j, 1]
+        for j in range(es.shape[0]):
+            sx = es[j, 0] - sc[_P_COM]
+            sy = es[j, 1] - sc[_P_COM + 1]
+            ex = cs * ev[j, 0] - sn * ev[j, 1]
+            ey = sn * ev[j, 0] + cs * ev[j, 1]
             d0 = s[_S_C] + (cs * sx - sn * sy) - f[2 * k]
             d1 = s[_S_C + 1] + (sn * sx + cs * sy) - f[2 * k + 1]
             a0 = d0 * ux + d1 * uy  # along the push
