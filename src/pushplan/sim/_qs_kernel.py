@@ -272,10 +272,11 @@ def _slip_row(jac: FloatArray, cp: int, k: int, geo: FloatArray, q0: float, q1: 
 def _residual(x: FloatArray, mode: np.ndarray, sigma: FloatArray, rd: FloatArray,
               jx: FloatArray, jy: FloatArray, pw: FloatArray, prb: FloatArray,
               geo: FloatArray, res: FloatArray, jac: FloatArray, sv_out: FloatArray,
-              ) -> float:
+              tmp: FloatArray) -> float:
     """:meth:`~pushplan.sim._qs_step._Step.residual` (with the Jacobian) and
     :meth:`~pushplan.sim._qs_step._Step.merit` of one push at ``x`` with the geometry
-    ``geo`` there; the slip velocities (× h) into ``sv_out``. Returns the merit."""
+    ``geo`` there; the slip velocities (× h) into ``sv_out``, with the work array ``tmp``
+    (4, 2). Returns the merit."""
     ca = rd[_R_CA]
     cb = rd[_R_CB]
     size = rd[_R_SIZE]
@@ -289,10 +290,7 @@ def _residual(x: FloatArray, mode: np.ndarray, sigma: FloatArray, rd: FloatArray
     qe2 = ca * q2 - cb * rd[_R_DP + 2]
     zf = rd[_R_Z] if wig else 1.0
     # Per contact: slip, slip velocity, the friction direction and the vertical share.
-    sl = np.empty(2)
-    rho_s = np.empty(2)
-    fric = np.empty(2)
-    chi_z = np.empty(2)
+    sl, rho_s, fric, chi_z = tmp[0], tmp[1], tmp[2], tmp[3]
     _slips(q0, q1, q2, qe0, qe1, qe2, zf, wig, sigma, geo, sl, sv_out, rho_s, fric, chi_z)
     _support(x, qe0, qe1, qe2, rd, jx, jy, pw, prb, geo, chi_z, res, jac)
     r0 = res[0]
@@ -386,9 +384,11 @@ def _solve_rows(rows: FloatArray, jx: FloatArray, jy: FloatArray, pw: FloatArray
 def _solve_buffers() -> tuple[FloatArray, ...]:
     """The work arrays of :func:`_solve_push`: the contact geometry, residual, Jacobian and
     slip velocities of the current iterate and of a trial point, the trial point, the
-    Newton step, the right-hand side, the elimination's matrix, the gaps and the slips."""
+    Newton step, the right-hand side, the elimination's matrix, the gaps, the slips and
+    the residual's work array."""
     return (np.zeros((2, _N_GEO, 2)), np.zeros((2, 7)), np.zeros((2, 7, 7)), np.zeros((2, 2)),
-            np.zeros(7), np.zeros(7), np.zeros(7), np.zeros((7, 7)), np.zeros(2), np.zeros(2))
+            np.zeros(7), np.zeros(7), np.zeros(7), np.zeros((7, 7)), np.zeros(2), np.zeros(2),
+            np.zeros((4, 2)))
 
 
 @_compiled
@@ -402,13 +402,13 @@ def _solve_push(rd: FloatArray, jx: FloatArray, jy: FloatArray, pw: FloatArray,
     ``xr``, ``md``, ``sg`` in place and the contact normals at the end of the step into
     ``n_end`` (2, 2), with the work arrays ``buf`` (:func:`_solve_buffers`). Returns the
     merit of the solution."""
-    geo, res, jac, sv, xt, dx, rhs, lu, gap, slip = buf
+    geo, res, jac, sv, xt, dx, rhs, lu, gap, slip, tmp = buf
     scale = _edge_scale(es)
     h = rd[_R_H]
     f = 0.0
     for _ in range(mode_iterations):
         f, cur = _newton(xr, md, sg, rd, jx, jy, pw, prb, es, ev, el, en, en0, en1, scale,
-                         newton_iterations, geo, res, jac, sv, xt, dx, rhs, lu, gap, slip)
+                         newton_iterations, geo, res, jac, sv, xt, dx, rhs, lu, gap, slip, tmp)
         for k in range(2):
             n_end[k, 0] = geo[cur, _G_NX, k]
             n_end[k, 1] = geo[cur, _G_NY, k]
@@ -423,7 +423,7 @@ def _newton(x: FloatArray, mode: np.ndarray, sigma: FloatArray, rd: FloatArray,
             ev: FloatArray, el: FloatArray, en: FloatArray, en0: FloatArray, en1: FloatArray,
             scale: float, iterations: int, geo: FloatArray, res: FloatArray, jac: FloatArray,
             sv: FloatArray, xt: FloatArray, dx: FloatArray, rhs: FloatArray, lu: FloatArray,
-            gap: FloatArray, slip: FloatArray) -> tuple[float, int]:
+            gap: FloatArray, slip: FloatArray, tmp: FloatArray) -> tuple[float, int]:
     """:meth:`~pushplan.sim._qs_step._Step.newton` of one push (``x`` in place; the gaps
     and slip velocities there into ``gap`` and ``slip``). Returns the merit and which of
     the buffers ``geo``, ``res``, ``jac`` holds the solution's."""
@@ -431,7 +431,7 @@ def _newton(x: FloatArray, mode: np.ndarray, sigma: FloatArray, rd: FloatArray,
     ca = rd[_R_CA]
     cur = 0
     _geometry(x[0], x[1], x[2], rd, es, ev, el, en, en0, en1, scale, geo[0])
-    f = _residual(x, mode, sigma, rd, jx, jy, pw, prb, geo[0], res[0], jac[0], sv[0])
+    f = _residual(x, mode, sigma, rd, jx, jy, pw, prb, geo[0], res[0], jac[0], sv[0], tmp)
     for k in range(2):
         gap[k] = geo[0, _G_GAP, k]
         slip[k] = sv[0, k]
@@ -466,7 +466,7 @@ def _newton(x: FloatArray, mode: np.ndarray, sigma: FloatArray, rd: FloatArray,
                 xt[i] = x[i] + ts * dx[i]
             _geometry(xt[0], xt[1], xt[2], rd, es, ev, el, en, en0, en1, scale, geo[tr])
             ft = _residual(xt, mode, sigma, rd, jx, jy, pw, prb, geo[tr], res[tr], jac[tr],
-                           sv[tr])
+                           sv[tr], tmp)
             if ft <= (1.0 - 1e-4 * ts) * f:
                 t = ts
                 for i in range(7):
