@@ -4,6 +4,10 @@ length and its control, accepting or repeating a step, the records, and the earl
 
 Every step advances all unfinished pushes with numpy operations over the pushes (no Python
 loop per push inside a step); each push keeps its own step size, modes and warm start.
+:func:`_run` hands a batch to the compiled loop (:mod:`pushplan.sim._qs_loop`, which does
+the same per push in compiled code) where it covers it: the compiled step and no wiggled
+push. This loop stays for the numpy step and for batches with a wiggled push
+(``docs/simulator.md``, "The compiled step").
 """
 
 from __future__ import annotations

@@ -76,7 +76,9 @@ class SimSettings:
         Solve each step with the compiled kernel (:mod:`pushplan.sim._qs_kernel`, numba),
         else with the numpy step of :mod:`pushplan.sim._qs_step`, the reference. They agree
         to rounding; the kernel is faster, after a compilation on its first use (cached on
-        disk for later processes).
+        disk for later processes). With it, a batch without a wiggled push runs in the
+        compiled loop (:mod:`pushplan.sim._qs_loop`, each push from start to end), which
+        takes the same steps as the batch's own loop.
     """
 
     max_rotation_step: float = math.radians(2.0)

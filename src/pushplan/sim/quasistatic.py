@@ -28,8 +28,9 @@ numpy. The step size follows the part's turning and its rate of change (see the 
 The code lives in private modules, one per concept: the settings, the array outcome and the
 pushes as arrays (``_qs_model``), the contacts and their modes (``_qs_contact``), one step's
 equilibrium and its Newton solve (``_qs_step``), the early stop (``_qs_stop``), the batch's
-bookkeeping (``_qs_batch``) and its outcome (``_qs_outcome``); this module keeps every
-public name.
+bookkeeping (``_qs_batch``) and its outcome (``_qs_outcome``), and the compiled step
+(``_qs_kernel``, ``_qs_kernel_geometry``) and loop (``_qs_loop``, ``_qs_loop_stop``); this
+module keeps every public name.
 """
 
 from __future__ import annotations
@@ -73,6 +74,9 @@ def simulate_batch(scenes: Sequence[PushScene], settings: SimSettings | None = N
 
     Every step of the loop advances all unfinished pushes with numpy operations over the
     pushes (no Python loop per push inside a step). Each push keeps its own step size.
+    With the compiled step (``settings.compiled``, the default) and no wiggled push, the
+    compiled loop runs each push from start to end instead, in parallel over the pushes,
+    with the same steps (``docs/simulator.md``, "The compiled step").
 
     Parameters
     ----------
