@@ -101,8 +101,12 @@ def test_a_push_does_not_depend_on_its_batch() -> None:
             assert abs(other.settle_distance[k] - alone.settle_distance[0]) <= ALONE_TOL
 
 
-def test_a_push_does_not_depend_on_the_thread_count() -> None:
+def test_a_push_does_not_depend_on_the_thread_count(monkeypatch: pytest.MonkeyPatch) -> None:
+    # One thread, the threads of the machine, and one push after another (as in a worker
+    # process of a pool).
     import numba
+
+    from pushplan.sim import _qs_loop
 
     scenes = _plan_scenes()[::3]
     n = numba.get_num_threads()
@@ -112,8 +116,11 @@ def test_a_push_does_not_depend_on_the_thread_count() -> None:
     finally:
         numba.set_num_threads(n)
     many = _loop(scenes, True)
-    _agree(one, many, 0.0, 0.0)
-    _same_records(one, many, 0.0)
+    monkeypatch.setattr(_qs_loop.multiprocessing, "parent_process", lambda: object())
+    serial = _loop(scenes, True)
+    for other in (many, serial):
+        _agree(one, other, 0.0, 0.0)
+        _same_records(one, other, 0.0)
 
 
 def test_step_limit_stall_and_long_records_as_the_batch_loop() -> None:

@@ -1,6 +1,7 @@
 """The compiled loop of the quasi-static simulator (``docs/simulator.md``, "The compiled
 step"): each push of a batch from its start to its end in one compiled function (numba,
-nopython, cached on disk), the pushes in parallel (``numba.prange``).
+nopython, cached on disk), the pushes in parallel (``numba.prange``; one after another in a
+worker process of a pool).
 
 Per push it does what the batch's bookkeeping of :mod:`pushplan.sim._qs_batch` does for
 it between steps — the step's length and its control (:func:`~pushplan.sim._qs_batch.
@@ -20,6 +21,7 @@ own loop for a batch with a wiggled push. The early stop's tests are in
 from __future__ import annotations
 
 import math
+import multiprocessing
 
 import numpy as np
 from numba import njit, prange, set_parallel_chunksize
@@ -428,6 +430,18 @@ def _loop(idx: np.ndarray, sc: FloatArray, pr: FloatArray, pw: FloatArray, es: F
                             count, rec_s, rec_th, rec_c, rec_mode)
 
 
+@_compiled
+def _loop_serial(idx: np.ndarray, sc: FloatArray, pr: FloatArray, pw: FloatArray,
+                 es: FloatArray, ev: FloatArray, el: FloatArray, en: FloatArray,
+                 en0: FloatArray, en1: FloatArray, kf: FloatArray, state: FloatArray,
+                 count: np.ndarray, rec_s: FloatArray, rec_th: FloatArray, rec_c: FloatArray,
+                 rec_mode: np.ndarray, full: np.ndarray) -> None:
+    """:func:`_loop` one push after another (in a worker process of a pool)."""
+    for r in range(idx.shape[0]):
+        full[r] = not _push(idx[r], r, sc, pr, pw, es, ev, el, en, en0, en1, kf, state,
+                            count, rec_s, rec_th, rec_c, rec_mode)
+
+
 def _run_rows(b: _Batch, sc: FloatArray, kf: FloatArray, idx: np.ndarray, cap: int,
               ) -> tuple[FloatArray, np.ndarray, FloatArray, FloatArray, FloatArray,
                          np.ndarray, np.ndarray]:
@@ -442,12 +456,18 @@ def _run_rows(b: _Batch, sc: FloatArray, kf: FloatArray, idx: np.ndarray, cap: i
     rec_mode = np.zeros((n, cap, 2), dtype=np.int8)
     full = np.zeros(n, dtype=np.bool_)
     ed = b.edges
+    data = (idx, sc, _c(b.pr), _c(b.pw), _c(ed.start), _c(ed.vec), _c(ed.length2),
+            _c(ed.normal), _c(ed.normal0), _c(ed.normal1), kf, state, count, rec_s, rec_th,
+            rec_c, rec_mode, full)
+    if multiprocessing.parent_process() is not None:
+        # A worker of a process pool: the pool's processes share the cores already (and
+        # numba's threads, started there, would leave the lock of their start behind).
+        _loop_serial(*data)
+        return state, count, rec_s, rec_th, rec_c, rec_mode, full
     # One push at a time to each thread as it comes free: pushes differ in length.
     old = set_parallel_chunksize(1)
     try:
-        _loop(idx, sc, _c(b.pr), _c(b.pw), _c(ed.start), _c(ed.vec), _c(ed.length2),
-              _c(ed.normal), _c(ed.normal0), _c(ed.normal1), kf, state, count, rec_s, rec_th,
-              rec_c, rec_mode, full)
+        _loop(*data)
     finally:
         set_parallel_chunksize(old)
     return state, count, rec_s, rec_th, rec_c, rec_mode, full
