@@ -470,14 +470,15 @@ def test_animation_plays(page):
 @pytest.mark.browser
 @pytest.mark.mujoco
 def test_mujoco_check_reports_progress_and_result(page):
-    """The MuJoCo button on the start plan of Table I row 5 (a guaranteed plan, Fig. 11):
-    the progress bar counts the pushes and every push ends with the corner between the
-    fingers, as the analytic guarantee predicts."""
+    """The MuJoCo button on the start plan of Table I row 5 (Fig. 11's class does not hold
+    over every orientation it may enter stage 3 at without the paper's stage-2 premise, so
+    `may-fail`; its check in the own simulator passed): the progress bar counts the pushes
+    and every push ends with the corner between the fingers, as that check predicts."""
     from pushplan.explore import MUJOCO_TRIALS
 
     driver, url = page
     _wait(lambda: _cell(driver, "part") == "paper-alpha90-row5", what="row 5's plan")
-    assert _cell(driver, "guarantee (Fig. 11)") == "guaranteed"
+    assert _cell(driver, "guarantee (Fig. 11)") == "may-fail"
     driver.find_element("id", "mujoco").click()
     result = _wait(lambda: (t := driver.find_element("id", "check-result").text)
                    .startswith("MuJoCo:") and t, timeout=60, what="the MuJoCo result")
@@ -489,24 +490,30 @@ def test_mujoco_check_reports_progress_and_result(page):
 
 
 @pytest.mark.browser
-def test_own_simulator_check_passes_the_guaranteed_plan(page):
+def test_own_simulator_check_passes_the_row5_plan(page):
     """The own-simulator check (pushplan plan's): the box's 8 corners and VERIFY_SAMPLES
-    draws under every pressure of the family, and the corners on each hull tripod, all end
-    as planned for row 5's guaranteed plan (Fig. 11's class holds for every support
-    pressure)."""
+    draws under every pressure of the family, the corners on each hull tripod and corner
+    model, and, the plan being `may-fail` (Fig. 11 over every orientation it may enter
+    stage 3 at), every pose on the disc ladder: all end as planned for row 5's plan."""
     from pushplan.io import load_part
     from pushplan.sim.pressure import PRESSURE_FAMILY, hull_tripods
-    from pushplan.sim.verify import CORNER_MODELS, CORNER_SUPPORTS, VERIFY_SAMPLES
+    from pushplan.sim.verify import (
+        CORNER_MODELS,
+        CORNER_SUPPORTS,
+        DISC_LADDER,
+        DISC_SUPPORTS,
+        VERIFY_SAMPLES,
+    )
 
     driver, url = page
-    _wait(lambda: _cell(driver, "guarantee (Fig. 11)") == "guaranteed", what="row 5's plan")
+    _wait(lambda: _cell(driver, "guarantee (Fig. 11)") == "may-fail", what="row 5's plan")
     driver.find_element("id", "check-own").click()
     result = _wait(lambda: (t := driver.find_element("id", "check-result").text)
                    .startswith("own simulator") and t, timeout=60, what="the check's result")
     part = load_part(EXAMPLES / "parts" / "paper-alpha90-row5.yaml")
     corner = len(hull_tripods(part.outline, part.com)) + len(CORNER_MODELS)
-    n = (8 + VERIFY_SAMPLES) * len(PRESSURE_FAMILY) + 8 * corner
-    names = ", ".join((*PRESSURE_FAMILY, CORNER_SUPPORTS))
+    n = (8 + VERIFY_SAMPLES) * (len(PRESSURE_FAMILY) + len(DISC_LADDER)) + 8 * corner
+    names = ", ".join((*PRESSURE_FAMILY, CORNER_SUPPORTS, DISC_SUPPORTS))
     assert f": {n} of {n} pushes ended as planned under the support pressures {names};" \
         in result
     assert result.endswith(": passed")

@@ -136,8 +136,13 @@ def test_the_check_pushes_the_extreme_supports_from_the_corners() -> None:
     assert not checked.ok
     assert checked.verified is not None
     corner = len(tripods) + len(CORNER_MODELS)
-    assert checked.verified.pushes == 16 * len(PRESSURE_FAMILY) + 8 * corner
-    assert checked.verified.pressure_models == PRESSURE_FAMILY + (CORNER_SUPPORTS,)
+    # The plan is `may-fail` (Fig. 11 over every orientation it may enter stage 3 at), so
+    # the check also pushes every pose on the disc ladder.
+    assert plan.guarantee.value == "may-fail"
+    assert checked.verified.pushes == 16 * (len(PRESSURE_FAMILY) + len(DISC_LADDER)) + \
+        8 * corner
+    assert checked.verified.pressure_models == PRESSURE_FAMILY + (CORNER_SUPPORTS,
+                                                                  DISC_SUPPORTS)
     assert f"{CORNER_SUPPORTS} from the corners" in checked.warnings[-1]
 
 

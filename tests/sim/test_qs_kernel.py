@@ -95,8 +95,12 @@ def _plan_scenes() -> list[PushScene]:
         part = load_part(EXAMPLES / "parts" / f"{name}.yaml")
         plan = plan_push(part, tool, (0, 0, 0), unc)
         assert plan.ok, name
+        # As far as the capture sets push, 4 (ρ + spread), not the plan's bound (which
+        # grows with the stage-3 interval the plan's guarantee is checked over).
+        spread = float(np.hypot(*(np.asarray(plan.finger_m) - np.asarray(plan.finger_n))))
         base = replace(scene_from_plan(plan, part),
-                       corner_index=part.corner(plan.corner_index, plan.finger_radius).index)
+                       corner_index=part.corner(plan.corner_index, plan.finger_radius).index,
+                       push_distance=4.0 * (part.radius() + spread))
         for pr in pressure_family(("uniform", "random-3"), part.outline, part.com):
             for q in verification_poses(plan, 0)[::2]:
                 scenes.append(replace(base, pressure=pr, part_pose=Pose(*map(float, q))))
