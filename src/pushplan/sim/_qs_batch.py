@@ -18,14 +18,11 @@ import numpy as np
 
 from ..geometry import FloatArray
 from ._qs_contact import _OFF, _contacts, _joining
-from ._qs_model import BatchOutcome, SimSettings, _Batch
+from ._qs_model import FAILED_MERIT, BatchOutcome, SimSettings, _Batch
 from ._qs_outcome import _finish
 from ._qs_step import _solve_modes, _start_guess, _Step, _wiggle_z
 from ._qs_stop import _EarlyStop
 from .scene import PushScene
-
-#: A step whose merit stays above this after Newton's method is repeated shorter.
-FAILED_MERIT = 1e-8
 
 
 class _Records:

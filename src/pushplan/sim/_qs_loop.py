@@ -27,7 +27,6 @@ import numpy as np
 from numba import njit, prange, set_parallel_chunksize
 
 from ..geometry import FloatArray
-from ._qs_batch import FAILED_MERIT
 from ._qs_contact import _OFF, _ON, _STICK
 from ._qs_kernel import _solve_buffers, _solve_push, _start_buffers, _start_push
 from ._qs_kernel_geometry import (
@@ -93,7 +92,7 @@ from ._qs_loop_stop import (
     _settled_or_escaped,
     pack_pushes,
 )
-from ._qs_model import SimSettings, _Batch
+from ._qs_model import FAILED_MERIT, SimSettings, _Batch
 
 #: What :func:`run_pushes` returns: the final CoM, orientation and travel, the number of
 #: samples, the records of travel, orientation, CoM and modes, the steps and stop codes.

@@ -31,6 +31,9 @@ __all__ = ["SimSettings", "BatchOutcome", "STOP_REASONS"]
 STOP_REASONS = ("distance", "settled", "escaped", "step_limit", "stalled")
 #: Radius (× L) to which the simulator rounds the part's convex vertices.
 VERTEX_ROUNDING = 2e-4
+#: A step whose merit stays above this after Newton's method is repeated shorter (the
+#: batch loop, :mod:`pushplan.sim._qs_batch`, and the compiled loop alike).
+FAILED_MERIT = 1e-8
 
 
 @dataclass(frozen=True)

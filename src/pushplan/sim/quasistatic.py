@@ -40,9 +40,9 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..geometry import FloatArray, Pose
-from ._qs_batch import FAILED_MERIT as FAILED_MERIT
 from ._qs_batch import _run
 from ._qs_contact import CONTACT_MODES, _contacts
+from ._qs_model import FAILED_MERIT as FAILED_MERIT
 from ._qs_model import STOP_REASONS, BatchOutcome, SimSettings, _Batch
 from ._qs_model import VERTEX_ROUNDING as VERTEX_ROUNDING
 from ._qs_outcome import _window_integral as _window_integral
