@@ -106,7 +106,7 @@ def _placement(region: CaptureRegion, vertex_b: FloatArray, phi: float, pose: Po
 
 
 def _stage_entry(region: CaptureRegion, s3: Stage3Result, cx: FloatArray, th: FloatArray,
-                 gap_m: FloatArray, gap_n: FloatArray, floor: tuple[float, float] = (0.0, 0.0),
+                 gap_m: FloatArray, gap_n: FloatArray, floor: tuple[float, float],
                  ) -> tuple[np.ndarray, FloatArray, FloatArray]:
     """First finger and the stage-3 entry bound for sample starts, on no premise about the
     stage-2 slide (``docs/planning.md``, "The stage-3 entry bound").

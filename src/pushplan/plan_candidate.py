@@ -201,6 +201,8 @@ def _stage3_guarantee(pc: PartCorner, tool: Tool, interval: tuple[float, float],
     with its own, narrower entry interval (docs/capture.md, "Stage 3"), so it stays
     ``guaranteed``. Returns the result and the warnings on the contacts."""
     gres = guaranteed_class(pc.corner, tool.n, tool.m, interval)
+    if tier == "guaranteed":
+        return replace(gres, status=Guarantee.GUARANTEED, leaves=()), []
     gaps: list[str] = []
     passing = np.linspace(interval[0], interval[1], 181)
     # (At a bound's end the first finger lies exactly at its flat part's start: allow the
@@ -212,8 +214,6 @@ def _stage3_guarantee(pc: PartCorner, tool: Tool, interval: tuple[float, float],
         where = ", ".join(f"{math.degrees(float(passing[r[0]])):.1f} to "
                           f"{math.degrees(float(passing[r[-1]])):.1f} deg" for r in runs)
         gaps.append(f"a finger leaves its facet in stage 3 at ϑ = {where}")
-    if tier == "guaranteed":
-        return replace(gres, status=Guarantee.GUARANTEED, leaves=()), []
     if gaps:
         gres = replace(gres, status=Guarantee.MAY_FAIL)
     return gres, gaps

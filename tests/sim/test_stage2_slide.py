@@ -33,7 +33,7 @@ from pushplan.mechanics.stage2 import capture_region
 from pushplan.sim.plan_scene import scene_from_plan
 from pushplan.sim.pressure import VALIDATION_FAMILY, pressure_family
 from pushplan.sim.quasistatic import simulate_push, simulate_pushes
-from pushplan.sim.verify import final_configuration
+from pushplan.sim.verify import final_configuration, verification_poses
 from pushplan.tool import Tool
 
 
@@ -119,10 +119,6 @@ def test_a_start_of_the_paper_region_that_fails_in_stage_2_is_not_proven() -> No
     assert not out.success
 
 
-TETRAHEDRA = np.array([(-1, -1, -1), (-1, 1, 1), (1, -1, 1), (1, 1, -1),
-                       (1, 1, 1), (1, -1, -1), (-1, 1, -1), (-1, -1, 1)], dtype=float)
-
-
 @pytest.mark.parametrize("case", [ITEM6, ITEM7, ITEM10], ids=["item6", "item7", "item10"])
 def test_every_simulated_stage3_entry_lies_in_the_planned_interval(case) -> None:
     # The entry bound without the paper's premise (docs/planning.md, "The stage-3 entry
@@ -133,8 +129,7 @@ def test_every_simulated_stage3_entry_lies_in_the_planned_interval(case) -> None
     lo, hi = plan.guarantee_interval
     pc = part.corner(plan.corner_index, plan.finger_radius)
     base = replace(scene_from_plan(plan, part), corner_index=pc.index)
-    p = plan.pose
-    starts = np.array([p.x, p.y, p.theta]) + TETRAHEDRA * np.array(plan.uncertainty)
+    starts = verification_poses(plan, 0)  # the box's 8 corners
     scenes = [replace(base, pressure=m, part_pose=Pose(*map(float, q)))
               for m in pressure_family(VALIDATION_FAMILY, part.outline, part.com)
               for q in starts]
