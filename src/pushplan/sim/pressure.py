@@ -166,9 +166,31 @@ def fit_weights(points: ArrayLike, com: ArrayLike, base: ArrayLike | None = None
         w = w0 * z
         return float(nu @ e - 0.5 * np.sum(w0 * z * z)), e - w @ phi, w
 
+    def exact(act: np.ndarray) -> FloatArray | None:
+        # The exact linear solve on the points ``act`` that keep a weight; the solution
+        # when it satisfies the KKT conditions (no weight negative, no other point that
+        # would take one), else None.
+        m = (w0[act, None] * phi[act]).T @ phi[act]
+        try:
+            nu2 = np.linalg.solve(m, e - w0[act] @ phi[act])
+        except np.linalg.LinAlgError:
+            return None
+        lin = 1.0 + phi @ nu2
+        # (A weight of rounding's size, 1e-12 of its base, is a point that lifts off.)
+        w2 = np.where(act & (lin > 1e-12), w0 * lin, 0.0)
+        if np.any(lin[act] < 0) or np.any(lin[~act] > 1e-12) or \
+                not np.max(np.abs(e - w2 @ phi)) < 1e-9:
+            return None
+        return np.asarray(w2)
+
     nu = np.zeros(3)
     g, grad, w = dual(nu)
     for _ in range(200):
+        # Newton's iterates find the active set long before the gradient vanishes to
+        # rounding; the exact solve on it is the answer (the dual's optimum is unique).
+        done = exact(w > 0)
+        if done is not None:
+            return np.asarray(done / done.sum())
         if np.max(np.abs(grad)) < 1e-15:
             break
         act = w > 0
@@ -407,25 +429,47 @@ def rim_pressure(outline: ArrayLike, com: ArrayLike, *,
     return _pressure(pts, fit_weights(pts, c), "rim")
 
 
+def _least_weights(tri: FloatArray, com: FloatArray) -> FloatArray:
+    """The least barycentric coordinate of the CoM in each triangle of ``tri`` (n, 3, 2),
+    from cross products (NaN or ±inf for a degenerate triangle): a screen for
+    :func:`_barycentric`, equal to it to rounding."""
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        det = cross2(b - a, c - a)
+        s = cross2(com - a, c - a) / det
+        t = cross2(b - a, com - a) / det
+        return np.asarray(np.minimum(np.minimum(s, t), 1.0 - s - t))
+
+
+#: The draws of three feet that :func:`tripod_pressure` screens at once.
+TRIPOD_CHUNK = 64
+
+
 def tripod_pressure(outline: ArrayLike, com: ArrayLike, *,
                     rng: np.random.Generator) -> SupportPressure:
     """Three random feet on the outline, weighted by the CoM's barycentric coordinates.
 
     Feet are drawn uniformly by arc length until the CoM lies inside their triangle with
-    every weight at least 0.05 (at most 10,000 draws, then the best draw is taken).
+    every weight at least 0.05 (at most 10,000 draws, then the best draw is taken). The
+    draws are screened :data:`TRIPOD_CHUNK` at a time; the first that passes is the one
+    drawing them one by one would take.
     """
     poly = _outline(outline)
     c = _check_com(com)
+    drawn = []
+    for start in range(0, 10_000, TRIPOD_CHUNK):
+        n = min(TRIPOD_CHUNK, 10_000 - start)
+        tris = _boundary_points(poly, rng.uniform(0.0, 1.0, 3 * n)).reshape(n, 3, 2)
+        for i in np.flatnonzero(_least_weights(tris, c) >= 0.05 - 1e-9):
+            w = _barycentric(tris[i], c)
+            if w is not None and w.min() >= 0.05:
+                return _pressure(tris[i], w, "tripod")
+        drawn.append(tris)
     best: tuple[float, FloatArray, FloatArray] | None = None
-    for _ in range(10_000):
-        tri = _boundary_points(poly, rng.uniform(0.0, 1.0, 3))
+    for tri in np.concatenate(drawn):
         w = _barycentric(tri, c)
-        if w is None:
-            continue
-        if best is None or w.min() > best[0]:
+        if w is not None and (best is None or w.min() > best[0]):
             best = (float(w.min()), tri, w)
-        if w.min() >= 0.05:
-            break
     if best is None or best[0] <= 0:
         raise InputError("pressure.com", tuple(c.tolist()),
                          "a centre of mass inside a triangle of points on the outline")
