@@ -90,21 +90,22 @@ class _State:
 
 
 def _run(scenes: Sequence[PushScene], cfg: SimSettings, record: bool, stop_early: bool,
-         loop: bool | None = None) -> BatchOutcome:
+         loop: bool | None = None, batch: _Batch | None = None) -> BatchOutcome:
     """The body of :func:`~pushplan.sim.quasistatic.simulate_batch`: step the active pushes
     until each has travelled its push distance, stopped early or reached the step limit.
 
     With the compiled step and no wiggled push, the compiled loop runs each push from
     start to end (:func:`~pushplan.sim._qs_loop.run_pushes`; ``docs/simulator.md``, "The
     compiled step"); else this batch loop steps all active pushes together. ``loop``
-    forces the choice (False: this loop, with the compiled step if ``cfg.compiled``).
+    forces the choice (False: this loop, with the compiled step if ``cfg.compiled``);
+    ``batch`` is the scenes' data where the caller has gathered them already.
     """
     if len(scenes) == 0:
         e = np.zeros((0,))
         return BatchOutcome(np.zeros((0, 3)), np.zeros((0, 2)), np.zeros(0, bool), e,
                             np.zeros(0, int), [], [], [] if record else None,
                             [] if record else None, np.zeros(0, dtype=np.int8))
-    b = _Batch(scenes, cfg)
+    b = _Batch(scenes, cfg) if batch is None else batch
     if loop is None:
         loop = _loop_covers(b, cfg)
     if loop:

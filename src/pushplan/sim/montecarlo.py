@@ -34,7 +34,7 @@ from ..geometry import FloatArray, Pose, check_finite, wrap_angle
 from ..progress import Progress
 from ._pool import process_pool
 from .pressure import PRESSURE_KINDS, make_pressure
-from .quasistatic import SimSettings, initial_gaps, simulate_batch
+from .quasistatic import SimSettings, simulate_starts
 from .scene import PushScene, Wiggle
 
 __all__ = [
@@ -252,8 +252,7 @@ def part_entropy(poses: ArrayLike, resolution: ArrayLike) -> float:
 
 def _run_chunk(args: tuple[list[PushScene], SimSettings, bool]) -> dict[str, FloatArray]:
     scenes, settings, stop_early = args
-    gaps = initial_gaps(scenes, settings)
-    valid = np.all(gaps >= 0.0, axis=1)
+    valid, res = simulate_starts(scenes, settings, stop_early=stop_early)
     out = {
         "pose": np.full((len(scenes), 3), np.nan),
         "com": np.full((len(scenes), 2), np.nan),
@@ -262,9 +261,7 @@ def _run_chunk(args: tuple[list[PushScene], SimSettings, bool]) -> dict[str, Flo
         "valid": valid,
         "stopped": np.zeros(len(scenes), dtype=np.int8),
     }
-    run = [sc for sc, ok in zip(scenes, valid, strict=True) if ok]
-    if run:
-        res = simulate_batch(run, settings, record=False, stop_early=stop_early)
+    if valid.any():
         out["pose"][valid] = res.final_pose
         out["com"][valid] = res.final_com
         out["success"][valid] = res.success

@@ -63,6 +63,7 @@ __all__ = [
     "simulate_pushes",
     "simulate_batch",
     "initial_gaps",
+    "simulate_starts",
     "CONTACT_MODES",
     "STOP_REASONS",
 ]
@@ -174,9 +175,26 @@ def initial_gaps(scenes: Sequence[PushScene], settings: SimSettings | None = Non
     and the push is not simulated meaningfully.
     """
     cfg = settings or SimSettings()
+    return _start_gaps(_Batch(scenes, cfg))
+
+
+def _start_gaps(b: _Batch) -> FloatArray:
+    """:func:`initial_gaps` of the batch ``b``."""
+    return _contacts(b, np.arange(b.m), b.c0, b.theta0, np.zeros(b.m)).gap
+
+
+def simulate_starts(scenes: Sequence[PushScene], settings: SimSettings | None = None, *,
+                    stop_early: bool = False) -> tuple[np.ndarray, BatchOutcome]:
+    """The pushes whose fingers start outside the part (:func:`initial_gaps` >= 0),
+    simulated as by :func:`simulate_batch` without records: which pushes those are (M,)
+    and their outcome. The scenes' data are gathered once for both."""
+    cfg = settings or SimSettings()
     b = _Batch(scenes, cfg)
-    idx = np.arange(b.m)
-    return _contacts(b, idx, b.c0, b.theta0, np.zeros(b.m)).gap
+    valid = np.all(_start_gaps(b) >= 0.0, axis=1)
+    if valid.all():
+        return valid, _run(scenes, cfg, False, stop_early, batch=b)
+    run = [sc for sc, ok in zip(scenes, valid, strict=True) if ok]
+    return valid, _run(run, cfg, False, stop_early)
 
 
 def simulate_push(scene: PushScene, settings: SimSettings | None = None, *,

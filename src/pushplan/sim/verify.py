@@ -103,28 +103,40 @@ def final_configuration(plan: PushPlan, part: Part, final_pose: np.ndarray,
                         travelled: float) -> str:
     """Where a push ended, in words: which corner lies between the fingers, or which facet
     lies flat against both, read from the fingers' nearest edges at the end."""
-    fingers = plan.fingers_world(travelled)
-    body = Pose(float(final_pose[0]), float(final_pose[1]), float(final_pose[2]))
-    local = body.inverse_apply(fingers)
+    return final_configurations(plan, part, np.asarray(final_pose)[None, :], travelled)[0]
+
+
+def final_configurations(plan: PushPlan, part: Part, final_poses: np.ndarray,
+                         travelled: float) -> list[str]:
+    """:func:`final_configuration` of pushes that all travelled ``travelled``, from their
+    final poses (n, 3)."""
+    q = np.asarray(final_poses, dtype=float).reshape(-1, 3)
+    fingers = plan.fingers_world(travelled)  # (2, 2)
+    # The fingers in each part's frame, (n, 2, 2).
+    d = fingers[None, :, :] - q[:, None, :2]
+    cs, sn = np.cos(q[:, 2])[:, None], np.sin(q[:, 2])[:, None]
+    local = np.stack([cs * d[..., 0] + sn * d[..., 1], -sn * d[..., 0] + cs * d[..., 1]],
+                     axis=-1)
     outline = part.vertices
-    size = part.radius()
-    near = []
-    for f in local:
-        d = edge_distances(f, outline)
-        k = int(np.argmin(d))
-        near.append(k if d[k] <= plan.finger_radius + 1e-3 * size else -1)
-    n_edge, m_edge = near
+    dist = edge_distances(local, outline)  # (n, 2, edges)
+    k = np.argmin(dist, axis=-1)
+    near = np.where(np.take_along_axis(dist, k[..., None], axis=-1)[..., 0]
+                    <= plan.finger_radius + 1e-3 * part.radius(), k, -1)
     nv = len(outline)
     src = part.source_index
-    if n_edge < 0 or m_edge < 0:
-        return "a finger off the part"
-    if n_edge == m_edge:
-        return (f"the facet from vertex {src[n_edge]} to {src[(n_edge + 1) % nv]} flat against "
-                "both fingers")
-    if m_edge == (n_edge + 1) % nv:
-        return f"corner {src[m_edge]} between the fingers"
-    return f"the fingers on edges {src[n_edge]}-{src[(n_edge + 1) % nv]} and " \
-           f"{src[m_edge]}-{src[(m_edge + 1) % nv]}"
+    out = []
+    for n_edge, m_edge in near.tolist():
+        if n_edge < 0 or m_edge < 0:
+            out.append("a finger off the part")
+        elif n_edge == m_edge:
+            out.append(f"the facet from vertex {src[n_edge]} to {src[(n_edge + 1) % nv]} "
+                       "flat against both fingers")
+        elif m_edge == (n_edge + 1) % nv:
+            out.append(f"corner {src[m_edge]} between the fingers")
+        else:
+            out.append(f"the fingers on edges {src[n_edge]}-{src[(n_edge + 1) % nv]} and "
+                       f"{src[m_edge]}-{src[(m_edge + 1) % nv]}")
+    return out
 
 
 def _extra_supports(plan: PushPlan, extremes: bool) -> tuple[str, ...]:
@@ -217,8 +229,8 @@ def _judge(plan: PushPlan, part: Part, out: dict[str, Any], pressure_models: tup
         why += f", {unsettled} not settled within the push distance)" if unsettled else ")"
     else:
         ends: dict[str, int] = {}
-        for i in np.flatnonzero(~landed & ~stuck & np.asarray(out["valid"], dtype=bool)):
-            where = final_configuration(plan, part, out["pose"][i], distance)
+        lost = np.flatnonzero(~landed & ~stuck & np.asarray(out["valid"], dtype=bool))
+        for where in final_configurations(plan, part, out["pose"][lost], distance):
             ends[where] = ends.get(where, 0) + 1
         rests = "; ".join(f"{k} ({v})" for k, v in sorted(ends.items(), key=lambda kv: -kv[1]))
         why += f" (competing rests: {rests})" if rests else ""
