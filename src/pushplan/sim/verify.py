@@ -154,8 +154,8 @@ def _check_scenes(plan: PushPlan, part: Part, pressure_models: tuple[str, ...], 
     """The pushes of a plan's check: every pose of :func:`verification_poses` under every
     pressure model, and with ``extremes`` the box's 8 corners on every support of
     :func:`~pushplan.sim.pressure.hull_tripods` and :data:`CORNER_MODELS` and, for a
-    may-fail plan, every pose on :data:`DISC_LADDER` (:func:`_extra_supports`), along the
-    plan's tool path and push distance."""
+    may-fail plan, every pose on :data:`DISC_LADDER` (:func:`_extra_supports`; a disc of
+    both is pushed once from each pose), along the plan's tool path and push distance."""
     distance = plan.push_distance
     if not (math.isfinite(distance) and distance > 0):
         raise InputError("push_distance", distance, "a plan with a finite push distance")
@@ -167,9 +167,12 @@ def _check_scenes(plan: PushPlan, part: Part, pressure_models: tuple[str, ...], 
     pushes = [(model, q) for model in models for q in poses]
     extra = _extra_supports(plan, extremes)
     if CORNER_SUPPORTS in extra:
-        # The corner supports, from the box's corners (the first 8 poses).
+        # The corner supports, from the box's corners (the first 8 poses); a disc of the
+        # ladder is pushed from every pose below, so not here.
+        own = tuple(m for m in CORNER_MODELS
+                    if DISC_SUPPORTS not in extra or m not in DISC_LADDER)
         corner = hull_tripods(part.outline, part.com) + \
-            pressure_family(CORNER_MODELS, part.outline, part.com)
+            pressure_family(own, part.outline, part.com)
         pushes += [(model, q) for model in corner for q in poses[:8]]
     if DISC_SUPPORTS in extra:
         pushes += [(model, q) for model in pressure_family(DISC_LADDER, part.outline,
