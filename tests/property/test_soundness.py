@@ -52,6 +52,7 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import replace
+from typing import Any
 
 import numpy as np
 import pytest
@@ -108,6 +109,16 @@ def draw_case(rng: np.random.Generator, kind: str,
     except InputError:
         return None
     return part, tool, pose, unc, target, mu
+
+
+def draw_cases(rng: np.random.Generator, count: int) -> list[Any]:
+    """``count`` valid cases of :func:`draw_case`, the kinds in turn (the benchmarks')."""
+    cases: list[Any] = []
+    while len(cases) < count:
+        case = draw_case(rng, KINDS[len(cases) % len(KINDS)])
+        if case is not None:
+            cases.append(case)
+    return cases
 
 
 def _plan(case) -> PushPlan | None:

@@ -27,8 +27,11 @@ _F = TypeVar("_F", bound=Callable[..., Any])
 
 
 def _compiled(fn: _F) -> _F:
-    """``fn`` compiled in nopython mode, the machine code cached beside the module."""
-    return cast(_F, njit(cache=True)(fn))
+    """``fn`` compiled in nopython mode, the machine code cached beside the module, with
+    numpy's error model: a float division is the IEEE one (no test for a zero divisor, which
+    Python's model makes before every division to raise ``ZeroDivisionError``); the results
+    are bitwise the same, 3–5 % faster (``docs/simulator.md``, "The compiled step")."""
+    return cast(_F, njit(cache=True, error_model="numpy")(fn))
 
 
 # The columns of the packed per-push scalars.

@@ -416,7 +416,7 @@ def _push(p: int, r: int, sc: FloatArray, pr: FloatArray, pw: FloatArray, es: Fl
     return True
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def _loop(idx: np.ndarray, sc: FloatArray, pr: FloatArray, pw: FloatArray, es: FloatArray,
           ev: FloatArray, el: FloatArray, en: FloatArray, en0: FloatArray, en1: FloatArray,
           kf: FloatArray, state: FloatArray, count: np.ndarray, rec_s: FloatArray,
