@@ -59,6 +59,7 @@ from ._qs_kernel_geometry import (
     _compiled,
     _edge_scale,
     _geometry,
+    _inlined,
     pack_rows,
     start_contacts,
     step_geometry,
@@ -146,7 +147,7 @@ def _solve_linear(a: FloatArray, r: FloatArray, lu: FloatArray, out: FloatArray)
         out[c] = s / lu[c, c]
 
 
-@_compiled
+@_inlined
 def _slips(q0: float, q1: float, q2: float, qe0: float, qe1: float, qe2: float, zf: float,
            wig: bool, sigma: FloatArray, geo: FloatArray, sl: FloatArray, sv_out: FloatArray,
            rho_s: FloatArray, fric: FloatArray, chi_z: FloatArray) -> None:
@@ -168,7 +169,7 @@ def _slips(q0: float, q1: float, q2: float, qe0: float, qe1: float, qe2: float, 
             chi_z[k] = 0.0
 
 
-@_compiled
+@_inlined
 def _support(x: FloatArray, qe0: float, qe1: float, qe2: float, rd: FloatArray,
              jx: FloatArray, jy: FloatArray, pw: FloatArray, prb: FloatArray, geo: FloatArray,
              chi_z: FloatArray, res: FloatArray, jac: FloatArray) -> None:
@@ -252,7 +253,7 @@ def _support(x: FloatArray, qe0: float, qe1: float, qe2: float, rd: FloatArray,
     res[2] = r2
 
 
-@_compiled
+@_inlined
 def _slip_row(jac: FloatArray, cp: int, k: int, geo: FloatArray, q0: float, q1: float,
               q2: float, ca: float, scale: float, h: float, size: float) -> None:
     """Row ``cp`` of the Jacobian, columns 0-2, for a sticking contact k (``q`` the
@@ -268,7 +269,7 @@ def _slip_row(jac: FloatArray, cp: int, k: int, geo: FloatArray, q0: float, q1: 
     jac[cp, 2] = scale * (ca * t2 + beta * geo[_G_G2, k])
 
 
-@_compiled
+@_inlined
 def _residual(x: FloatArray, mode: np.ndarray, sigma: FloatArray, rd: FloatArray,
               jx: FloatArray, jy: FloatArray, pw: FloatArray, prb: FloatArray,
               geo: FloatArray, res: FloatArray, jac: FloatArray, sv_out: FloatArray,

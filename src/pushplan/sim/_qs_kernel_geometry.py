@@ -34,6 +34,14 @@ def _compiled(fn: _F) -> _F:
     return cast(_F, njit(cache=True, error_model="numpy")(fn))
 
 
+def _inlined(fn: _F) -> _F:
+    """:func:`_compiled`, and inlined into its callers by numba (no call, no reference
+    counts of the arrays passed): for the small functions that every Newton iteration
+    calls — the contact geometry and the residual. Bitwise the same, 11–13 % faster a
+    check, 15–25 % longer to compile (``docs/simulator.md``, "The compiled step")."""
+    return cast(_F, njit(cache=True, error_model="numpy", inline="always")(fn))
+
+
 # The columns of the packed per-push scalars.
 _R_CA, _R_CB, _R_SIZE, _R_TH, _R_H, _R_MUS, _R_MUC, _R_WIG, _R_Z, _R_EPS2 = range(10)
 _R_UX, _R_UY, _R_RG, _R_DP, _R_C, _R_FW, _R_COM, _R_SINV = 10, 11, 12, 13, 16, 18, 22, 24
@@ -104,7 +112,7 @@ def start_contacts(b: _Batch, idx: np.ndarray, c: FloatArray, th: FloatArray,
     return gap, nrm
 
 
-@_compiled
+@_inlined
 def _nearest(px: float, py: float, start: FloatArray, vec: FloatArray, len2: FloatArray,
              normal: FloatArray, normal0: FloatArray, normal1: FloatArray, scale: float,
              ) -> tuple[float, float, float, float, float, bool]:
@@ -153,7 +161,7 @@ def _nearest(px: float, py: float, start: FloatArray, vec: FloatArray, len2: Flo
     return sign * dist, px - ddx, py - ddy, nbx, nby, vert
 
 
-@_compiled
+@_inlined
 def _geometry(q0: float, q1: float, q2: float, rd: FloatArray, es: FloatArray,
               ev: FloatArray, el: FloatArray, en: FloatArray, en0: FloatArray,
               en1: FloatArray, scale: float, geo: FloatArray) -> None:
@@ -208,7 +216,7 @@ def _geometry(q0: float, q1: float, q2: float, rd: FloatArray, es: FloatArray,
         geo[_G_G1, k] = -nx * inv_rho
 
 
-@_compiled
+@_inlined
 def _edge_scale(es: FloatArray) -> float:
     """The largest |coordinate| of a polygon's vertices (``nearest_on_boundary``'s scale)."""
     scale = 0.0
@@ -239,7 +247,7 @@ def _contact_rows(fw: FloatArray, c: FloatArray, th: FloatArray, com_b: FloatArr
                       es[r], ev[r], el[r], en[r], en0[r], en1[r], gap[r], nrm[r])
 
 
-@_compiled
+@_inlined
 def _contact_push(fw: FloatArray, cx: float, cy: float, th: float, com_x: float,
                   com_y: float, radius: float, es: FloatArray, ev: FloatArray,
                   el: FloatArray, en: FloatArray, en0: FloatArray, en1: FloatArray,

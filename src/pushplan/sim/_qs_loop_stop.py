@@ -13,7 +13,7 @@ import numpy as np
 
 from ..geometry import FloatArray
 from ._qs_contact import _OFF
-from ._qs_kernel_geometry import _compiled
+from ._qs_kernel_geometry import _compiled, _inlined
 from ._qs_model import _Batch
 from ._qs_stop import ESCAPE_MARGIN, NONPARALLEL, TAIL_FRACTION
 
@@ -51,7 +51,7 @@ def pack_pushes(b: _Batch) -> FloatArray:
     return out
 
 
-@_compiled
+@_inlined
 def _fingers(sc: FloatArray, travel: float, out: FloatArray) -> None:
     """The centres of fingers N and M in the world (x_N, y_N, x_M, y_M into ``out``) after
     the tool of the push with the scalars ``sc`` has travelled ``travel``
