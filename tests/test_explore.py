@@ -511,7 +511,9 @@ def test_own_simulator_check_passes_the_row5_plan(page):
     result = _wait(lambda: (t := driver.find_element("id", "check-result").text)
                    .startswith("own simulator") and t, timeout=60, what="the check's result")
     part = load_part(EXAMPLES / "parts" / "paper-alpha90-row5.yaml")
-    corner = len(hull_tripods(part.outline, part.com)) + len(CORNER_MODELS)
+    # (The corner supports' discs are rungs of the ladder: pushed from every pose there.)
+    corner = len(hull_tripods(part.outline, part.com)) + \
+        len([m for m in CORNER_MODELS if m not in DISC_LADDER])
     n = (8 + VERIFY_SAMPLES) * (len(PRESSURE_FAMILY) + len(DISC_LADDER)) + 8 * corner
     names = ", ".join((*PRESSURE_FAMILY, CORNER_SUPPORTS, DISC_SUPPORTS))
     assert f": {n} of {n} pushes ended as planned under the support pressures {names};" \

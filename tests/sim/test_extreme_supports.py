@@ -135,9 +135,10 @@ def test_the_check_pushes_the_extreme_supports_from_the_corners() -> None:
     checked = verify_plan(plan, part)
     assert not checked.ok
     assert checked.verified is not None
-    corner = len(tripods) + len(CORNER_MODELS)
     # The plan is `may-fail` (Fig. 11 over every orientation it may enter stage 3 at), so
-    # the check also pushes every pose on the disc ladder.
+    # the check also pushes every pose on the disc ladder, and the corner supports' discs
+    # (rungs of the ladder) not again from the corners.
+    corner = len(tripods) + len([m for m in CORNER_MODELS if m not in DISC_LADDER])
     assert plan.guarantee.value == "may-fail"
     assert checked.verified.pushes == 16 * (len(PRESSURE_FAMILY) + len(DISC_LADDER)) + \
         8 * corner
@@ -165,7 +166,8 @@ def test_where_fig_11_cannot_decide_the_check_scans_the_disc_ladder() -> None:
     checked = verify_plan(plan, part)
     assert not checked.ok and checked.verified is not None
     assert checked.verified.pressure_models[-1] == DISC_SUPPORTS
-    corner = len(hull_tripods(part.outline, part.com)) + len(CORNER_MODELS)
+    corner = len(hull_tripods(part.outline, part.com)) + \
+        len([m for m in CORNER_MODELS if m not in DISC_LADDER])
     assert checked.verified.pushes == 16 * (len(PRESSURE_FAMILY) + len(DISC_LADDER)) + \
         8 * corner
     assert f"the {DISC_SUPPORTS}" in checked.warnings[-1]

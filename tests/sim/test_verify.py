@@ -49,9 +49,12 @@ def test_a_plan_that_fails_in_simulation_is_refused():
     assert checked.status is PlanStatus.NO_PLAN
     v = checked.verified
     # 16 poses under six models, the box's 8 corners on each corner support, and where
-    # Fig. 11 cannot decide stage 3 the 16 poses on each disc of the ladder.
-    corners = 8 * (len(hull_tripods(SLIPS.outline, SLIPS.com)) + len(CORNER_MODELS))
-    ladder = 16 * len(DISC_LADDER) if plan.guarantee == "may-fail" else 0
+    # Fig. 11 cannot decide stage 3 the 16 poses on each disc of the ladder (the corner
+    # supports' discs among them, so not from the corners again).
+    may_fail = plan.guarantee == "may-fail"
+    own = [m for m in CORNER_MODELS if not (may_fail and m in DISC_LADDER)]
+    corners = 8 * (len(hull_tripods(SLIPS.outline, SLIPS.com)) + len(own))
+    ladder = 16 * len(DISC_LADDER) if may_fail else 0
     assert v is not None and v.pushes == 6 * 16 + corners + ladder
     assert v.succeeded < v.pushes
     assert "the check in the simulator failed" in checked.warnings[-1]
