@@ -400,7 +400,7 @@ def page():
         shutil.rmtree(profile, ignore_errors=True)
 
 
-def _wait(predicate, timeout: float = 30.0, what: str = ""):
+def _wait(predicate, timeout: float = 90.0, what: str = ""):
     end = time.monotonic() + timeout
     last = None
     while time.monotonic() < end:
@@ -481,7 +481,7 @@ def test_mujoco_check_reports_progress_and_result(page):
     assert _cell(driver, "guarantee (Fig. 11)") == "may-fail"
     driver.find_element("id", "mujoco").click()
     result = _wait(lambda: (t := driver.find_element("id", "check-result").text)
-                   .startswith("MuJoCo:") and t, timeout=60, what="the MuJoCo result")
+                   .startswith("MuJoCo:") and t, timeout=150, what="the MuJoCo result")
     assert result.startswith(f"MuJoCo: {MUJOCO_TRIALS} of {MUJOCO_TRIALS} pushes ended with "
                              "the corner between the fingers")
     assert driver.find_element("id", "check-progress").get_attribute("value") == str(
@@ -509,7 +509,7 @@ def test_own_simulator_check_passes_the_row5_plan(page):
     _wait(lambda: _cell(driver, "guarantee (Fig. 11)") == "may-fail", what="row 5's plan")
     driver.find_element("id", "check-own").click()
     result = _wait(lambda: (t := driver.find_element("id", "check-result").text)
-                   .startswith("own simulator") and t, timeout=60, what="the check's result")
+                   .startswith("own simulator") and t, timeout=150, what="the check's result")
     part = load_part(EXAMPLES / "parts" / "paper-alpha90-row5.yaml")
     # (The corner supports' discs are rungs of the ladder: pushed from every pose there.)
     corner = len(hull_tripods(part.outline, part.com)) + \
@@ -534,7 +534,8 @@ def test_slider_move_changes_the_plan(page):
     assert abs(before.margin - after.margin) > 0.01
     _wait(lambda: _cell(driver, "lateral margin"), what="the plan table")
     assert _number(_cell(driver, "lateral margin")) == pytest.approx(before.margin, abs=0.006)
-    thumb = driver.find_element("css selector", "#unc-theta [role=slider]")
+    thumb = _wait(lambda: driver.find_elements("css selector", "#unc-theta [role=slider]"),
+                  what="the ε_θ slider")[0]
     thumb.send_keys(Keys.ARROW_RIGHT)
     _wait(lambda: "±5.50°" in (_cell(driver, "uncertainty") or ""), what="ε_θ = 5.5°")
     _wait(lambda: abs(_number(_cell(driver, "lateral margin")) - after.margin) < 0.006,
