@@ -203,20 +203,18 @@ def _stage3_guarantee(pc: PartCorner, tool: Tool, interval: tuple[float, float],
     gres = guaranteed_class(pc.corner, tool.n, tool.m, interval)
     if tier == "guaranteed":
         return replace(gres, status=Guarantee.GUARANTEED, leaves=()), []
-    gaps: list[str] = []
     passing = np.linspace(interval[0], interval[1], 181)
     # (At a bound's end the first finger lies exactly at its flat part's start: allow the
     # rounding there, 1e-9 of the facet.)
     on = rest_contacts_clear(pc, tool, passing, -1e-9)
-    if not np.all(on):
-        idx = np.flatnonzero(~on)
-        runs = np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1)
-        where = ", ".join(f"{math.degrees(float(passing[r[0]])):.1f} to "
-                          f"{math.degrees(float(passing[r[-1]])):.1f} deg" for r in runs)
-        gaps.append(f"a finger leaves its facet in stage 3 at ϑ = {where}")
-    if gaps:
-        gres = replace(gres, status=Guarantee.MAY_FAIL)
-    return gres, gaps
+    if np.all(on):
+        return gres, []
+    idx = np.flatnonzero(~on)
+    runs = np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1)
+    where = ", ".join(f"{math.degrees(float(passing[r[0]])):.1f} to "
+                      f"{math.degrees(float(passing[r[-1]])):.1f} deg" for r in runs)
+    return (replace(gres, status=Guarantee.MAY_FAIL),
+            [f"a finger leaves its facet in stage 3 at ϑ = {where}"])
 
 
 def _distance(c: _Candidate, tool: Tool, samples: FloatArray, g: FloatArray, u: FloatArray,

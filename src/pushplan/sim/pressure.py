@@ -166,16 +166,21 @@ def fit_weights(points: ArrayLike, com: ArrayLike, base: ArrayLike | None = None
         w = w0 * z
         return float(nu @ e - 0.5 * np.sum(w0 * z * z)), e - w @ phi, w
 
-    def exact(act: np.ndarray) -> FloatArray | None:
-        # The exact linear solve on the points ``act`` that keep a weight; the solution
-        # when it satisfies the KKT conditions (no weight negative, no other point that
-        # would take one), else None.
+    def solve_on(act: np.ndarray) -> FloatArray | None:
+        # The exact linear solve on the points ``act`` that keep a weight: 1 + ν·φ for
+        # every point (None for a singular system).
         m = (w0[act, None] * phi[act]).T @ phi[act]
         try:
-            nu2 = np.linalg.solve(m, e - w0[act] @ phi[act])
+            return np.asarray(1.0 + phi @ np.linalg.solve(m, e - w0[act] @ phi[act]))
         except np.linalg.LinAlgError:
             return None
-        lin = 1.0 + phi @ nu2
+
+    def exact(act: np.ndarray) -> FloatArray | None:
+        # :func:`solve_on`'s weights when they satisfy the KKT conditions (no weight
+        # negative, no other point that would take one), else None.
+        lin = solve_on(act)
+        if lin is None:
+            return None
         # (A weight of rounding's size, 1e-12 of its base, is a point that lifts off.)
         w2 = np.where(act & (lin > 1e-12), w0 * lin, 0.0)
         if np.any(lin[act] < 0) or np.any(lin[~act] > 1e-12) or \
@@ -210,14 +215,11 @@ def fit_weights(points: ArrayLike, com: ArrayLike, base: ArrayLike | None = None
                          "a centre of mass inside the convex hull of the support points")
     # Polish: the exact linear solve on the points that keep a weight.
     act = w > 0
-    m = (w0[act, None] * phi[act]).T @ phi[act]
-    try:
-        nu2 = np.linalg.solve(m, e - w0[act] @ phi[act])
-        w2 = np.where(act, w0 * (1.0 + phi @ nu2), 0.0)
+    lin = solve_on(act)
+    if lin is not None:
+        w2 = np.where(act, w0 * lin, 0.0)
         if np.all(w2 >= 0):
             w = w2
-    except np.linalg.LinAlgError:
-        pass
     return np.asarray(w / w.sum())
 
 

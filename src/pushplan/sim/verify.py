@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from ..geometry import Pose, wrap_angle
+from ..geometry import Pose, rotate, wrap_angle
 from ..mechanics.friction import friction_ambiguity
 from ..mechanics.guarantee import Guarantee
 from ..part import Part
@@ -112,11 +112,8 @@ def final_configurations(plan: PushPlan, part: Part, final_poses: np.ndarray,
     final poses (n, 3)."""
     q = np.asarray(final_poses, dtype=float).reshape(-1, 3)
     fingers = plan.fingers_world(travelled)  # (2, 2)
-    # The fingers in each part's frame, (n, 2, 2).
-    d = fingers[None, :, :] - q[:, None, :2]
-    cs, sn = np.cos(q[:, 2])[:, None], np.sin(q[:, 2])[:, None]
-    local = np.stack([cs * d[..., 0] + sn * d[..., 1], -sn * d[..., 0] + cs * d[..., 1]],
-                     axis=-1)
+    # The fingers in each part's frame, (n, 2, 2) (Pose.inverse_apply of each pose).
+    local = rotate(fingers[None, :, :] - q[:, None, :2], -q[:, 2, None])
     outline = part.vertices
     dist = edge_distances(local, outline)  # (n, 2, edges)
     k = np.argmin(dist, axis=-1)
