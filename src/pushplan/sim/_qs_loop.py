@@ -371,6 +371,13 @@ def _push(p: int, r: int, sc: FloatArray, pr: FloatArray, pw: FloatArray, es: Fl
     s = state[r]
     sp = sc[p]
     size = sp[_P_SIZE]
+    # The push's own pressure points: the batch pads every support to its largest with
+    # points of weight zero, which the support's sum skips (so the result is the same).
+    k = pw.shape[1]
+    while k > 1 and pw[p, k - 1] == 0.0:
+        k -= 1
+    pr_p = pr[p, :k]
+    pw_p = pw[p, :k]
     s[:] = 0.0
     s[_S_C] = sp[_P_C0]
     s[_S_C + 1] = sp[_P_C0 + 1]
@@ -388,7 +395,7 @@ def _push(p: int, r: int, sc: FloatArray, pr: FloatArray, pw: FloatArray, es: Fl
     sigma = np.ones(2)
     cp = np.zeros(5)
     md = np.zeros(2, dtype=np.int8)
-    ws = _work(pr.shape[1])
+    ws = _work(k)
     solve_buf = _solve_buffers()
     start_buf = _start_buffers()
     count[r] = 0
@@ -400,7 +407,7 @@ def _push(p: int, r: int, sc: FloatArray, pr: FloatArray, pw: FloatArray, es: Fl
         if attempts > kf[_K_MAX_STEPS]:
             s[_S_STOPPED] = 3.0
             break
-        if _advance(sp, pr[p], pw[p], es[p], ev[p], el[p], en[p], en0[p], en1[p], kf, s, x,
+        if _advance(sp, pr_p, pw_p, es[p], ev[p], el[p], en[p], en0[p], en1[p], kf, s, x,
                     xp, mode, sigma, cp, md, ws, solve_buf, start_buf) and \
                 not _record(s, mode, r, count, rec_s, rec_th, rec_c, rec_mode):
             return False
