@@ -14,6 +14,7 @@ from pushplan.sim.pressure import (
     _boundary_points,
     _outline,
     fit_weights,
+    pressure_family,
     tripod_pressure,
 )
 
@@ -87,10 +88,13 @@ def test_screened_tripods_are_the_one_by_one_draws(com: tuple[float, float]) -> 
     outline = np.array([(0.0, 0.0), (100.0, 0.0), (100.0, 40.0), (0.0, 40.0)])
     c = np.array(com)
     late = 0
+    # pressure_family draws its tripods together (their first chunks screened at once).
+    family = pressure_family(tuple(f"tripod-{seed}" for seed in range(40)), outline, c)
     for seed in range(40):
         got = tripod_pressure(outline, c, rng=np.random.default_rng(seed))
         want = _one_by_one(outline, c, seed)
         assert np.array_equal(np.array(got.points), want)
+        assert family[seed] == got
         w = _barycentric(want, c)
         assert w is not None and np.allclose(got.weights, w / w.sum(), rtol=0, atol=1e-15)
         late += int(_draws_needed(outline, c, seed) > TRIPOD_CHUNK)

@@ -456,13 +456,33 @@ def tripod_pressure(outline: ArrayLike, com: ArrayLike, *,
     draws are screened :data:`TRIPOD_CHUNK` at a time; the first that passes is the one
     drawing them one by one would take.
     """
-    poly = _outline(outline)
-    c = _check_com(com)
+    return _draw_tripod(_outline(outline), _check_com(com), rng, None)
+
+
+def _tripods(poly: FloatArray, c: FloatArray, seeds: list[int]) -> list[SupportPressure]:
+    """:func:`tripod_pressure` with the generators seeded ``seeds``, their first
+    :data:`TRIPOD_CHUNK` draws screened together (element by element as one by one, so
+    the same supports)."""
+    rngs = [np.random.default_rng(seed) for seed in seeds]
+    u = np.concatenate([rng.uniform(0.0, 1.0, 3 * TRIPOD_CHUNK) for rng in rngs])
+    tris = _boundary_points(poly, u).reshape(len(rngs), TRIPOD_CHUNK, 3, 2)
+    least = _least_weights(tris.reshape(-1, 3, 2), c).reshape(len(rngs), TRIPOD_CHUNK)
+    return [_draw_tripod(poly, c, rng, (tris[j], least[j])) for j, rng in enumerate(rngs)]
+
+
+def _draw_tripod(poly: FloatArray, c: FloatArray, rng: np.random.Generator,
+                 first: tuple[FloatArray, FloatArray] | None) -> SupportPressure:
+    """The draws of :func:`tripod_pressure` on the counter-clockwise outline ``poly``;
+    ``first`` the first chunk's triangles and their least weights where drawn already."""
     drawn = []
     for start in range(0, 10_000, TRIPOD_CHUNK):
-        n = min(TRIPOD_CHUNK, 10_000 - start)
-        tris = _boundary_points(poly, rng.uniform(0.0, 1.0, 3 * n)).reshape(n, 3, 2)
-        for i in np.flatnonzero(_least_weights(tris, c) >= 0.05 - 1e-9):
+        if start == 0 and first is not None:
+            tris, least = first
+        else:
+            n = min(TRIPOD_CHUNK, 10_000 - start)
+            tris = _boundary_points(poly, rng.uniform(0.0, 1.0, 3 * n)).reshape(n, 3, 2)
+            least = _least_weights(tris, c)
+        for i in np.flatnonzero(least >= 0.05 - 1e-9):
             w = _barycentric(tris[i], c)
             if w is not None and w.min() >= 0.05:
                 return _pressure(tris[i], w, "tripod")
@@ -492,12 +512,18 @@ def pressure_family(names: tuple[str, ...] | list[str], outline: ArrayLike, com:
     >>> [p.kind for p in fam], [bool(np.allclose(p.centroid, (4.0, 5.0))) for p in fam]
     (['rim', 'tripod'], [True, True])
     """
-    out = []
+    out: list[SupportPressure | None] = []
+    tripods: list[tuple[int, int]] = []
     for name in names:
         kind, _, seed = str(name).partition("-")
         if kind not in PRESSURE_KINDS or (seed and not seed.isdigit()):
             raise InputError("pressure", name, f"one of {', '.join(PRESSURE_KINDS)}, a seeded "
                              "kind optionally with '-SEED' (e.g. tripod-3)")
+        if kind == "tripod":
+            # Drawn together below (the same supports as one at a time).
+            tripods.append((len(out), int(seed) if seed else 0))
+            out.append(None)
+            continue
         if kind == "disc":
             # The number after the dash is the radius in per cent of L (default 10).
             poly = _outline(outline)
@@ -508,7 +534,11 @@ def pressure_family(names: tuple[str, ...] | list[str], outline: ArrayLike, com:
             continue
         rng = np.random.default_rng(int(seed) if seed else 0)
         out.append(make_pressure(kind, outline, com, rng=rng))
-    return tuple(out)
+    if tripods:
+        drawn = _tripods(_outline(outline), _check_com(com), [seed for _, seed in tripods])
+        for (at, _), support in zip(tripods, drawn, strict=True):
+            out[at] = support
+    return tuple(p for p in out if p is not None)
 
 
 def _pressure(points: FloatArray, weights: FloatArray, kind: str) -> SupportPressure:
