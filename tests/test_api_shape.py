@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import math
 import re
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -227,7 +228,7 @@ def test_simulation_defaults_scale_with_the_part() -> None:
     from pushplan.corner import Corner
     from pushplan.sim.capture import capture_set
     from pushplan.sim.corner_scene import corner_scene
-    from pushplan.sim.scene import PushScene
+    from pushplan.sim.scene import PushScene, SupportPressure
 
     def scene(k: float) -> PushScene:
         corner = Corner(math.radians(90.0), (COM[0] * k, COM[1] * k))
@@ -255,6 +256,11 @@ def test_simulation_defaults_scale_with_the_part() -> None:
         assert plate.speed == pytest.approx(10.0 * k, rel=1e-12)
         assert plate.mass == 0.1
         assert PushScene.from_dict(plate.to_dict()) == plate
+        # A check's variant of the scene is the one dataclasses.replace makes.
+        support = SupportPressure(((10.0 * k, 10.0 * k), (30.0 * k, 50.0 * k)), (0.5, 0.5))
+        moved = plate.started(support, Pose(1.0 * k, 2.0 * k, 0.3))
+        assert moved == replace(plate, pressure=support, part_pose=Pose(1.0 * k, 2.0 * k, 0.3))
+        assert moved.speed == plate.speed and plate.pressure is None
     # The capture set's default grid is (0.1 ρ, 5°) and its clearance 0.1 ρ.
     sets = []
     for k in (1.0, 1e-3):

@@ -126,6 +126,15 @@ class PushScene:
         if self.speed is None:
             object.__setattr__(self, "speed", default_speed(self.outline))
 
+    def started(self, pressure: SupportPressure | None, part_pose: Pose) -> PushScene:
+        """The scene with another support pressure and initial part pose: what
+        ``dataclasses.replace`` gives for these two fields (neither enters
+        ``__post_init__``), at a quarter of its cost, for the hundreds of pushes of one
+        plan's check."""
+        new = object.__new__(PushScene)
+        new.__dict__.update(self.__dict__, pressure=pressure, part_pose=part_pose)
+        return new
+
     @property
     def push_direction(self) -> float:
         """The world angle ψ of the pushing direction y_G."""

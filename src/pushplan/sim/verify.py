@@ -174,8 +174,7 @@ def _check_scenes(plan: PushPlan, part: Part, pressure_models: tuple[str, ...], 
     if DISC_SUPPORTS in extra:
         pushes += [(model, q) for model in pressure_family(DISC_LADDER, part.outline,
                                                             part.com) for q in poses]
-    return [replace(base, pressure=model, part_pose=Pose(float(q[0]), float(q[1]),
-                                                         float(q[2])))
+    return [base.started(model, Pose(float(q[0]), float(q[1]), float(q[2])))
             for model, q in pushes]
 
 
@@ -266,7 +265,11 @@ def verify_plans(plans: list[PushPlan], parts: list[Part], *,
         probe = _probe(plans[i])
         group = _check_scenes(probe, parts[i], pressure_models, samples, seed, wiggle, speed,
                               extremes)
-        out = simulate_parallel(group, settings or SimSettings(), workers=workers,
+        cfg = settings or SimSettings()
+        # The compiled loop runs every push on its own, so on one process the check is
+        # one chunk (the same outcomes as two, and half the batches to set up).
+        size = len(group) if workers == 1 and cfg.compiled and wiggle is None else None
+        out = simulate_parallel(group, cfg, workers=workers, chunk_size=size,
                                 stop_early=True)
         names = tuple(pressure_models) + _extra_supports(plans[i], extremes)
         result[i] = _judge(plans[i], parts[i], out, names, samples, seed, tolerance,
