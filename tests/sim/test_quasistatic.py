@@ -285,3 +285,33 @@ def test_window_integral_matches_the_trapezoid_sum():
                 te = tv[i, t] + (e - s0) / (s1 - s0) * (tv[i, t + 1] - tv[i, t])
                 total += 0.5 * (tv[i, t] + te) * (e - s0)
             assert got[i, q] == pytest.approx(total, abs=1e-9)
+
+
+def test_settle_distance_of_a_push_ignores_the_other_pushes_records() -> None:
+    """The settle distances of a batch whose records are padded to its longest push (NaN
+    past each push's samples), computed in groups of similar length, are those of each push
+    computed on its own samples alone (brute force, one push at a time), with and without
+    the wiggle's averaging window."""
+    from pushplan.sim._qs_outcome import _settle, _settle_grouped
+
+    rng = np.random.default_rng(4)
+    m, n, tol = 40, 700, math.radians(0.1)
+    count = rng.integers(2, 120, m)
+    count[[3, 17]] = (700, 300)
+    rec_s = np.full((m, n), np.nan)
+    rec_th = np.full((m, n), np.nan)
+    for i in range(m):
+        s = np.concatenate([[0.0], np.cumsum(rng.uniform(0.1, 2.0, count[i] - 1))])
+        rec_s[i, : count[i]] = s
+        # A turn that decays and stops (settled) or goes on to the end (not settled).
+        rate = 0.0 if i % 3 else 1e-3
+        rec_th[i, : count[i]] = 0.8 * np.exp(-s / 3.0) + rate * s
+    size = rng.uniform(50.0, 100.0, m)
+    window = np.where(np.arange(m) % 4 == 0, 5.0, 0.0)
+    got = _settle_grouped(rec_s, rec_th, count, size, window, tol)
+    for i in range(m):
+        k = max(int(count[i]), 2)
+        one = _settle(rec_s[i:i + 1, :k], rec_th[i:i + 1, :k], count[i:i + 1], size[i:i + 1],
+                      window[i:i + 1], tol)
+        assert np.array_equal(got[i:i + 1], one, equal_nan=True)
+    assert np.isfinite(got).sum() >= 10 and np.isnan(got).sum() >= 5

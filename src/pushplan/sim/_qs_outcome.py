@@ -26,7 +26,7 @@ def _finish(b: _Batch, cfg: SimSettings, c: FloatArray, th: FloatArray, travel: 
     at_corner = (b.corner < 0) | (edge[:, 1] == b.corner)
     success = touch[:, 0] & touch[:, 1] & same & at_corner
     window = np.where(b.freq > 0, b.speed / np.maximum(b.freq, 1e-300), 0.0)
-    settle = _settle(rec_s, rec_th, count, b.size, window, cfg.settle_tolerance)
+    settle = _settle_grouped(rec_s, rec_th, count, b.size, window, cfg.settle_tolerance)
     pose = np.concatenate([c - _rot(b.com_b, th), th[:, None]], axis=1)
     trav = [rec_s[i, : count[i]].copy() for i in range(m)]
     thl = [rec_th[i, : count[i]].copy() for i in range(m)]
@@ -61,6 +61,25 @@ def _window_integral(ss: FloatArray, tv: FloatArray, cum: FloatArray, at: FloatA
         f = np.where(s1 > s0, np.clip((at - s0) / (s1 - s0), 0.0, 1.0), 0.0)
     ta = t0 + f * (t1 - t0)
     return np.asarray(cum[r, j] + 0.5 * (t0 + ta) * (at - s0) * (at > s0))
+
+
+def _settle_grouped(rec_s: FloatArray, rec_th: FloatArray, count: np.ndarray,
+                    size: FloatArray, window: FloatArray, tol: float) -> FloatArray:
+    """:func:`_settle` of the pushes grouped by their number of samples (up to 64, 128,
+    256, … each group cut to its own longest): a push's settle distance depends only on its
+    own samples (the records past them are padding), and one long push no longer widens
+    the arrays of all."""
+    m, n = rec_s.shape
+    if m == 0:
+        return np.zeros(0)
+    group = np.ceil(np.log2(np.maximum(count, 64))).astype(int)
+    out = np.empty(m)
+    for g in np.unique(group):
+        rows = np.flatnonzero(group == g)
+        w = min(max(int(count[rows].max()), 2), n)
+        out[rows] = _settle(rec_s[rows, :w], rec_th[rows, :w], count[rows], size[rows],
+                            window[rows], tol)
+    return out
 
 
 def _settle(rec_s: FloatArray, rec_th: FloatArray, count: np.ndarray, size: FloatArray,
