@@ -315,3 +315,17 @@ def test_settle_distance_of_a_push_ignores_the_other_pushes_records() -> None:
                       window[i:i + 1], tol)
         assert np.array_equal(got[i:i + 1], one, equal_nan=True)
     assert np.isfinite(got).sum() >= 10 and np.isnan(got).sum() >= 5
+
+
+@pytest.mark.parametrize(("field", "value"), [("push_distance", -1.0),
+                                              ("push_distance", math.inf),
+                                              ("speed", 0.0), ("mu_support", 0.0),
+                                              ("mu_contact", -0.1), ("finger_radius", math.nan)])
+def test_a_bad_scene_is_named_by_its_index_and_field(field: str, value: float) -> None:
+    from pushplan.errors import InputError
+
+    good = corner_scene(ROW5, TOOL5, math.radians(40.0), push_distance=100.0)
+    scenes = [good, good, replace(good, **{field: value}), replace(good, **{field: value})]
+    with pytest.raises(InputError) as err:
+        simulate_pushes(scenes, record=False)
+    assert err.value.field == f"scenes[2].{field}"

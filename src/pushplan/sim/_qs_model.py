@@ -229,17 +229,19 @@ class _Batch:
         self.pr = pr_u[pi] - self.com_b[:, None, :]
         self.pw = pw_u[pi]
         rho = VERTEX_ROUNDING * self.size
-        self.mu_s = np.array([sc.mu_support for sc in scenes], dtype=float)
-        self.mu_c = np.array([sc.mu_contact for sc in scenes], dtype=float)
-        self.radius = np.array([sc.finger_radius for sc in scenes], dtype=float)
+        # The scalars of every scene in one pass: μ_s, μ_c, r, speed, wiggle amplitude and
+        # frequency, push distance, the tool's start pose and the fingers.
+        rows = np.array([(sc.mu_support, sc.mu_contact, sc.finger_radius, sc.speed,
+                          sc.wiggle.amplitude if sc.wiggle else 0.0,
+                          sc.wiggle.frequency if sc.wiggle else 0.0, sc.push_distance,
+                          sc.tool_start.x, sc.tool_start.y, sc.tool_start.theta,
+                          *sc.finger_n, *sc.finger_m) for sc in scenes],
+                        dtype=float).reshape(m, 14)
+        self.mu_s, self.mu_c, self.radius, self.speed, self.amp, self.freq, self.dist = (
+            rows[:, i].copy() for i in range(7))
         self.radius_geom = self.radius + rho
-        self.speed = np.array([sc.speed for sc in scenes], dtype=float)
-        self.amp = np.array([sc.wiggle.amplitude if sc.wiggle else 0.0 for sc in scenes])
-        self.freq = np.array([sc.wiggle.frequency if sc.wiggle else 0.0 for sc in scenes])
-        self.dist = np.array([sc.push_distance for sc in scenes], dtype=float)
-        self.tool = np.array([[sc.tool_start.x, sc.tool_start.y, sc.tool_start.theta]
-                              for sc in scenes], dtype=float)
-        self.fingers = np.array([[sc.finger_n, sc.finger_m] for sc in scenes], dtype=float)
+        self.tool = rows[:, 7:10].copy()
+        self.fingers = rows[:, 10:14].reshape(m, 2, 2).copy()
         psi = self.tool[:, 2] + np.pi / 2
         self.u = np.stack([np.cos(psi), np.sin(psi)], axis=-1)
         # Second moment of the pressure about the CoM (body frame), for the load shift of
@@ -251,7 +253,10 @@ class _Batch:
                           for sc in scenes], dtype=float)
         self.theta0 = pose0[:, 2]
         self.c0 = pose0[:, :2] + _rot(self.com_b, self.theta0)
-        for j, sc in enumerate(scenes):
+        ok = (self.dist >= 0) & np.isfinite(self.dist) & (self.speed > 0) & \
+            (self.mu_c >= 0) & (self.radius >= 0) & (self.mu_s > 0)
+        for j in np.flatnonzero(~ok)[:1]:
+            sc = scenes[j]
             if not sc.push_distance >= 0 or not math.isfinite(sc.push_distance):
                 raise InputError(f"scenes[{j}].push_distance", sc.push_distance,
                                  "a push distance >= 0")
