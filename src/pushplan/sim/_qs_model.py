@@ -240,8 +240,7 @@ class _Batch:
         self.mu_s, self.mu_c, self.radius, self.speed, self.amp, self.freq, self.dist = (
             rows[:, i].copy() for i in range(7))
         self.radius_geom = self.radius + rho
-        self.tool = rows[:, 7:10].copy()
-        self.fingers = rows[:, 10:14].reshape(m, 2, 2).copy()
+        self.tool, self.fingers = rows[:, 7:10].copy(), rows[:, 10:14].reshape(m, 2, 2).copy()
         psi = self.tool[:, 2] + np.pi / 2
         self.u = np.stack([np.cos(psi), np.sin(psi)], axis=-1)
         # Second moment of the pressure about the CoM (body frame), for the load shift of

@@ -58,13 +58,7 @@ from numpy.typing import ArrayLike
 
 from ..errors import InputError
 from ..geometry import FloatArray, check_finite, check_point, cross2
-from ..polygon import (
-    convex_hull,
-    counter_clockwise,
-    grid_points,
-    point_in_polygon,
-    signed_area,
-)
+from ..polygon import convex_hull, counter_clockwise, grid_points, point_in_polygon, signed_area
 from .scene import SupportPressure
 
 __all__ = [
@@ -395,16 +389,20 @@ def disc_pressure(outline: ArrayLike, com: ArrayLike, *, radius: float) -> Suppo
     """Pressure spread evenly over the disc of ``radius`` about the CoM: the centre, 8 points
     at half the radius and 16 on it, those inside the outline, refitted to the CoM (where
     the outline leaves fewer than three, its vertices join in as for ``random``)."""
-    poly = _outline(outline)
-    c = _check_com(com)
     r = check_finite("radius", radius)
     if r <= 0:
         raise InputError("radius", radius, "a disc radius > 0")
-    a8 = 2 * np.pi * np.arange(8) / 8
-    a16 = 2 * np.pi * (np.arange(16) + 0.5) / 16
-    ring = np.concatenate([[[0.0, 0.0]],
-                           0.5 * r * np.stack([np.cos(a8), np.sin(a8)], axis=-1),
-                           r * np.stack([np.cos(a16), np.sin(a16)], axis=-1)])
+    return _disc(_outline(outline), _check_com(com), r)
+
+
+#: The unit directions of the ``disc`` kind's rings of 8 and 16 points.
+_RING8, _RING16 = (np.stack([np.cos(a), np.sin(a)], axis=-1) for a in (
+    2 * np.pi * np.arange(8) / 8, 2 * np.pi * (np.arange(16) + 0.5) / 16))
+
+
+def _disc(poly: FloatArray, c: FloatArray, r: float) -> SupportPressure:
+    """:func:`disc_pressure` on the counter-clockwise outline ``poly`` (validated)."""
+    ring = np.concatenate([[[0.0, 0.0]], 0.5 * r * _RING8, r * _RING16])
     pts = c + ring
     pts = pts[point_in_polygon(pts, poly)]
     pts, w = _fit_inside(pts, np.ones(len(pts)), poly, c)
@@ -514,6 +512,7 @@ def pressure_family(names: tuple[str, ...] | list[str], outline: ArrayLike, com:
     """
     out: list[SupportPressure | None] = []
     tripods: list[tuple[int, int]] = []
+    poly: FloatArray | None = None
     for name in names:
         kind, _, seed = str(name).partition("-")
         if kind not in PRESSURE_KINDS or (seed and not seed.isdigit()):
@@ -526,16 +525,17 @@ def pressure_family(names: tuple[str, ...] | list[str], outline: ArrayLike, com:
             continue
         if kind == "disc":
             # The number after the dash is the radius in per cent of L (default 10).
-            poly = _outline(outline)
+            poly = _outline(outline) if poly is None else poly
             radius = (int(seed) if seed else 10) / 100 * part_size(poly, com)
             if radius <= 0:
                 raise InputError("pressure", name, "a disc radius of at least 1 % (disc-10)")
-            out.append(disc_pressure(poly, com, radius=radius))
+            out.append(_disc(poly, _check_com(com), check_finite("radius", radius)))
             continue
         rng = np.random.default_rng(int(seed) if seed else 0)
         out.append(make_pressure(kind, outline, com, rng=rng))
     if tripods:
-        drawn = _tripods(_outline(outline), _check_com(com), [seed for _, seed in tripods])
+        poly = _outline(outline) if poly is None else poly
+        drawn = _tripods(poly, _check_com(com), [seed for _, seed in tripods])
         for (at, _), support in zip(tripods, drawn, strict=True):
             out[at] = support
     return tuple(p for p in out if p is not None)
@@ -545,8 +545,8 @@ def _pressure(points: FloatArray, weights: FloatArray, kind: str) -> SupportPres
     keep = weights > 0
     pts = points[keep]
     w = weights[keep]
-    return SupportPressure(tuple((float(x), float(y)) for x, y in pts),
-                           tuple(float(x) for x in w / w.sum()), kind)
+    return SupportPressure(tuple(map(tuple, pts.tolist())), tuple((w / w.sum()).tolist()),
+                           kind)
 
 
 def make_pressure(kind: str, outline: ArrayLike, com: ArrayLike, *,
