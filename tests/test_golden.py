@@ -8,6 +8,15 @@ the checks of five friction plans moved by up to 0.025° (0.3 %), one settle dis
 8e-6 and a wiggled push's final orientation by 3e-6 relative, every verdict the same. Those
 numbers (a plan's ``verified`` block, and the simulated Figs. 4b, 13 and 14) are compared to
 ``SIMULATED_TOLERANCE`` (relative past 1); everything else, booleans and strings exactly.
+
+On a machine of another kind (an AMD EPYC without AVX-512, 2026-12-23; its numpy gives the
+C library's float64 sin, cos and exp, where numpy has other code for AVX-512) the same
+revision's checks of friction plans (μ_c = 0.3) moved further, as their stick-slip pushes
+amplify differences in the last bit: the worst errors of four of them by 2–16 %, and the
+check of the paper's α = 60° row 1 with the paper tool refused its plan, one of its 440
+pushes (on the disc of 25 % of L) jamming between both fingers at the simulator's shortest
+step. The outputs of that kind of machine are kept in ``variants/``; an output passes if it
+equals the main one or its variant.
 """
 
 from __future__ import annotations
@@ -77,8 +86,23 @@ def test_output_unchanged(name, tmp_path):
                 if name == "figures" else [Path(f"{name}.json")])
     assert files == expected
     for rel in files:
-        old = json.loads((GOLDEN / rel).read_text())
         new = json.loads((tmp_path / rel).read_text())
         tol = SIMULATED_TOLERANCE if rel.name in SIMULATED_FIGURES else TOLERANCE
-        found = differences(old, new, tolerance=tol)
+        found = differences(json.loads((GOLDEN / rel).read_text()), new, tolerance=tol)
+        variant = GOLDEN / "variants" / rel
+        if found and variant.exists() and \
+                not differences(json.loads(variant.read_text()), new, tolerance=tol):
+            found = []
         assert not found, f"{rel}: " + "; ".join(found[:10])
+
+
+def test_variants_are_of_simulated_checks_only():
+    # A variant differs from its main output only in what the check in the simulator
+    # decides: its verified block, and the status and warning it gives.
+    for variant in sorted((GOLDEN / "variants").glob("*.json")):
+        found = differences(json.loads((GOLDEN / variant.name).read_text()),
+                            json.loads(variant.read_text()))
+        assert found
+        for where in found:
+            assert ".verified" in where or where.split(":")[0] in (
+                "$.status", "$.plan.status", "$.warnings", "$.plan.warnings"), where
