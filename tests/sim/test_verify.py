@@ -109,3 +109,21 @@ def test_final_configuration_names_the_planned_corner_at_the_predicted_rest():
     where = final_configuration(plan, part, np.array([fp.x + 500, fp.y, fp.theta]),
                                 plan.push_distance)
     assert where == "a finger off the part"
+
+
+def test_a_check_in_one_chunk_ends_as_in_two() -> None:
+    # The check simulates its pushes as one chunk on one process (each push runs on its own
+    # in the compiled loop); split in two, as simulate_parallel does by default, every push
+    # ends the same to the last bit.
+    from pushplan.sim.verify import _check_scenes
+
+    plan = plan_push(SLIPS, WIDE, (0, 0, 0), SLIPS_UNC, target=math.radians(19.4))
+    scenes = _check_scenes(plan, SLIPS, ("uniform", "tripod-1"), 4, 0, None)[::3]
+    one = simulate_parallel(scenes, SimSettings(), chunk_size=len(scenes), stop_early=True)
+    two = simulate_parallel(scenes, SimSettings(), stop_early=True)
+    assert len(scenes) > 32
+    for key in ("pose", "com", "settle"):
+        assert np.array_equal(one[key], two[key], equal_nan=True), key
+    for key in ("success", "valid", "stopped"):
+        assert np.array_equal(one[key], two[key]), key
+    assert one["success"].any() and not one["success"].all()
