@@ -229,8 +229,7 @@ class _Batch:
         self.pr = pr_u[pi] - self.com_b[:, None, :]
         self.pw = pw_u[pi]
         rho = VERTEX_ROUNDING * self.size
-        # The scalars of every scene in one pass: μ_s, μ_c, r, speed, wiggle amplitude and
-        # frequency, push distance, the tool's start pose and the fingers.
+        # Every scene's scalars in one pass, in the order they are taken apart below.
         rows = np.array([(sc.mu_support, sc.mu_contact, sc.finger_radius, sc.speed,
                           sc.wiggle.amplitude if sc.wiggle else 0.0,
                           sc.wiggle.frequency if sc.wiggle else 0.0, sc.push_distance,
@@ -254,7 +253,8 @@ class _Batch:
         self.c0 = pose0[:, :2] + _rot(self.com_b, self.theta0)
         ok = (self.dist >= 0) & np.isfinite(self.dist) & (self.speed > 0) & \
             (self.mu_c >= 0) & (self.radius >= 0) & (self.mu_s > 0)
-        for j in np.flatnonzero(~ok)[:1]:
+        if not ok.all():
+            j = int(np.argmin(ok))  # the first bad scene
             sc = scenes[j]
             if not sc.push_distance >= 0 or not math.isfinite(sc.push_distance):
                 raise InputError(f"scenes[{j}].push_distance", sc.push_distance,

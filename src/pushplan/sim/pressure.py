@@ -512,7 +512,8 @@ def pressure_family(names: tuple[str, ...] | list[str], outline: ArrayLike, com:
     """
     out: list[SupportPressure | None] = []
     tripods: list[tuple[int, int]] = []
-    poly: FloatArray | None = None
+    poly: FloatArray | None = None  # the outline and CoM, validated where first needed
+    c = np.zeros(2)
     for name in names:
         kind, _, seed = str(name).partition("-")
         if kind not in PRESSURE_KINDS or (seed and not seed.isdigit()):
@@ -525,17 +526,19 @@ def pressure_family(names: tuple[str, ...] | list[str], outline: ArrayLike, com:
             continue
         if kind == "disc":
             # The number after the dash is the radius in per cent of L (default 10).
-            poly = _outline(outline) if poly is None else poly
-            radius = (int(seed) if seed else 10) / 100 * part_size(poly, com)
+            if poly is None:
+                poly, c = _outline(outline), _check_com(com)
+            radius = (int(seed) if seed else 10) / 100 * part_size(poly, c)
             if radius <= 0:
                 raise InputError("pressure", name, "a disc radius of at least 1 % (disc-10)")
-            out.append(_disc(poly, _check_com(com), check_finite("radius", radius)))
+            out.append(_disc(poly, c, radius))
             continue
         rng = np.random.default_rng(int(seed) if seed else 0)
         out.append(make_pressure(kind, outline, com, rng=rng))
     if tripods:
-        poly = _outline(outline) if poly is None else poly
-        drawn = _tripods(poly, _check_com(com), [seed for _, seed in tripods])
+        if poly is None:
+            poly, c = _outline(outline), _check_com(com)
+        drawn = _tripods(poly, c, [seed for _, seed in tripods])
         for (at, _), support in zip(tripods, drawn, strict=True):
             out[at] = support
     return tuple(p for p in out if p is not None)

@@ -261,11 +261,11 @@ def verify_plans(plans: list[PushPlan], parts: list[Part], *,
         raise InputError("parts", len(parts), f"one part per plan ({len(plans)})")
     todo = [i for i, plan in enumerate(plans) if plan.ok]
     result = list(plans)
+    cfg = settings or SimSettings()
     for i in todo:
         probe = _probe(plans[i])
         group = _check_scenes(probe, parts[i], pressure_models, samples, seed, wiggle, speed,
                               extremes)
-        cfg = settings or SimSettings()
         # The compiled loop runs every push on its own, so on one process the check is
         # one chunk (the same outcomes as two, and half the batches to set up).
         size = len(group) if workers == 1 and cfg.compiled and wiggle is None else None
